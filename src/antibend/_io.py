@@ -1,0 +1,41 @@
+"""Atomic file output: write to a temporary name in the same folder, then rename."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+from .parameters import ParameterError
+
+__all__ = ["atomic_write", "ensure_writable_dir"]
+
+
+def ensure_writable_dir(path) -> Path:
+    """Create folder ``path`` if needed; ParameterError if it cannot be written."""
+    path = Path(path)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=path, prefix=".antibend-probe-"):
+            pass
+    except OSError as err:
+        raise ParameterError("--out", str(path), f"must be a folder that can be written ({err.strerror})") from None
+    return path
+
+
+def atomic_write(path, data: str | bytes) -> Path:
+    """Write ``data`` to ``path`` so that a failure leaves no half-written file."""
+    path = Path(path)
+    mode = "wb" if isinstance(data, bytes) else "w"
+    try:
+        fd, tmp = tempfile.mkstemp(dir=path.parent or ".", prefix=f".{path.name}.", suffix=".tmp")
+    except OSError as err:
+        raise ParameterError("output", str(path), f"must be a file that can be written ({err.strerror})") from None
+    try:
+        with os.fdopen(fd, mode, **({} if mode == "wb" else {"encoding": "utf-8", "newline": ""})) as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path

@@ -1,0 +1,46 @@
+"""Command-line interface: ``antibend COMMAND``.
+
+Each command lives in its own module and registers itself on :data:`cli`;
+:func:`main` turns every user error into one line on stderr and exit status 2.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import click
+
+from ..parameters import ParameterError
+from . import core  # noqa: F401  (registers modes, frf, reproduce, params)
+from .common import cli
+
+__all__ = ["cli", "main"]
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the CLI with ``argv`` (default ``sys.argv[1:]``); return the exit status."""
+    try:
+        cli.main(args=argv, prog_name="antibend", standalone_mode=False)
+    except ParameterError as err:
+        click.echo(f"antibend: error: {err}", err=True)
+        return 2
+    except click.exceptions.NoArgsIsHelp as err:
+        click.echo(err.ctx.get_help() if err.ctx else str(err))
+        return 2
+    except click.UsageError as err:
+        msg = err.format_message().replace("\n", " ")
+        cmd = f" {err.ctx.info_name}" if err.ctx and err.ctx.parent else ""
+        click.echo(f"antibend{cmd}: error: {msg}", err=True)
+        return 2
+    except click.exceptions.Exit as err:
+        return err.exit_code
+    except click.Abort:
+        click.echo("antibend: aborted", err=True)
+        return 1
+    except BrokenPipeError:
+        return 1
+    return 0
+
+
+def _entry() -> None:  # console script
+    sys.exit(main())

@@ -1,0 +1,163 @@
+"""Arrangements of bodies and connectors: the carbody – anti-bending bars models.
+
+:func:`build_system` turns a :class:`~antibend.parameters.Vehicle` into a
+:class:`~antibend.assembly.System` for one bars variant and one fidelity:
+
+``bars``
+    ``"none"`` — carbody on its suspension; ``"spring"`` — the bars as massless
+    axial springs acting at lever arm ``h`` (the group's earlier model);
+    ``"beam"`` — the bars as free–free beams on elastic fastenings (the article).
+``fidelity``
+    ``"paper"`` — one bending mode per beam (the article); ``"modal"`` —
+    ``modes`` bending modes per beam; ``"fe"`` — cubic Hermite finite elements,
+    ``elements`` on the carbody and the same element size on the bars.
+
+The two bars move identically, so they are one body with twice the mass and
+bending stiffness of one bar, and every fastening connector carries both bars
+(``2 k_z``, ``2 k_theta``, ``2 k_e``), as in ``shared/spec/model.md`` §5.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from .assembly import System
+from .bodies import Body, FiniteElementBeam, ModalBeam, PrescribedInputs
+from .connectors import KelvinVoigt, LeverArmBar, RotationalSpring, Spring
+from .parameters import ParameterError, Vehicle
+
+__all__ = ["BARS_VARIANTS", "DEFAULT_ELEMENTS", "FIDELITIES", "beam_body", "build_system"]
+
+BARS_VARIANTS = ("none", "spring", "beam")
+FIDELITIES = ("paper", "modal", "fe")
+#: Carbody elements of the default ``fe`` mesh; the carbody bending frequency is
+#: converged to better than 0.01 % with it (tests/test_fidelity.py).
+DEFAULT_ELEMENTS = 40
+
+BarsVariant = Literal["none", "spring", "beam"]
+Fidelity = Literal["paper", "modal", "fe"]
+
+
+def _check_choice(key: str, value, allowed):
+    if value not in allowed:
+        raise ParameterError(key, value, f"must be one of {', '.join(allowed)}")
+
+
+def beam_body(
+    name: str,
+    *,
+    length: float,
+    mass: float,
+    bending_stiffness: float,
+    material_damping: float,
+    fidelity: Fidelity,
+    modes: int,
+    element_size: float,
+    nodes_at: tuple[float, ...],
+) -> Body:
+    """A free–free beam body at the requested fidelity."""
+    if fidelity == "fe":
+        return FiniteElementBeam(name, length, mass, bending_stiffness, material_damping, element_size, tuple(nodes_at))
+    return ModalBeam(name, length, mass, bending_stiffness, material_damping, 1 if fidelity == "paper" else modes)
+
+
+def build_system(
+    vehicle: Vehicle,
+    bars: BarsVariant = "beam",
+    fidelity: Fidelity = "paper",
+    *,
+    modes: int = 1,
+    elements: int | None = None,
+    damped: bool = True,
+) -> System:
+    """Assemble the carbody – bars system of ``vehicle``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    bars : {"none", "spring", "beam"}
+        Bars variant.
+    fidelity : {"paper", "modal", "fe"}
+        Beam model: one mode, ``modes`` modes, or finite elements.
+    modes : int
+        Bending modes per beam at ``fidelity="modal"`` [-].
+    elements : int, optional
+        Carbody elements at ``fidelity="fe"`` (default :data:`DEFAULT_ELEMENTS`);
+        the bars get the same element size.
+    damped : bool
+        Keep the suspension and structural damping.
+
+    Returns
+    -------
+    System
+        Inputs ``bogie 1`` (under ``suspension.position_1``) and ``bogie 2``;
+        ``metadata["points"]`` names the points of interest.
+    """
+    _check_choice("bars", bars, BARS_VARIANTS)
+    _check_choice("fidelity", fidelity, FIDELITIES)
+    if not (isinstance(modes, int) and modes >= 1):
+        raise ParameterError("modes", modes, "must be a whole number >= 1")
+    elements = DEFAULT_ELEMENTS if elements is None else elements
+    if not (isinstance(elements, int) and elements >= 2):
+        raise ParameterError("elements", elements, "must be a whole number >= 2")
+
+    cb, sus, br = vehicle.carbody, vehicle.suspension, vehicle.bars
+    l1, l2 = vehicle.support_positions
+    element_size = cb.length / elements
+    common = dict(fidelity=fidelity, modes=modes, element_size=element_size)
+    carbody = beam_body(
+        "carbody",
+        length=cb.length,
+        mass=cb.mass,
+        bending_stiffness=cb.bending_stiffness,
+        material_damping=cb.material_damping,
+        nodes_at=(sus.position_1, sus.position_2, cb.length / 2) + ((l1, l2) if bars != "none" else ()),
+        **common,
+    )
+    inputs = PrescribedInputs("bogies", ("bogie 1", "bogie 2"))
+    bodies: list[Body] = [carbody]
+    connectors = [
+        KelvinVoigt(
+            carbody.at(sus.position_1), inputs.at(0), sus.vertical_stiffness, sus.vertical_damping, "suspension 1"
+        ),
+        KelvinVoigt(
+            carbody.at(sus.position_2), inputs.at(1), sus.vertical_stiffness, sus.vertical_damping, "suspension 2"
+        ),
+    ]
+    points = {"carbody centre": carbody.at(cb.length / 2)}
+    if bars != "none":
+        connectors.append(
+            LeverArmBar(
+                carbody.at(l1), carbody.at(l2), br.lever_arm, 2 * vehicle.effective_axial_stiffness, "bars axial"
+            )
+        )
+    if bars == "beam":
+        bar = beam_body(
+            "bars",
+            length=br.length,
+            mass=2 * br.mass,
+            bending_stiffness=2 * br.youngs_modulus * br.second_moment,
+            material_damping=br.material_damping,
+            nodes_at=(br.length / 2,),
+            **common,
+        )
+        bodies.append(bar)
+        kz, kt = vehicle.fastening.vertical_stiffness, vehicle.rotational_stiffness
+        connectors += [
+            Spring(carbody.at(l1), bar.at(br.length), 2 * kz, "fastening 1 vertical"),
+            Spring(carbody.at(l2), bar.at(0.0), 2 * kz, "fastening 2 vertical"),
+            RotationalSpring(carbody.at(l1), bar.at(br.length), 2 * kt, "fastening 1 rotational"),
+            RotationalSpring(carbody.at(l2), bar.at(0.0), 2 * kt, "fastening 2 rotational"),
+        ]
+        points["bars middle"] = bar.at(br.length / 2)
+    bodies.append(inputs)
+    label = f"bars={bars}, fidelity={fidelity}" + (f", modes={modes}" if fidelity == "modal" else "")
+    label += f", elements={elements}" if fidelity == "fe" else ""
+    return System(
+        tuple(bodies),
+        tuple(connectors),
+        name=label,
+        damped=damped,
+        metadata={"points": points, "vehicle": vehicle, "bars": bars, "fidelity": fidelity},
+    )

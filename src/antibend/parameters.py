@@ -1,0 +1,311 @@
+"""Physical parameters of the carbody – anti-bending bars system.
+
+Every quantity is a field of a frozen dataclass whose metadata carries its unit,
+a one-line description and the range it may take.  Validation happens once, when
+the dataclass is built, and raises :class:`ParameterError` naming the key
+(``section.field``), the value and what is allowed.
+
+The sections and their symbols follow Apostol, Mazilu & Dumitriu, *Study on the
+dynamic response of the carbody–anti-bending bars system* (see
+``shared/spec/model.md`` §2 for the corrected model).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+from typing import Any
+
+__all__ = [
+    "Bars",
+    "Carbody",
+    "Fastening",
+    "ParameterError",
+    "Suspension",
+    "Vehicle",
+    "parameter_keys",
+    "sections",
+]
+
+
+class ParameterError(ValueError):
+    """A parameter has a value outside its allowed range.
+
+    Parameters
+    ----------
+    key : str
+        Dotted key of the parameter, ``section.field``.
+    value : object
+        The offending value.
+    allowed : str
+        Human-readable statement of what is allowed.
+    """
+
+    def __init__(self, key: str, value: Any, allowed: str):
+        self.key = key
+        self.value = value
+        self.allowed = allowed
+        super().__init__(f"{key} = {value!r}: {allowed}")
+
+
+# Range kinds used in field metadata.
+POSITIVE = "a finite number > 0"
+NONNEGATIVE = "a finite number >= 0"
+POSITIVE_OR_INF = "a number > 0, or inf"
+OPTIONAL = " (or leave it unset)"
+
+
+def _param(default, unit: str, doc: str, check: str = POSITIVE):
+    return field(default=default, metadata={"unit": unit, "doc": doc, "check": check})
+
+
+def _check_value(key: str, value: Any, check: str) -> float | None:
+    """Return ``value`` as a float after checking it against ``check``."""
+    optional = check.endswith(OPTIONAL)
+    if value is None:
+        if optional:
+            return None
+        raise ParameterError(key, value, f"must be {check}")
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ParameterError(key, value, f"must be a number, {check.removesuffix(OPTIONAL)}")
+    value = float(value)
+    base = check.removesuffix(OPTIONAL)
+    if math.isnan(value):
+        raise ParameterError(key, value, f"must be {check}")
+    if base == POSITIVE and not (math.isfinite(value) and value > 0):
+        raise ParameterError(key, value, f"must be {check}")
+    if base == NONNEGATIVE and not (math.isfinite(value) and value >= 0):
+        raise ParameterError(key, value, f"must be {check}")
+    if base == POSITIVE_OR_INF and not value > 0:
+        raise ParameterError(key, value, f"must be {check}")
+    return value
+
+
+class _Section:
+    """Mixin: validate and coerce every field on construction."""
+
+    section: str = ""
+
+    def __post_init__(self):
+        for f in fields(self):
+            checked = _check_value(f"{self.section}.{f.name}", getattr(self, f.name), f.metadata["check"])
+            object.__setattr__(self, f.name, checked)
+
+
+@dataclass(frozen=True)
+class Carbody(_Section):
+    """The carbody, a free–free Euler–Bernoulli beam.
+
+    Parameters
+    ----------
+    mass : float
+        Carbody mass ``m_c`` [kg].
+    length : float
+        Carbody length ``l_c`` [m].
+    bending_stiffness : float
+        Bending stiffness ``E_c I_c`` [N m²].
+    material_damping : float
+        Kelvin–Voigt structural damping relative to the Young's modulus,
+        ``mu_c / E_c`` [s]; the modal damping of every bending mode is this times
+        its modal stiffness.
+    """
+
+    section = "carbody"
+    mass: float = _param(34_000.0, "kg", "carbody mass m_c")
+    length: float = _param(26.4, "m", "carbody length l_c")
+    bending_stiffness: float = _param(3.158e9, "N m^2", "bending stiffness E_c I_c")
+    material_damping: float = _param(
+        53.117e3 / 88.998e6, "s", "structural damping mu_c/E_c (modal damping / modal stiffness)", NONNEGATIVE
+    )
+
+
+@dataclass(frozen=True)
+class Suspension(_Section):
+    """Secondary suspension: one vertical Kelvin–Voigt group above each bogie.
+
+    Parameters
+    ----------
+    vertical_stiffness : float
+        Stiffness of one suspension group, the article's ``2 k_zc`` [N/m].
+    vertical_damping : float
+        Damping of one suspension group, the article's ``2 c_zc`` [N s/m].
+    position_1, position_2 : float
+        Positions ``l_c1`` and ``l_c2`` of the two groups from the carbody's left
+        end [m].
+    """
+
+    section = "suspension"
+    vertical_stiffness: float = _param(1.2e6, "N/m", "stiffness of one suspension group, 2 k_zc")
+    vertical_damping: float = _param(34.28e3, "N s/m", "damping of one suspension group, 2 c_zc", NONNEGATIVE)
+    position_1: float = _param(22.7, "m", "position l_c1 of suspension group 1 from the carbody's left end")
+    position_2: float = _param(3.7, "m", "position l_c2 of suspension group 2 from the carbody's left end")
+
+
+@dataclass(frozen=True)
+class Bars(_Section):
+    """The anti-bending bars (two identical bars moving together).
+
+    Parameters
+    ----------
+    length : float
+        Bar length ``l`` [m]; the bar spans its two supports.
+    diameter : float
+        Bar diameter ``d`` [m].
+    youngs_modulus : float
+        Young's modulus ``E`` [Pa].
+    density : float
+        Density ``rho_s`` [kg/m³].
+    material_damping : float
+        Structural damping ``mu / E`` [s]; modal damping over modal stiffness.
+    lever_arm : float
+        Distance ``h`` between the bars and the carbody neutral axis [m].
+    centre_position : float or None
+        Position of the bar centre from the carbody's left end [m]; ``None``
+        keeps the bars centred on the carbody (``l_1,2 = l_c/2 ± l/2``).
+    """
+
+    section = "bars"
+    length: float = _param(5.28, "m", "bar length l (distance between its supports)")
+    diameter: float = _param(0.17, "m", "bar diameter d")
+    youngs_modulus: float = _param(210e9, "Pa", "Young's modulus E")
+    density: float = _param(7850.0, "kg/m^3", "density of the bar steel")
+    material_damping: float = _param(
+        860.0 / 30.33e6, "s", "structural damping mu/E (modal damping / modal stiffness)", NONNEGATIVE
+    )
+    lever_arm: float = _param(1.2, "m", "distance h from the bars to the carbody neutral axis")
+    centre_position: float | None = _param(
+        None, "m", "bar centre from the carbody's left end; unset keeps the bars centred", POSITIVE + OPTIONAL
+    )
+
+    @property
+    def area(self) -> float:
+        """Cross-section area ``pi d² / 4`` [m²]."""
+        return math.pi * self.diameter**2 / 4
+
+    @property
+    def second_moment(self) -> float:
+        """Second moment of area ``I = pi d⁴ / 64`` [m⁴]."""
+        return math.pi * self.diameter**4 / 64
+
+    @property
+    def mass(self) -> float:
+        """Mass of one bar ``rho_s A l`` [kg]."""
+        return self.density * self.area * self.length
+
+    @property
+    def axial_stiffness(self) -> float:
+        """Axial stiffness of one bar ``k = E A / l`` [N/m]."""
+        return self.youngs_modulus * self.area / self.length
+
+
+@dataclass(frozen=True)
+class Fastening(_Section):
+    """The elastic fastening of each bar end on its support.
+
+    Parameters
+    ----------
+    vertical_stiffness : float
+        Vertical stiffness ``k_z`` of one bar-end fastening [N/m]; 0 means no
+        vertical coupling.
+    longitudinal_factor : float
+        ``K = k_x / k``, longitudinal fastening stiffness over the bar's axial
+        stiffness [-]; ``inf`` is a rigid fastening.
+    rotational_stiffness : float or None
+        Rotational stiffness ``k_theta`` of one bar-end fastening [N m/rad];
+        ``None`` derives it as ``k_z b² / 12`` with ``b = width_ratio * d``.
+    width_ratio : float
+        Fastening width over bar diameter, ``b / d`` [-].
+    """
+
+    section = "fastening"
+    vertical_stiffness: float = _param(10e9, "N/m", "vertical stiffness k_z of one bar-end fastening", NONNEGATIVE)
+    longitudinal_factor: float = _param(
+        math.inf, "-", "K = k_x / k, longitudinal fastening over bar axial stiffness; inf is rigid", POSITIVE_OR_INF
+    )
+    rotational_stiffness: float | None = _param(
+        None,
+        "N m/rad",
+        "rotational stiffness k_theta of one bar-end fastening; unset gives k_z b^2/12",
+        NONNEGATIVE + OPTIONAL,
+    )
+    width_ratio: float = _param(1.3, "-", "fastening width over bar diameter, b/d")
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """A complete parameter set: carbody, suspension, bars and fastening.
+
+    Cross-section checks (supports and suspension on the carbody, bars shorter
+    than the carbody) run here, after each section has checked its own fields.
+    """
+
+    carbody: Carbody = field(default_factory=Carbody)
+    suspension: Suspension = field(default_factory=Suspension)
+    bars: Bars = field(default_factory=Bars)
+    fastening: Fastening = field(default_factory=Fastening)
+    name: str = "custom"
+
+    def __post_init__(self):
+        lc = self.carbody.length
+        for key in ("position_1", "position_2"):
+            value = getattr(self.suspension, key)
+            if not 0 <= value <= lc:
+                raise ParameterError(f"suspension.{key}", value, f"must lie on the carbody, 0 <= x <= {lc:g} m")
+        if not self.bars.length < lc:
+            raise ParameterError("bars.length", self.bars.length, f"must be shorter than the carbody ({lc:g} m)")
+        centre = self.bars_centre
+        if centre - self.bars.length / 2 < 0 or centre + self.bars.length / 2 > lc:
+            key = "bars.centre_position" if self.bars.centre_position is not None else "bars.length"
+            value = getattr(self.bars, key.split(".")[1])
+            raise ParameterError(
+                key,
+                value,
+                f"bar supports at {centre:g} ± {self.bars.length / 2:g} m must lie on the carbody (0–{lc:g} m)",
+            )
+
+    # Derived quantities -----------------------------------------------------------------
+    @property
+    def bars_centre(self) -> float:
+        """Position of the bars' centre on the carbody [m]."""
+        c = self.bars.centre_position
+        return self.carbody.length / 2 if c is None else c
+
+    @property
+    def support_positions(self) -> tuple[float, float]:
+        """Support positions ``(l_1, l_2)`` on the carbody, ``l_1 > l_2`` [m]."""
+        half = self.bars.length / 2
+        return self.bars_centre + half, self.bars_centre - half
+
+    @property
+    def rotational_stiffness(self) -> float:
+        """``k_theta`` of one fastening [N m/rad] (given, or ``k_z b²/12``)."""
+        if self.fastening.rotational_stiffness is not None:
+            return self.fastening.rotational_stiffness
+        width = self.fastening.width_ratio * self.bars.diameter
+        return self.fastening.vertical_stiffness * width**2 / 12
+
+    @property
+    def effective_axial_stiffness(self) -> float:
+        """``k_e = k K / (K + 2)``: bar and its two fastenings in series [N/m]."""
+        k = self.bars.axial_stiffness
+        factor = self.fastening.longitudinal_factor
+        return k if math.isinf(factor) else k * factor / (factor + 2)
+
+
+def sections() -> dict[str, type]:
+    """The parameter sections of :class:`Vehicle`, by name (TOML tables, key prefixes)."""
+    return {f.name: f.default_factory for f in fields(Vehicle) if f.name != "name"}
+
+
+def parameter_keys() -> dict[str, dict[str, Any]]:
+    """All parameter keys ``section.field`` with unit, description, range and default."""
+    out = {}
+    for section, cls in sections().items():
+        for f in fields(cls):
+            out[f"{section}.{f.name}"] = {
+                "unit": f.metadata["unit"],
+                "doc": f.metadata["doc"],
+                "allowed": f.metadata["check"],
+                "default": f.default,
+            }
+    return out

@@ -1,0 +1,296 @@
+"""The studies of the article (``shared/spec/model.md`` §7), at any fidelity.
+
+Each function returns plain data — :class:`Figure` objects holding labelled
+:class:`~antibend.results.FrequencyResponse` curves, and table rows — that
+:mod:`antibend.plotting` draws and :mod:`antibend.report` writes.  Nothing here
+plots or writes files.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .analysis import frequency_response, natural_modes, response_peaks
+from .assembly import System
+from .models import build_system
+from .parameters import Vehicle
+from .published import PUBLISHED_FREQUENCIES
+from .results import FrequencyResponse, Peak
+
+__all__ = [
+    "BAR_LENGTHS",
+    "Curve",
+    "Figure",
+    "LONGITUDINAL_FACTORS",
+    "ModelChoice",
+    "STIFF_FASTENINGS",
+    "WEAK_FASTENINGS",
+    "bar_length_study",
+    "carbody_bending_peak",
+    "fastening_series",
+    "fourth_resonance_zoom",
+    "longitudinal_study",
+    "natural_frequency_checks",
+    "reference_figure",
+    "with_fastening",
+]
+
+#: Study 2: the weak and the stiff vertical fastenings [N/m].
+WEAK_FASTENINGS = (1e4, 1e5, 1e6, 1e7)
+STIFF_FASTENINGS = (1e8, 1e9, 1e10, 1e11)
+#: Study 4: longitudinal fastening factors K [-].
+LONGITUDINAL_FACTORS = (math.inf, 5.0, 2.0, 1.0, 0.5)
+#: Study 5: bar lengths [m] and factors K [-], at k_z = 10 GN/m.
+BAR_LENGTHS = (5.28, 6.08, 6.88, 7.68, 8.48)
+BAR_LENGTH_FACTORS = (2.0, 5.0)
+BAR_LENGTH_FASTENING = 10e9
+
+
+@dataclass(frozen=True)
+class ModelChoice:
+    """Which beam model a study uses (see :func:`antibend.models.build_system`).
+
+    Attributes
+    ----------
+    fidelity : str
+        ``"paper"``, ``"modal"`` or ``"fe"``.
+    modes : int
+        Bending modes per beam for ``"modal"``.
+    elements : int or None
+        Carbody elements for ``"fe"`` (None: the default mesh).
+    """
+
+    fidelity: str = "paper"
+    modes: int = 1
+    elements: int | None = None
+
+    def build(self, vehicle: Vehicle, bars: str, damped: bool = True) -> System:
+        return build_system(vehicle, bars, self.fidelity, modes=self.modes, elements=self.elements, damped=damped)
+
+    @property
+    def description(self) -> str:
+        if self.fidelity == "modal":
+            return f"modal, {self.modes} bending modes per beam"
+        if self.fidelity == "fe":
+            from .models import DEFAULT_ELEMENTS
+
+            return f"finite elements, {self.elements or DEFAULT_ELEMENTS} carbody elements"
+        return "article's model (one bending mode per beam)"
+
+
+@dataclass(frozen=True)
+class Curve:
+    """One FRF curve of a figure, with the parameters that define it."""
+
+    label: str
+    response: FrequencyResponse
+    parameters: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Figure:
+    """A figure of the article: panels of curves on a log amplitude axis.
+
+    Attributes
+    ----------
+    name : str
+        File stem, e.g. ``"fig07"``.
+    title : str
+        Title.
+    panels : dict
+        Panel title → list of :class:`Curve` (all with the same output).
+    """
+
+    name: str
+    title: str
+    panels: dict[str, list[Curve]]
+
+
+def with_fastening(vehicle: Vehicle, **changes) -> Vehicle:
+    """``vehicle`` with fields of its fastening replaced."""
+    return replace(vehicle, fastening=replace(vehicle.fastening, **changes))
+
+
+def _format_stiffness(k: float) -> str:
+    for unit, scale in (("GN/m", 1e9), ("MN/m", 1e6), ("kN/m", 1e3)):
+        if k >= scale:
+            return f"{k / scale:g} {unit}"
+    return f"{k:g} N/m"
+
+
+def _format_factor(factor: float) -> str:
+    return "inf" if math.isinf(factor) else f"{factor:g}"
+
+
+def resonance_grid(systems, f_min: float, f_max: float, n: int = 4000) -> np.ndarray:
+    """A log grid with extra points crowding every natural frequency of ``systems``.
+
+    Undamped FRFs are infinite at their poles; the crowding (relative offsets
+    1e-2 … 1e-8) makes each spike visible on a plot at any scale.
+    """
+    f = [np.geomspace(f_min, f_max, n)]
+    offsets = np.concatenate([-np.logspace(-2, -8, 13), np.logspace(-8, -2, 13)])
+    for s in systems:
+        for fn in natural_modes(s).damped_frequency_hz:
+            if f_min < fn < f_max:
+                f.append(fn * (1 + offsets))
+    f = np.unique(np.concatenate(f))
+    return f[(f >= f_min) & (f <= f_max)]
+
+
+def _curves(systems: dict[str, System], f, point: str, params: dict[str, dict]) -> list[Curve]:
+    return [Curve(label, frequency_response(s, f, [point]), params.get(label, {})) for label, s in systems.items()]
+
+
+def reference_systems(vehicle: Vehicle, model: ModelChoice, damped: bool) -> dict[str, System]:
+    """The two reference cases: no bars and the spring model of the bars."""
+    return {
+        "no bars": model.build(vehicle, "none", damped),
+        "spring model": model.build(vehicle, "spring", damped),
+    }
+
+
+def reference_figure(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> Figure:
+    """Study 1 (the article's Fig. 6): the undamped reference cases, 0.1–100 Hz."""
+    systems = reference_systems(vehicle, model, damped=False)
+    f = resonance_grid(systems.values(), 0.1, 100.0)
+    return Figure(
+        "fig06",
+        "Reference cases without damping: |H_c(l_c/2)|",
+        {"carbody centre": _curves(systems, f, "carbody centre", {})},
+    )
+
+
+def fastening_series(
+    vehicle: Vehicle, stiffnesses, *, damped: bool, name: str, model: ModelChoice = ModelChoice()
+) -> Figure:
+    """Studies 2 and 3 (Figs. 7, 9, 10, 11): bars as beams, ``K = inf``, over ``k_z``."""
+    base = with_fastening(vehicle, longitudinal_factor=math.inf)
+    systems = {
+        f"k_z = {_format_stiffness(k)}": model.build(with_fastening(base, vertical_stiffness=k), "beam", damped)
+        for k in stiffnesses
+    }
+    params = {label: {"vertical_stiffness": k} for label, k in zip(systems, stiffnesses)}
+    refs = reference_systems(vehicle, model, damped) if damped else {}
+    f = resonance_grid([*systems.values(), *refs.values()], 0.1, 100.0) if not damped else np.geomspace(0.1, 100, 6000)
+    state = "with" if damped else "without"
+    return Figure(
+        name,
+        f"Bars as beams, K = inf, {state} damping",
+        {
+            "carbody centre": _curves(refs, f, "carbody centre", {}) + _curves(systems, f, "carbody centre", params),
+            "bars middle": _curves(systems, f, "bars middle", params),
+        },
+    )
+
+
+def antiresonance_near(system: System, f_pole: float, point: str = "carbody centre") -> float | None:
+    """The zero of an undamped, real FRF closest above or below the pole ``f_pole`` [Hz]."""
+
+    def h(f):
+        return float(np.real(frequency_response(system, [f], [point]).values[0, 0]))
+
+    for rel in np.logspace(-12, -1, 45):
+        for sign in (1, -1):
+            a, b = f_pole * (1 + sign * 1e-13), f_pole * (1 + sign * rel)
+            if np.sign(h(a)) != np.sign(h(b)):
+                return brentq(h, min(a, b), max(a, b), xtol=1e-15 * f_pole, rtol=4 * np.finfo(float).eps)
+    return None
+
+
+def fourth_resonance_zoom(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> tuple[Figure, list[dict]]:
+    """Study 2, Fig. 8: the fourth symmetric resonance for the two weakest fastenings.
+
+    The carbody-centre FRF has a zero within a few µHz of this pole (the bars'
+    bending barely moves the carbody), which is why the article needed a 0.1 µHz
+    step.  Here the pole is the exact natural frequency and the zero is found by
+    root-finding; each panel spans a few pole–zero distances around them.
+    """
+    panels, rows = {}, []
+    for k in WEAK_FASTENINGS[:2]:
+        system = model.build(with_fastening(vehicle, vertical_stiffness=k, longitudinal_factor=math.inf), "beam", False)
+        peaks = response_peaks(system, "carbody centre", f_min=0.1, f_max=100.0)
+        pole = peaks[3].frequency_hz
+        zero = antiresonance_near(system, pole)
+        gap = abs(zero - pole) if zero is not None else 1e-6 * pole
+        f = np.unique(np.concatenate([pole + gap * np.linspace(-4, 4, 2001), [pole + gap * 1e-6, pole - gap * 1e-6]]))
+        label = f"k_z = {_format_stiffness(k)}"
+        panels[label] = [Curve(label, frequency_response(system, f, ["carbody centre"]), {"vertical_stiffness": k})]
+        rows.append({"vertical_stiffness": k, "pole_hz": pole, "zero_hz": zero, "pole_zero_gap_hz": gap})
+    return Figure("fig08", "Fourth resonance of |H_c(l_c/2)|, weak fastenings, no damping", panels), rows
+
+
+def carbody_bending_peak(system: System) -> Peak:
+    """The peak of the carbody-centre FRF belonging to the carbody bending mode.
+
+    The mode is the lowest labelled ``carbody bending``; its peak is the FRF
+    maximum (exact, by root-finding) nearest to its damped frequency.
+    """
+    modes = natural_modes(system)
+    target = modes.damped_frequency_hz[modes.find("carbody bending")]
+    peaks = response_peaks(system, "carbody centre", f_min=0.1, f_max=max(100.0, 2 * target))
+    return min(peaks, key=lambda p: abs(p.frequency_hz - target))
+
+
+def longitudinal_study(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> tuple[Figure, list[dict]]:
+    """Study 4 (Fig. 12 and Table 3): ``k_z`` × ``K`` with damping, 0–30 Hz."""
+    f = np.linspace(0.05, 30.0, 3000)
+    panels, rows = {}, []
+    for k in STIFF_FASTENINGS:
+        curves = []
+        for factor in LONGITUDINAL_FACTORS:
+            system = model.build(with_fastening(vehicle, vertical_stiffness=k, longitudinal_factor=factor), "beam")
+            params = {"vertical_stiffness": k, "K": factor}
+            curves.append(
+                Curve(f"K = {_format_factor(factor)}", frequency_response(system, f, ["carbody centre"]), params)
+            )
+            rows.append(
+                {"vertical_stiffness": k, "K": factor, "peak_frequency_hz": carbody_bending_peak(system).frequency_hz}
+            )
+        panels[f"k_z = {_format_stiffness(k)}"] = curves
+    return Figure("fig12", "Longitudinal fastening elasticity, with damping: |H_c(l_c/2)|", panels), rows
+
+
+def bar_length_study(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> tuple[Figure, list[dict]]:
+    """Study 5 (Fig. 13): centred bars of five lengths, ``k_z`` = 10 GN/m, ``K`` ∈ {2, 5}."""
+    f = np.linspace(0.05, 30.0, 3000)
+    panels, rows = {}, []
+    for factor in BAR_LENGTH_FACTORS:
+        curves = []
+        for length in BAR_LENGTHS:
+            v = with_fastening(vehicle, vertical_stiffness=BAR_LENGTH_FASTENING, longitudinal_factor=factor)
+            v = replace(v, bars=replace(v.bars, length=length, centre_position=None))
+            system = model.build(v, "beam")
+            params = {"K": factor, "bar_length": length}
+            curves.append(Curve(f"l = {length:g} m", frequency_response(system, f, ["carbody centre"]), params))
+            rows.append(
+                {"K": factor, "bar_length": length, "peak_frequency_hz": carbody_bending_peak(system).frequency_hz}
+            )
+        panels[f"K = {_format_factor(factor)}"] = curves
+    return Figure("fig13", "Bar length, k_z = 10 GN/m, with damping: |H_c(l_c/2)|", panels), rows
+
+
+def natural_frequency_checks(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> list[dict]:
+    """The undamped natural frequencies the article publishes, computed beside its values."""
+    rows = []
+    for pub in PUBLISHED_FREQUENCIES:
+        v = (
+            vehicle
+            if pub.vertical_stiffness is None
+            else with_fastening(vehicle, vertical_stiffness=pub.vertical_stiffness, longitudinal_factor=math.inf)
+        )
+        modes = natural_modes(model.build(v, pub.bars, damped=False))
+        rows.append(
+            {
+                "case": pub.case,
+                "mode": pub.mode,
+                "computed_hz": float(modes.natural_frequency_hz[modes.find(pub.mode)]),
+                "published_hz": pub.frequency_hz,
+                "decimals": pub.decimals,
+            }
+        )
+    return rows
