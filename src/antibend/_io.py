@@ -8,10 +8,21 @@ from pathlib import Path
 
 from .parameters import ParameterError
 
-__all__ = ["atomic_write", "ensure_writable_dir"]
+__all__ = ["atomic_write", "ensure_writable_dir", "ensure_writable_file"]
 
 
-def ensure_writable_dir(path) -> Path:
+def ensure_writable_file(path, key: str = "--out") -> Path:
+    """Check that file ``path`` can be written: its folder exists and is writable."""
+    path = Path(path)
+    if path.is_dir():
+        raise ParameterError(key, str(path), "must be a file name, not a folder")
+    if not path.resolve().parent.is_dir():
+        raise ParameterError(key, str(path), "must be in an existing folder")
+    ensure_writable_dir(path.resolve().parent, key=key)
+    return path
+
+
+def ensure_writable_dir(path, key: str = "--out") -> Path:
     """Create folder ``path`` if needed; ParameterError if it cannot be written."""
     path = Path(path)
     try:
@@ -19,7 +30,7 @@ def ensure_writable_dir(path) -> Path:
         with tempfile.NamedTemporaryFile(dir=path, prefix=".antibend-probe-"):
             pass
     except OSError as err:
-        raise ParameterError("--out", str(path), f"must be a folder that can be written ({err.strerror})") from None
+        raise ParameterError(key, str(path), f"must be a folder that can be written ({err.strerror})") from None
     return path
 
 

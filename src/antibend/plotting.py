@@ -12,6 +12,9 @@ from .studies import Figure
 
 __all__ = ["figure_to_png", "plot_study_figure", "save_png"]
 
+#: Reference curves are drawn in black so that the study curves keep their colours across panels.
+_REFERENCE_STYLES = {"no bars": {"color": "k", "ls": "--"}, "spring model": {"color": "k", "ls": ":"}}
+
 
 def plot_study_figure(fig: Figure, *, log_x: bool = False):
     """Draw a study :class:`~antibend.studies.Figure`: one panel per entry, log amplitude axis."""
@@ -25,11 +28,19 @@ def plot_study_figure(fig: Figure, *, log_x: bool = False):
         centre = 0.5 * (f_all.min() + f_all.max())
         # A window narrower than 1e-4 of its centre is drawn in µHz about the centre.
         zoom = (f_all.max() - f_all.min()) < 1e-4 * centre
+        study_curves = [c for c in curves if c.label not in _REFERENCE_STYLES]
+        colours = {c.label: f"C{i}" for i, c in enumerate(study_curves)}
         for curve in curves:
             r = curve.response
             mag = np.abs(r.values[:, 0])
             f = (r.frequency_hz - centre) * 1e6 if zoom else r.frequency_hz
-            (ax.loglog if log_x and not zoom else ax.semilogy)(f, mag, label=curve.label, lw=1.0)
+            (ax.loglog if log_x and not zoom else ax.semilogy)(
+                f,
+                mag,
+                label=curve.label,
+                lw=1.0,
+                **_REFERENCE_STYLES.get(curve.label, {"color": colours.get(curve.label)}),
+            )
         ax.set_title(title, fontsize=10)
         ax.set_xlabel(f"frequency − {centre:.9f} Hz [µHz]" if zoom else "frequency [Hz]")
         ax.set_ylabel("|H| [m/m]")

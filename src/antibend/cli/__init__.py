@@ -24,11 +24,11 @@ def main(argv: list[str] | None = None) -> int:
     except ParameterError as err:
         click.echo(f"antibend: error: {err}", err=True)
         return 2
-    except click.exceptions.NoArgsIsHelp as err:
-        click.echo(err.ctx.get_help() if err.ctx else str(err))
-        return 2
     except click.UsageError as err:
-        msg = err.format_message().replace("\n", " ")
+        if type(err).__name__ == "NoArgsIsHelpError":  # bare `antibend`: show the help
+            click.echo(err.ctx.get_help() if err.ctx else err.format_message())
+            return 2
+        msg = " ".join(err.format_message().split())
         cmd = f" {err.ctx.info_name}" if err.ctx and err.ctx.parent else ""
         click.echo(f"antibend{cmd}: error: {msg}", err=True)
         return 2

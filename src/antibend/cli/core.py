@@ -5,12 +5,11 @@ from __future__ import annotations
 import json
 import math
 import time
-from pathlib import Path
 
 import click
 import numpy as np
 
-from .._io import atomic_write, ensure_writable_dir
+from .._io import atomic_write, ensure_writable_dir, ensure_writable_file
 from ..analysis import frequency_response, natural_modes
 from ..bodies import Point
 from ..parameters import ParameterError, parameter_keys
@@ -111,8 +110,9 @@ def frf(vehicle, bars, model, points, f_min, f_max, n_points, spacing, excitatio
     pts = [_parse_point(system, p) for p in (points or ["carbody centre"])]
     names = [p for p in points] if points else ["carbody centre"]
     f = np.geomspace(f_min, f_max, n_points) if spacing == "log" else np.linspace(f_min, f_max, n_points)
-    for target in filter(None, (out, png)):
-        ensure_writable_dir(Path(target).resolve().parent)
+    for key, target in (("--out", out), ("--png", png)):
+        if target:
+            ensure_writable_file(target, key)
     result = frequency_response(system, f, pts, _parse_excitation(excitation), quantity)
     result = type(result)(result.frequency_hz, result.values, tuple(names), result.quantity, result.excitation)
     df = result.to_pandas()
@@ -155,7 +155,7 @@ def params(vehicle, save):
     if save:
         from ..config import save_vehicle
 
-        ensure_writable_dir(Path(save).resolve().parent)
+        ensure_writable_file(save, "--save")
         save_vehicle(vehicle, save)
         click.echo(f"wrote {save}")
         return

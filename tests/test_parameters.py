@@ -1,0 +1,129 @@
+"""Parameters: derived quantities, validation, TOML round trip, overrides."""
+
+import math
+from dataclasses import fields
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from antibend.config import apply_overrides, dump_vehicle, load_vehicle, save_vehicle, update_vehicle
+from antibend.parameters import ParameterError, Vehicle, parameter_keys, sections
+
+
+def test_required_keys_exist():
+    keys = parameter_keys()
+    for key in ("fastening.vertical_stiffness", "fastening.longitudinal_factor", "bars.length", "carbody.mass"):
+        assert key in keys
+    assert all(info["unit"] and info["doc"] for info in keys.values())
+
+
+def test_derived_bar_quantities(vehicle):
+    # shared/spec/model.md §2: I = 4.0998e-5 m^4, m = 941 kg, k = 902.76 MN/m, supports 15.84 / 10.56 m.
+    assert vehicle.bars.second_moment == pytest.approx(4.0998e-5, abs=5e-10)
+    assert vehicle.bars.mass == pytest.approx(941, abs=0.5)
+    assert vehicle.bars.axial_stiffness == pytest.approx(902.76e6, abs=0.005e6)
+    l1, l2 = vehicle.support_positions
+    assert (l1, l2) == (pytest.approx(15.84), pytest.approx(10.56))
+
+
+def test_fastening_rules(vehicle):
+    kz = vehicle.fastening.vertical_stiffness
+    b = 1.3 * vehicle.bars.diameter
+    assert vehicle.rotational_stiffness == pytest.approx(kz * b**2 / 12)
+    assert vehicle.effective_axial_stiffness == vehicle.bars.axial_stiffness  # K = inf
+    v2 = update_vehicle(vehicle, {"fastening.longitudinal_factor": 2.0})
+    k = vehicle.bars.axial_stiffness
+    # Three springs in series: k, and k_x = K k twice.
+    assert v2.effective_axial_stiffness == pytest.approx(1 / (1 / k + 2 / (2 * k)))
+
+
+@pytest.mark.parametrize(
+    ("key", "value"),
+    [
+        ("carbody.mass", 0.0),
+        ("carbody.mass", -1.0),
+        ("carbody.mass", math.nan),
+        ("carbody.length", math.inf),
+        ("bars.diameter", 0.0),
+        ("suspension.vertical_stiffness", -5.0),
+        ("fastening.vertical_stiffness", -1.0),
+        ("fastening.longitudinal_factor", 0.0),
+        ("suspension.position_1", 30.0),
+        ("bars.length", 30.0),
+        ("bars.centre_position", 1.0),
+    ],
+)
+def test_invalid_values_name_the_key(vehicle, key, value):
+    with pytest.raises(ParameterError) as err:
+        update_vehicle(vehicle, {key: value})
+    assert key in str(err.value) and "\n" not in str(err.value)
+
+
+def test_zero_vertical_fastening_is_allowed(vehicle):
+    v = update_vehicle(vehicle, {"fastening.vertical_stiffness": 0.0})
+    assert v.rotational_stiffness == 0.0
+
+
+def test_unknown_key_suggests_closest(vehicle):
+    with pytest.raises(ParameterError, match="did you mean fastening.vertical_stiffness"):
+        apply_overrides(vehicle, ["fastening.vertical_stifness=1"])
+
+
+def test_override_parses_inf_and_rejects_text(vehicle):
+    v = apply_overrides(vehicle, ["fastening.longitudinal_factor=inf", "bars.length=6"])
+    assert math.isinf(v.fastening.longitudinal_factor) and v.bars.length == 6.0
+    with pytest.raises(ParameterError, match="must be a number"):
+        apply_overrides(vehicle, ["carbody.mass=heavy"])
+
+
+def test_toml_round_trip(vehicle, tmp_path):
+    path = save_vehicle(vehicle, tmp_path / "v.toml")
+    assert load_vehicle(path) == vehicle
+    assert "inf" in path.read_text()
+
+
+_finite = st.floats(0.1, 10.0)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    scale=st.fixed_dictionaries(
+        {
+            k: _finite
+            for k in ("carbody.mass", "carbody.bending_stiffness", "bars.diameter", "fastening.vertical_stiffness")
+        }
+    ),
+    factor=st.one_of(st.just(math.inf), st.floats(0.01, 100.0)),
+    centre=st.one_of(st.none(), st.floats(10.0, 16.0)),
+)
+def test_toml_round_trip_random(tmp_path_factory, scale, factor, centre):
+    base = Vehicle()
+    values = {k: getattr(getattr(base, k.split(".")[0]), k.split(".")[1]) * s for k, s in scale.items()}
+    values |= {"fastening.longitudinal_factor": factor, "bars.centre_position": centre}
+    v = update_vehicle(base, values)
+    path = save_vehicle(v, tmp_path_factory.mktemp("toml") / "v.toml")
+    assert load_vehicle(path, base=Vehicle()) == v
+
+
+def test_dump_has_every_section(vehicle):
+    doc = dump_vehicle(vehicle)
+    for name, cls in sections().items():
+        assert set(doc[name]) <= {f.name for f in fields(cls)}
+
+
+def test_bad_toml_files(tmp_path):
+    with pytest.raises(ParameterError, match="file not found"):
+        load_vehicle(tmp_path / "missing.toml")
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[carbody\nmass = 1")
+    with pytest.raises(ParameterError, match="not valid TOML"):
+        load_vehicle(bad)
+    unknown = tmp_path / "unknown.toml"
+    unknown.write_text("[carbody]\nmas = 1.0\n")
+    with pytest.raises(ParameterError, match="did you mean carbody.mass"):
+        load_vehicle(unknown)
+    text = tmp_path / "text.toml"
+    text.write_text('[carbody]\nmass = "heavy"\n')
+    with pytest.raises(ParameterError, match="carbody.mass"):
+        load_vehicle(text)
