@@ -84,12 +84,18 @@ def _parse_excitation(text: str):
 @click.option("--f-min", type=float, default=0.1, show_default=True, help="Lowest frequency [Hz].")
 @click.option("--f-max", type=float, default=100.0, show_default=True, help="Highest frequency [Hz].")
 @click.option("--n", "n_points", type=int, default=2000, show_default=True, help="Number of frequencies.")
-@click.option("--spacing", type=click.Choice(["log", "linear"]), default="log", show_default=True)
+@click.option(
+    "--spacing", type=click.Choice(["log", "linear"]), default="log", show_default=True, help="Frequency spacing."
+)
 @click.option(
     "--excitation", default="symmetric", show_default=True, help="symmetric, antisymmetric or A,B (bogie 1, bogie 2)."
 )
 @click.option(
-    "--quantity", type=click.Choice(["displacement", "acceleration"]), default="displacement", show_default=True
+    "--quantity",
+    type=click.Choice(["displacement", "acceleration"]),
+    default="displacement",
+    show_default=True,
+    help="Displacement [m/m] or acceleration [(m/s²)/m] per unit bogie displacement.",
 )
 @click.option("--undamped", is_flag=True, help="Drop all damping.")
 @click.option("--out", "out", type=click.Path(dir_okay=False), required=True, help="CSV file to write.")
@@ -108,13 +114,13 @@ def frf(vehicle, bars, model, points, f_min, f_max, n_points, spacing, excitatio
         raise ParameterError("--n", n_points, "must be a whole number >= 2")
     system = model.build(vehicle, bars, damped=not undamped)
     pts = [_parse_point(system, p) for p in (points or ["carbody centre"])]
-    names = [p for p in points] if points else ["carbody centre"]
+    names = list(points) if points else ["carbody centre"]
     f = np.geomspace(f_min, f_max, n_points) if spacing == "log" else np.linspace(f_min, f_max, n_points)
     for key, target in (("--out", out), ("--png", png)):
         if target:
             ensure_writable_file(target, key)
     result = frequency_response(system, f, pts, _parse_excitation(excitation), quantity)
-    result = type(result)(result.frequency_hz, result.values, tuple(names), result.quantity, result.excitation)
+    result = replace(result, outputs=tuple(names))  # as the user typed them
     df = result.to_pandas()
     atomic_write(out, df.to_csv(float_format="%.12g"))
     if png:
