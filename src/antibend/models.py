@@ -19,14 +19,23 @@ bending stiffness of one bar, and every fastening connector carries both bars
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Literal
 
 from .assembly import System
-from .bodies import Body, FiniteElementBeam, ModalBeam, PrescribedInputs
-from .connectors import KelvinVoigt, LeverArmBar, RotationalSpring, Spring
+from .bodies import Body, FiniteElementBeam, ModalBeam, Point, PrescribedInputs
+from .connectors import Connector, KelvinVoigt, LeverArmBar, RotationalSpring, Spring
 from .parameters import ParameterError, Vehicle
 
-__all__ = ["BARS_VARIANTS", "DEFAULT_ELEMENTS", "FIDELITIES", "beam_body", "build_system"]
+__all__ = [
+    "BARS_VARIANTS",
+    "DEFAULT_ELEMENTS",
+    "FIDELITIES",
+    "Arrangement",
+    "beam_body",
+    "build_system",
+    "carbody_and_bars",
+]
 
 BARS_VARIANTS = ("none", "spring", "beam")
 FIDELITIES = ("paper", "modal", "fe")
@@ -59,6 +68,129 @@ def beam_body(
     if fidelity == "fe":
         return FiniteElementBeam(name, length, mass, bending_stiffness, material_damping, element_size, tuple(nodes_at))
     return ModalBeam(name, length, mass, bending_stiffness, material_damping, 1 if fidelity == "paper" else modes)
+
+
+@dataclass(frozen=True)
+class Arrangement:
+    """Bodies and connectors of part of a model, before it is assembled.
+
+    Attributes
+    ----------
+    bodies : tuple of Body
+        The free bodies of the part.
+    connectors : tuple of Connector
+        Its connectors (some may attach to bodies outside the part).
+    points : dict
+        Named points of interest on its bodies.
+    label : str
+        Description of the variant and fidelity (for reports).
+    """
+
+    bodies: tuple[Body, ...]
+    connectors: tuple[Connector, ...]
+    points: dict[str, Point]
+    label: str
+
+
+def _check_model(bars, fidelity, modes, elements) -> int:
+    _check_choice("bars", bars, BARS_VARIANTS)
+    _check_choice("fidelity", fidelity, FIDELITIES)
+    if not (isinstance(modes, int) and modes >= 1):
+        raise ParameterError("modes", modes, "must be a whole number >= 1")
+    elements = DEFAULT_ELEMENTS if elements is None else elements
+    if not (isinstance(elements, int) and elements >= 2):
+        raise ParameterError("elements", elements, "must be a whole number >= 2")
+    return elements
+
+
+def carbody_and_bars(
+    vehicle: Vehicle,
+    bars: BarsVariant,
+    fidelity: Fidelity,
+    supports: tuple[Point, Point],
+    *,
+    modes: int = 1,
+    elements: int | None = None,
+) -> Arrangement:
+    """The carbody, its bars and its secondary suspension, hung on two given points.
+
+    This is the one arrangement of the carbody – bars system shared by
+    :func:`build_system` (suspension on prescribed bogie displacements) and
+    :func:`antibend.vehicle.build_vehicle_system` (suspension on bogie bodies).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    bars : {"none", "spring", "beam"}
+        Bars variant.
+    fidelity : {"paper", "modal", "fe"}
+        Beam model.
+    supports : tuple of Point
+        The points under suspension groups 1 (at ``suspension.position_1``) and 2;
+        they may be prescribed inputs or points of other bodies.
+    modes, elements : int
+        As in :func:`build_system`.
+
+    Returns
+    -------
+    Arrangement
+        Bodies ``carbody`` (and ``bars``), connectors ``suspension 1``,
+        ``suspension 2`` and the bars' connectors, points ``carbody centre``
+        (and ``bars middle``).
+    """
+    elements = _check_model(bars, fidelity, modes, elements)
+    cb, sus, br = vehicle.carbody, vehicle.suspension, vehicle.bars
+    l1, l2 = vehicle.support_positions
+    element_size = cb.length / elements
+    common = dict(fidelity=fidelity, modes=modes, element_size=element_size)
+    carbody = beam_body(
+        "carbody",
+        length=cb.length,
+        mass=cb.mass,
+        bending_stiffness=cb.bending_stiffness,
+        material_damping=cb.material_damping,
+        nodes_at=(sus.position_1, sus.position_2, cb.length / 2) + ((l1, l2) if bars != "none" else ()),
+        **common,
+    )
+    bodies: list[Body] = [carbody]
+    connectors: list[Connector] = [
+        KelvinVoigt(
+            carbody.at(sus.position_1), supports[0], sus.vertical_stiffness, sus.vertical_damping, "suspension 1"
+        ),
+        KelvinVoigt(
+            carbody.at(sus.position_2), supports[1], sus.vertical_stiffness, sus.vertical_damping, "suspension 2"
+        ),
+    ]
+    points = {"carbody centre": carbody.at(cb.length / 2)}
+    if bars != "none":
+        connectors.append(
+            LeverArmBar(
+                carbody.at(l1), carbody.at(l2), br.lever_arm, 2 * vehicle.effective_axial_stiffness, "bars axial"
+            )
+        )
+    if bars == "beam":
+        bar = beam_body(
+            "bars",
+            length=br.length,
+            mass=2 * br.mass,
+            bending_stiffness=2 * br.youngs_modulus * br.second_moment,
+            material_damping=br.material_damping,
+            nodes_at=(br.length / 2,),
+            **common,
+        )
+        bodies.append(bar)
+        kz, kt = vehicle.fastening.vertical_stiffness, vehicle.rotational_stiffness
+        connectors += [
+            Spring(carbody.at(l1), bar.at(br.length), 2 * kz, "fastening 1 vertical"),
+            Spring(carbody.at(l2), bar.at(0.0), 2 * kz, "fastening 2 vertical"),
+            RotationalSpring(carbody.at(l1), bar.at(br.length), 2 * kt, "fastening 1 rotational"),
+            RotationalSpring(carbody.at(l2), bar.at(0.0), 2 * kt, "fastening 2 rotational"),
+        ]
+        points["bars middle"] = bar.at(br.length / 2)
+    label = f"bars={bars}, fidelity={fidelity}" + (f", modes={modes}" if fidelity == "modal" else "")
+    label += f", elements={elements}" if fidelity == "fe" else ""
+    return Arrangement(tuple(bodies), tuple(connectors), points, label)
 
 
 def build_system(
@@ -94,70 +226,13 @@ def build_system(
         Inputs ``bogie 1`` (under ``suspension.position_1``) and ``bogie 2``;
         ``metadata["points"]`` names the points of interest.
     """
-    _check_choice("bars", bars, BARS_VARIANTS)
-    _check_choice("fidelity", fidelity, FIDELITIES)
-    if not (isinstance(modes, int) and modes >= 1):
-        raise ParameterError("modes", modes, "must be a whole number >= 1")
-    elements = DEFAULT_ELEMENTS if elements is None else elements
-    if not (isinstance(elements, int) and elements >= 2):
-        raise ParameterError("elements", elements, "must be a whole number >= 2")
-
-    cb, sus, br = vehicle.carbody, vehicle.suspension, vehicle.bars
-    l1, l2 = vehicle.support_positions
-    element_size = cb.length / elements
-    common = dict(fidelity=fidelity, modes=modes, element_size=element_size)
-    carbody = beam_body(
-        "carbody",
-        length=cb.length,
-        mass=cb.mass,
-        bending_stiffness=cb.bending_stiffness,
-        material_damping=cb.material_damping,
-        nodes_at=(sus.position_1, sus.position_2, cb.length / 2) + ((l1, l2) if bars != "none" else ()),
-        **common,
-    )
+    _check_model(bars, fidelity, modes, elements)
     inputs = PrescribedInputs("bogies", ("bogie 1", "bogie 2"))
-    bodies: list[Body] = [carbody]
-    connectors = [
-        KelvinVoigt(
-            carbody.at(sus.position_1), inputs.at(0), sus.vertical_stiffness, sus.vertical_damping, "suspension 1"
-        ),
-        KelvinVoigt(
-            carbody.at(sus.position_2), inputs.at(1), sus.vertical_stiffness, sus.vertical_damping, "suspension 2"
-        ),
-    ]
-    points = {"carbody centre": carbody.at(cb.length / 2)}
-    if bars != "none":
-        connectors.append(
-            LeverArmBar(
-                carbody.at(l1), carbody.at(l2), br.lever_arm, 2 * vehicle.effective_axial_stiffness, "bars axial"
-            )
-        )
-    if bars == "beam":
-        bar = beam_body(
-            "bars",
-            length=br.length,
-            mass=2 * br.mass,
-            bending_stiffness=2 * br.youngs_modulus * br.second_moment,
-            material_damping=br.material_damping,
-            nodes_at=(br.length / 2,),
-            **common,
-        )
-        bodies.append(bar)
-        kz, kt = vehicle.fastening.vertical_stiffness, vehicle.rotational_stiffness
-        connectors += [
-            Spring(carbody.at(l1), bar.at(br.length), 2 * kz, "fastening 1 vertical"),
-            Spring(carbody.at(l2), bar.at(0.0), 2 * kz, "fastening 2 vertical"),
-            RotationalSpring(carbody.at(l1), bar.at(br.length), 2 * kt, "fastening 1 rotational"),
-            RotationalSpring(carbody.at(l2), bar.at(0.0), 2 * kt, "fastening 2 rotational"),
-        ]
-        points["bars middle"] = bar.at(br.length / 2)
-    bodies.append(inputs)
-    label = f"bars={bars}, fidelity={fidelity}" + (f", modes={modes}" if fidelity == "modal" else "")
-    label += f", elements={elements}" if fidelity == "fe" else ""
+    part = carbody_and_bars(vehicle, bars, fidelity, (inputs.at(0), inputs.at(1)), modes=modes, elements=elements)
     return System(
-        tuple(bodies),
-        tuple(connectors),
-        name=label,
+        (*part.bodies, inputs),
+        part.connectors,
+        name=part.label,
         damped=damped,
-        metadata={"points": points, "vehicle": vehicle, "bars": bars, "fidelity": fidelity},
+        metadata={"points": part.points, "vehicle": vehicle, "bars": bars, "fidelity": fidelity},
     )

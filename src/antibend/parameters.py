@@ -18,6 +18,7 @@ from typing import Any
 
 __all__ = [
     "Bars",
+    "Bogie",
     "Carbody",
     "Fastening",
     "ParameterError",
@@ -232,9 +233,57 @@ class Fastening(_Section):
 
 
 @dataclass(frozen=True)
-class Vehicle:
-    """A complete parameter set: carbody, suspension, bars and fastening.
+class Bogie(_Section):
+    """One bogie of the full vehicle (both bogies are equal): a rigid frame on two wheelsets.
 
+    Used only by the full-vehicle model (:func:`antibend.vehicle.build_vehicle_system`);
+    the carbody – bars models ignore it.  The defaults are the bogie of the
+    Manchester Benchmark coach (Iwnicki 1998, see
+    :func:`antibend.presets.manchester_benchmark_bogie`), not the article's vehicle.
+
+    Parameters
+    ----------
+    mass : float
+        Bogie frame mass ``m_b`` [kg].
+    pitch_inertia : float
+        Pitch moment of inertia of the frame about its centre ``J_b`` [kg m²].
+    wheelbase : float
+        Distance between its two wheelsets ``2 a_b`` [m].
+    axle_box_stiffness : float
+        Vertical stiffness of the primary suspension of ONE axle box ``k_zw`` [N/m];
+        a wheelset has two axle boxes, so one wheelset's primary stiffness is
+        ``2 k_zw``.
+    axle_box_damping : float
+        Vertical damping of the primary suspension of ONE axle box ``c_zw``
+        [N s/m]; one wheelset's primary damping is ``2 c_zw``.
+    """
+
+    section = "bogie"
+    mass: float = _param(2_615.0, "kg", "bogie frame mass m_b")
+    pitch_inertia: float = _param(1_476.0, "kg m^2", "bogie pitch inertia J_b about its centre")
+    wheelbase: float = _param(2.56, "m", "bogie wheelbase 2 a_b (distance between its two wheelsets)")
+    axle_box_stiffness: float = _param(1.2e6, "N/m", "primary vertical stiffness of ONE axle box k_zw (2 per wheelset)")
+    axle_box_damping: float = _param(
+        4.0e3, "N s/m", "primary vertical damping of ONE axle box c_zw (2 per wheelset)", NONNEGATIVE
+    )
+
+    @property
+    def wheelset_stiffness(self) -> float:
+        """Primary stiffness of one wheelset, two axle boxes ``2 k_zw`` [N/m]."""
+        return 2 * self.axle_box_stiffness
+
+    @property
+    def wheelset_damping(self) -> float:
+        """Primary damping of one wheelset, two axle boxes ``2 c_zw`` [N s/m]."""
+        return 2 * self.axle_box_damping
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """A complete parameter set: carbody, suspension, bars, fastening and bogie.
+
+    ``bogie`` is used only by the full-vehicle model; its default is the
+    Manchester Benchmark bogie (Iwnicki 1998), a cited default, not the article's.
     Cross-section checks (supports and suspension on the carbody, bars shorter
     than the carbody) run here, after each section has checked its own fields.
     """
@@ -243,6 +292,7 @@ class Vehicle:
     suspension: Suspension = field(default_factory=Suspension)
     bars: Bars = field(default_factory=Bars)
     fastening: Fastening = field(default_factory=Fastening)
+    bogie: Bogie = field(default_factory=Bogie)
     name: str = "custom"
 
     def __post_init__(self):

@@ -8,9 +8,23 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from .parameters import Bars, Carbody, Fastening, Suspension, Vehicle
+from .parameters import Bars, Bogie, Carbody, Fastening, Suspension, Vehicle
 
-__all__ = ["PRESETS", "get_preset", "reference_vehicle"]
+__all__ = ["PRESETS", "get_preset", "manchester_benchmark_bogie", "reference_vehicle"]
+
+
+def manchester_benchmark_bogie() -> Bogie:
+    """The bogie of the Manchester Benchmark passenger coach, the full vehicle's default.
+
+    Source: S. Iwnicki, *Manchester benchmarks for rail vehicle simulation*,
+    Vehicle System Dynamics 30(3–4), 295–313 (1998), vehicle 1 (whose bogie
+    spacing, 19 m, is also the article's); values as given in
+    ``shared/spec/vehicle.md`` §1: frame mass 2 615 kg, pitch inertia
+    1 476 kg m², wheelbase 2.56 m, per axle box 1.2 MN/m and 4 kN s/m.
+    A cited default, not the article group's own bogie: replace it with
+    ``--set bogie.KEY=VALUE`` or a ``[bogie]`` TOML table.
+    """
+    return Bogie(mass=2_615.0, pitch_inertia=1_476.0, wheelbase=2.56, axle_box_stiffness=1.2e6, axle_box_damping=4.0e3)
 
 
 def reference_vehicle() -> Vehicle:
@@ -24,6 +38,8 @@ def reference_vehicle() -> Vehicle:
     ``c_m / k_m = 860 N s/m / 30.33 MN/m``.  The article sweeps the fastening
     and fixes no reference value for it: ``k_z = 10 GN/m``, ``K = inf`` and
     ``k_theta = k_z b²/12`` with ``b = 1.3 d`` are this package's defaults.
+    The bogies (used only by the full-vehicle model) are
+    :func:`manchester_benchmark_bogie`, a cited default from another source.
     """
     return Vehicle(
         carbody=Carbody(mass=34_000.0, length=26.4, bending_stiffness=3.158e9, material_damping=53.117e3 / 88.998e6),
@@ -37,6 +53,7 @@ def reference_vehicle() -> Vehicle:
             lever_arm=1.2,
         ),
         fastening=Fastening(vertical_stiffness=10e9, longitudinal_factor=float("inf"), width_ratio=1.3),
+        bogie=manchester_benchmark_bogie(),
         name="apostol-mazilu-dumitriu",
     )
 

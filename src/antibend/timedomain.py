@@ -1,0 +1,265 @@
+r"""Time-domain runs of the full vehicle on a generated track profile.
+
+``shared/spec/vehicle.md`` §5.  The same linear system as the frequency domain,
+
+.. math:: M\ddot q + C\dot q + Kq = K_u u + C_u \dot u,
+
+(``K_u``, ``C_u`` = :attr:`~antibend.assembly.System.input_stiffness`,
+:attr:`~antibend.assembly.System.input_damping``) is written in first order
+without input derivatives through the state :math:`x = [q,\ v]`,
+:math:`v = \dot q - M^{-1}C_u u`:
+
+.. math::
+
+    \dot q = v + M^{-1}C_u u, \qquad
+    \dot v = M^{-1}\big(-Kq - Cv + (K_u - C M^{-1} C_u)\,u\big),
+
+and the acceleration of an output row ``r`` is :math:`r\dot v + r M^{-1}C_u\dot u`;
+the last term vanishes for points on bodies not damped directly to an input
+(the carbody and the bars), which is checked.  The comfort weighting is put in
+series with each output (its state space from
+:meth:`antibend.comfort.Weighting.state_space`) and the whole is discretised
+exactly with a first-order hold of the input (:func:`scipy.signal.cont2discrete`,
+``method="foh"``: the wheelset displacements vary linearly between samples).
+No ODE solver is involved.
+
+The profile is periodic (:func:`antibend.track.random_profile`), and the run
+is its periodic steady state: the initial state :math:`x_0` solves
+:math:`x_0 = A_d^N x_0 + x_N^{(0)}`, so there is no start-up transient and the
+mean square over the run equals the sum over the profile's harmonics.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg
+from scipy import signal
+
+from .assembly import System
+from .comfort import Weighting, get_weighting, mean_comfort_vertical
+from .parameters import ParameterError
+from .random_response import default_outputs
+from .track import TrackProfile, TrackSpectrum, _check_speed, random_profile
+
+__all__ = ["TimeDomainResult", "acceleration_state_space", "simulate", "weighted_state_space"]
+
+#: Time steps held in memory at once by the recursion.
+_CHUNK_STEPS = 4096
+
+
+def acceleration_state_space(system: System, outputs) -> tuple[np.ndarray, ...]:
+    """Continuous ``(A, B, C, D)`` from the inputs (displacements [m]) to accelerations [m/s²] at ``outputs``.
+
+    Parameters
+    ----------
+    system : System
+        Assembled model (inputs: the prescribed coordinates).
+    outputs : sequence of str or Point
+        Output points (names from ``system.metadata["points"]``).
+    """
+    from .analysis import _resolve_points
+
+    pts, _ = _resolve_points(system, outputs)
+    rows = system.output_rows(pts)
+    m, c, k = system.mass, system.damping, system.stiffness
+    ku, cu = system.input_stiffness, system.input_damping
+    n = system.n_dof
+    minv = np.linalg.inv(m)
+    minv_cu = minv @ cu
+    feed = rows @ minv_cu
+    if np.any(np.abs(feed) > 1e-12 * max(1.0, np.abs(minv_cu).max())):
+        raise ParameterError("output", list(outputs), "must lie on bodies not damped directly to an input")
+    a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ k, -minv @ c]])
+    b = np.vstack([minv_cu, minv @ (ku - c @ minv_cu)])
+    c_out = rows @ a[n:]
+    d_out = rows @ b[n:]
+    return a, b, c_out, d_out
+
+
+def weighted_state_space(system: System, outputs, weighting: Weighting) -> tuple[np.ndarray, ...]:
+    """Continuous ``(A, B, C, D)`` with outputs ``[a_1 … a_m, W a_1 … W a_m]`` (accelerations, then weighted)."""
+    a, b, c, d = acceleration_state_space(system, outputs)
+    aw, bw, cw, dw = weighting.state_space()
+    m, nx, nw = c.shape[0], a.shape[0], aw.shape[0]
+    big_a = np.zeros((nx + m * nw, nx + m * nw))
+    big_b = np.zeros((nx + m * nw, b.shape[1]))
+    big_c = np.zeros((2 * m, nx + m * nw))
+    big_d = np.zeros((2 * m, b.shape[1]))
+    big_a[:nx, :nx], big_b[:nx] = a, b
+    big_c[:m, :nx], big_d[:m] = c, d
+    for i in range(m):
+        sl = slice(nx + i * nw, nx + (i + 1) * nw)
+        big_a[sl, sl] = aw
+        big_a[sl, :nx] = bw @ c[i : i + 1]
+        big_b[sl] = bw @ d[i : i + 1]
+        big_c[m + i, sl] = cw[0]
+        big_c[m + i, :nx] = dw[0, 0] * c[i]
+        big_d[m + i] = dw[0, 0] * d[i]
+    return big_a, big_b, big_c, big_d
+
+
+def _recursion(ad, bd, cd, dd, u, x0, progress=None) -> tuple[np.ndarray, np.ndarray]:
+    """Outputs of ``x[n+1] = Ad x[n] + Bd u[n]``, ``y[n] = Cd x[n] + Dd u[n]``, and the final state."""
+    n_steps = u.shape[0]
+    y = np.empty((n_steps, cd.shape[0]))
+    x = np.array(x0, dtype=float)
+    states = np.empty((min(_CHUNK_STEPS, n_steps), ad.shape[0]))
+    for start in range(0, n_steps, _CHUNK_STEPS):
+        stop = min(start + _CHUNK_STEPS, n_steps)
+        forced = u[start:stop] @ bd.T
+        for i in range(stop - start):
+            states[i] = x
+            x = ad @ x + forced[i]
+        y[start:stop] = states[: stop - start] @ cd.T + u[start:stop] @ dd.T
+        if progress is not None:
+            progress(stop - start)
+    return y, x
+
+
+@dataclass(frozen=True)
+class TimeDomainResult:
+    """Accelerations of one time-domain run.
+
+    Attributes
+    ----------
+    time_s : numpy.ndarray
+        Sample times [s].
+    acceleration : numpy.ndarray
+        Vertical acceleration, (n_samples, n_outputs) [m/s²].
+    weighted : numpy.ndarray
+        The same, frequency-weighted by ``weighting`` [m/s²].
+    outputs : tuple of str
+        Output names.
+    speed_m_per_s : float
+        Running speed [m/s].
+    track : str
+        Track spectrum name.
+    weighting : str
+        Weighting name.
+    sample_rate_hz : float
+        Sampling rate [Hz].
+    profile : TrackProfile
+        The profile run on (seeded).
+    """
+
+    time_s: np.ndarray
+    acceleration: np.ndarray
+    weighted: np.ndarray
+    outputs: tuple[str, ...]
+    speed_m_per_s: float
+    track: str
+    weighting: str
+    sample_rate_hz: float
+    profile: TrackProfile
+    metadata: dict = field(default_factory=dict)
+
+    def rms(self) -> np.ndarray:
+        """Rms acceleration over the run [m/s²], per output."""
+        return np.sqrt(np.mean(self.acceleration**2, axis=0))
+
+    def weighted_rms(self) -> np.ndarray:
+        """Weighted rms acceleration over the run [m/s²], per output."""
+        return np.sqrt(np.mean(self.weighted**2, axis=0))
+
+    def n_mvz(self, block_s: float = 5.0) -> np.ndarray:
+        """``N_MVZ = 6 a_ZP95`` per output (5-s blocks, 95th percentile) [-]."""
+        return np.array(
+            [
+                mean_comfort_vertical(self.weighted[:, i], self.sample_rate_hz, block_s)[0]
+                for i in range(len(self.outputs))
+            ]
+        )
+
+
+def simulate(
+    system: System,
+    track: TrackSpectrum,
+    speed_m_per_s: float,
+    duration_s: float,
+    *,
+    seed: int | None = 0,
+    sample_rate_hz: float = 400.0,
+    band_hz: tuple[float, float] = (0.1, 100.0),
+    weighting: Weighting | str = "wb-en12299",
+    outputs=None,
+    amplitudes: str = "fixed",
+    progress=None,
+) -> TimeDomainResult:
+    """Run a full vehicle over a seeded random profile of ``track``.
+
+    Parameters
+    ----------
+    system : System
+        A full-vehicle model (:func:`antibend.vehicle.build_vehicle_system`).
+    track : TrackSpectrum
+        Track irregularity.
+    speed_m_per_s : float
+        Running speed ``V`` [m/s].
+    duration_s : float
+        Run length ``T`` [s]; the profile has length ``V T`` and period ``V T``.
+    seed : int, optional
+        Seed of the profile's phases.
+    sample_rate_hz : float
+        Sampling rate [Hz]; ``band_hz[1]`` must not exceed half of it.
+    band_hz : (float, float)
+        Frequency band of the profile at this speed [Hz]: the wavelengths
+        ``V / f_max`` to ``V / f_min`` are kept.
+    weighting : Weighting or str
+        Comfort weighting applied in series (default ``wb-en12299``).
+    outputs : sequence of str, optional
+        Output points (default: carbody centre, above front and rear bogie, bars middle).
+    amplitudes : {"fixed", "rayleigh"}
+        Harmonic amplitudes of the profile (:func:`antibend.track.random_profile`).
+    progress : callable, optional
+        Called with the number of time steps done, as they are done.
+
+    Returns
+    -------
+    TimeDomainResult
+    """
+    _check_speed(speed_m_per_s)
+    if not (isinstance(duration_s, (int, float)) and math.isfinite(duration_s) and duration_s > 0):
+        raise ParameterError("--duration", duration_s, "must be a finite number of seconds > 0")
+    if not (math.isfinite(sample_rate_hz) and sample_rate_hz > 0):
+        raise ParameterError("sample_rate_hz", sample_rate_hz, "must be a finite number > 0 [Hz]")
+    f_lo, f_hi = band_hz
+    if not (0 < f_lo < f_hi <= sample_rate_hz / 2):
+        raise ParameterError("band_hz", band_hz, f"must satisfy 0 < f_min < f_max <= {sample_rate_hz / 2:g} Hz")
+    if duration_s * f_lo < 1:
+        raise ParameterError("--duration", duration_s, f"must be at least 1/f_min = {1 / f_lo:g} s for the band")
+    if "wheelset_delays" not in system.metadata:
+        raise ParameterError("system", system.name, "must be a full vehicle (antibend.vehicle.build_vehicle_system)")
+    weighting = get_weighting(weighting) if isinstance(weighting, str) else weighting
+    outputs = default_outputs(system) if outputs is None else tuple(outputs)
+    v = float(speed_m_per_s)
+    dt = 1.0 / sample_rate_hz
+    profile = random_profile(track, v * duration_s, v * dt, (v / f_hi, v / f_lo), seed, amplitudes)
+    delays = np.asarray(system.metadata["wheelset_delays"], float)
+    u = np.column_stack([profile.elevation(lag=d) for d in delays])
+    ad, bd, cd, dd, _ = signal.cont2discrete(weighted_state_space(system, outputs, weighting), dt, method="foh")
+    n_steps = u.shape[0]
+    y, x_end = _recursion(ad, bd, cd, dd, u, np.zeros(ad.shape[0]), progress)
+    # Periodic steady state: add the free response from x0 = (I - Ad^N)^-1 x_N.
+    x0 = scipy.linalg.solve(np.eye(ad.shape[0]) - np.linalg.matrix_power(ad, n_steps), x_end)
+    z, scale = x0, np.abs(x0).max()
+    for i in range(n_steps):
+        if np.abs(z).max() <= 1e-15 * scale:
+            break
+        y[i] += cd @ z
+        z = ad @ z
+    m = len(outputs)
+    return TimeDomainResult(
+        np.arange(n_steps) * dt,
+        y[:, :m],
+        y[:, m:],
+        outputs,
+        v,
+        track.name,
+        weighting.name,
+        float(sample_rate_hz),
+        profile,
+        {"system": system.name, "band_hz": (float(f_lo), float(f_hi))},
+    )
