@@ -121,8 +121,18 @@ class Weighting:
         return np.abs(self.response(frequency_hz))
 
     def state_space(self):
-        """``(A, B, C, D)`` of ``W(s)`` (controllable canonical form, s in rad/s)."""
-        return signal.tf2ss(*self.polynomials())
+        """``(A, B, C, D)`` of ``W(s)`` (s in rad/s), balanced.
+
+        The controllable canonical form of ``tf2ss`` scales its states by powers of
+        ``w_i`` (up to ~1e20 apart); a diagonal similarity
+        (:func:`scipy.linalg.matrix_balance`) brings them to comparable size, so
+        rounding in a time-domain run stays at the level of the output.
+        """
+        import scipy.linalg
+
+        a, b, c, d = signal.tf2ss(*self.polynomials())
+        _, (scale, _) = scipy.linalg.matrix_balance(a, permute=False, separate=True)
+        return a * scale[None, :] / scale[:, None], b / scale[:, None], c * scale[None, :], d
 
 
 #: The weightings by name (``shared/spec/vehicle.md`` §4 table).
@@ -204,9 +214,14 @@ def sperling_index(frequency_hz, psd) -> np.ndarray:
     lo, hi = SPERLING_BAND_HZ
     if f.min() > lo * (1 + 1e-9) or f.max() < hi * (1 - 1e-9):
         raise ParameterError("frequency_hz", (f.min(), f.max()), "must cover Sperling's band 0.5–30 Hz")
-    keep = (f >= lo) & (f <= hi)
-    weight = sperling_weighting(f[keep]) ** 2
-    integral = trapezoid(weight.reshape((-1,) + (1,) * (g.ndim - 1)) * g[keep] * 1e4, f[keep], axis=0)
+    # the band edges join the grid, with the PSD interpolated linearly there
+    inside = (f > lo) & (f < hi)
+    fb = np.concatenate([[lo], f[inside], [hi]])
+    g2 = g.reshape(len(f), -1)
+    edges = [np.array([np.interp(x, f, col) for col in g2.T]) for x in (lo, hi)]
+    gb = np.vstack([edges[0], g2[inside], edges[1]]).reshape((len(fb),) + g.shape[1:])
+    weight = sperling_weighting(fb) ** 2
+    integral = trapezoid(weight.reshape((-1,) + (1,) * (g.ndim - 1)) * gb * 1e4, fb, axis=0)
     return (2 * integral) ** (1 / 6.67)
 
 

@@ -25,8 +25,11 @@ No ODE solver is involved.
 
 The profile is periodic (:func:`antibend.track.random_profile`), and the run
 is its periodic steady state: the initial state :math:`x_0` solves
-:math:`x_0 = A_d^N x_0 + x_N^{(0)}`, so there is no start-up transient and the
-mean square over the run equals the sum over the profile's harmonics.
+:math:`x_0 = A_d^N x_0 + x_N^{(0)}` (one pass from rest gives :math:`x_N^{(0)}`,
+a second pass from :math:`x_0` the run), so there is no start-up transient and
+the mean square over the run equals the sum over the profile's harmonics, each
+scaled by the first-order hold's :math:`\mathrm{sinc}^2(f\,\Delta t)` (the hold
+interpolates the samples linearly).
 """
 
 from __future__ import annotations
@@ -117,6 +120,15 @@ def _recursion(ad, bd, cd, dd, u, x0, progress=None) -> tuple[np.ndarray, np.nda
         if progress is not None:
             progress(stop - start)
     return y, x
+
+
+def _final_state(ad, bd, u) -> np.ndarray:
+    """The state after ``len(u)`` steps of ``x[n+1] = Ad x[n] + Bd u[n]`` from rest."""
+    x = np.zeros(ad.shape[0])
+    for start in range(0, u.shape[0], _CHUNK_STEPS):
+        for f in u[start : start + _CHUNK_STEPS] @ bd.T:
+            x = ad @ x + f
+    return x
 
 
 @dataclass(frozen=True)
@@ -241,15 +253,12 @@ def simulate(
     u = np.column_stack([profile.elevation(lag=d) for d in delays])
     ad, bd, cd, dd, _ = signal.cont2discrete(weighted_state_space(system, outputs, weighting), dt, method="foh")
     n_steps = u.shape[0]
-    y, x_end = _recursion(ad, bd, cd, dd, u, np.zeros(ad.shape[0]), progress)
-    # Periodic steady state: add the free response from x0 = (I - Ad^N)^-1 x_N.
-    x0 = scipy.linalg.solve(np.eye(ad.shape[0]) - np.linalg.matrix_power(ad, n_steps), x_end)
-    z, scale = x0, np.abs(x0).max()
-    for i in range(n_steps):
-        if np.abs(z).max() <= 1e-15 * scale:
-            break
-        y[i] += cd @ z
-        z = ad @ z
+    # Periodic steady state: x0 = Ad^N x0 + x_N, with x_N the state after one period from rest.
+    # lstsq: a body decoupled from the inputs (e.g. bars on zero-stiffness fastenings) has free
+    # rigid modes (eigenvalue 1 of Ad) that stay at rest; the minimum-norm solution keeps them there.
+    x_end = _final_state(ad, bd, u)
+    x0 = scipy.linalg.lstsq(np.eye(ad.shape[0]) - np.linalg.matrix_power(ad, n_steps), x_end)[0]
+    y, _ = _recursion(ad, bd, cd, dd, u, x0, progress)
     m = len(outputs)
     return TimeDomainResult(
         np.arange(n_steps) * dt,

@@ -1,0 +1,143 @@
+"""The command ``comfort``: ride comfort of the full vehicle on a random track, against speed."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import click
+import numpy as np
+
+from .._io import atomic_write, ensure_writable_dir
+from ..models import BARS_VARIANTS
+from ..parameters import ParameterError
+from .common import cli, fidelity_options, parameter_options
+
+__all__ = ["comfort", "parse_speeds"]
+
+#: Columns of ``comfort.csv``.
+COLUMNS = ("speed_kmh", "bars", "position", "weighted_rms", "sperling_wz", "n_mvz")
+_FORMAT = "LIST (e.g. 80,120,160) or START:STOP:N (e.g. 80:200:13), in km/h"
+
+
+def parse_speeds(text: str) -> list[float]:
+    """Speeds [km/h] from ``"80,120,160"`` or ``"80:200:13"`` (N equally spaced, both ends included)."""
+    text = text.strip()
+    parts = text.split(":")
+    try:
+        if len(parts) == 3:
+            start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
+        elif len(parts) == 1:
+            speeds = [float(v) for v in text.split(",")]
+        else:
+            raise ValueError
+    except ValueError:
+        raise ParameterError("--speeds", text, f"must be {_FORMAT}") from None
+    if len(parts) == 3:
+        if n < 1:
+            raise ParameterError("--speeds", text, f"N must be a whole number >= 1; {_FORMAT}")
+        if not start <= stop or (n == 1 and start != stop):
+            raise ParameterError("--speeds", text, f"needs START <= STOP (START = STOP for N = 1); {_FORMAT}")
+        speeds = list(np.linspace(start, stop, n))
+    if not speeds or not all(math.isfinite(v) and v > 0 for v in speeds):
+        raise ParameterError("--speeds", text, f"every speed must be a finite number > 0 km/h; {_FORMAT}")
+    if len(set(speeds)) != len(speeds):
+        raise ParameterError("--speeds", text, "must not repeat a speed")
+    return [float(v) for v in speeds]
+
+
+def _progress(total: int, desc: str):
+    try:
+        from tqdm import tqdm
+    except ImportError:  # the bar is a convenience, never a reason to fail
+        return None
+    return tqdm(total=total, desc=desc, file=sys.stderr, disable=None, leave=False, unit="run")
+
+
+def _fmt(value) -> str:
+    return "" if value is None else f"{value:.6g}"
+
+
+@cli.command()
+@parameter_options
+@fidelity_options
+@click.option("--speeds", required=True, help="Speeds in km/h: LIST (80,120,160) or START:STOP:N (80:200:13).")
+@click.option(
+    "--track", required=True, help="Track irregularity: ore-low, ore-high (ORE B176) or fra1 … fra6 (FRA classes)."
+)
+@click.option(
+    "--bars",
+    "bars_variants",
+    type=click.Choice(BARS_VARIANTS),
+    multiple=True,
+    help="Bars variant (repeatable); default: all three (none, spring, beam).",
+)
+@click.option(
+    "--weighting",
+    default="wb-en12299",
+    show_default=True,
+    help="Vertical comfort weighting: wb-en12299 (EN 12299 variant) or wb-iso (ISO 2631-4 / ISO 8041-1).",
+)
+@click.option("--time-domain", is_flag=True, help="Also run in the time domain and compute N_MVZ (EN 12299).")
+@click.option("--duration", type=float, default=300.0, show_default=True, help="Time-domain run length [s].")
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the random track profile.")
+@click.option("--out", "out", type=click.Path(file_okay=False), required=True, help="Output folder.")
+def comfort(vehicle, model, speeds, track, bars_variants, weighting, time_domain, duration, seed, out):
+    """Ride comfort of the full vehicle on a random track against speed: CSV, plots and report.md."""
+    from ..comfort import get_weighting
+    from ..track import get_track
+
+    speeds_kmh = parse_speeds(speeds)
+    spectrum = get_track(track)
+    weight = get_weighting(weighting)
+    if weight.name == "wd":
+        raise ParameterError("--weighting", weighting, "must be a vertical weighting: wb-en12299 or wb-iso")
+    if time_domain and not (math.isfinite(duration) and duration > 0):
+        raise ParameterError("--duration", duration, "must be a finite number of seconds > 0")
+    if time_domain and duration < 10:
+        raise ParameterError("--duration", duration, "must be at least 10 s (two 5-s blocks of the N_MVZ percentile)")
+    variants = tuple(dict.fromkeys(bars_variants)) or BARS_VARIANTS
+    out_dir = ensure_writable_dir(out)
+
+    from ..comfort_study import comfort_study
+
+    bar = _progress(len(variants) * len(speeds_kmh) * (2 if time_domain else 1), "comfort")
+    try:
+        study = comfort_study(
+            vehicle,
+            model,
+            spectrum,
+            speeds_kmh,
+            variants,
+            weight,
+            time_domain=time_domain,
+            duration_s=duration,
+            seed=seed,
+            progress=(lambda: bar.update()) if bar is not None else None,
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+    _write(study, out_dir)
+    click.echo(
+        f"wrote {out_dir / 'comfort.csv'}, {out_dir / 'report.md'} and the plots ({spectrum.name}, {weight.name})"
+    )
+
+
+def _write(study, out_dir: Path) -> None:
+    from ..comfort_study import report_markdown
+    from ..plotting import save_png
+
+    lines = [",".join(COLUMNS)]
+    for row in study.rows:
+        lines.append(
+            f"{row['speed_kmh']:g},{row['bars']},{row['position']},{_fmt(row['weighted_rms'])},"
+            f"{_fmt(row['sperling_wz'])},{_fmt(row['n_mvz'])}"
+        )
+    atomic_write(out_dir / "comfort.csv", "\n".join(lines) + "\n")
+    atomic_write(out_dir / "comfort.json", json.dumps(study.settings, indent=2) + "\n")
+    save_png(study.psd_figure(), out_dir / "psd_centre.png")
+    save_png(study.speed_figure(), out_dir / "comfort_speed.png")
+    atomic_write(out_dir / "report.md", report_markdown(study))

@@ -1,0 +1,182 @@
+"""The full vehicle: rigid-vehicle frequencies, the wheelbase filter, statics, the shared carbody arrangement."""
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from antibend.analysis import frequency_response, natural_modes
+from antibend.config import apply_overrides, update_vehicle
+from antibend.models import build_system
+from antibend.parameters import ParameterError
+from antibend.presets import manchester_benchmark_bogie
+from antibend.random_response import default_outputs, wheelset_transfer
+from antibend.timedomain import acceleration_state_space
+from antibend.vehicle import POSITIONS, build_vehicle_system, wheelset_delays
+
+VARIANTS = [("none", "paper"), ("spring", "modal"), ("beam", "paper"), ("beam", "fe")]
+
+
+def _build(vehicle, bars, fidelity, **kw):
+    return build_vehicle_system(vehicle, bars, fidelity, modes=2, elements=8, **kw)
+
+
+def _two_dof(m1, m2, k11, k12, k22):
+    """Natural frequencies [Hz] of a 2-DOF system diag(m1, m2), [[k11, k12], [k12, k22]] (closed form)."""
+    a, b = k11 / m1, k22 / m2
+    root = math.sqrt((a - b) ** 2 + 4 * k12**2 / (m1 * m2))
+    return sorted(math.sqrt((a + b + s * root) / 2) / (2 * math.pi) for s in (-1, 1))
+
+
+def _rigid(vehicle, factor=1e6):
+    """The vehicle with a (practically) rigid carbody: EI ``factor`` times the reference."""
+    ei = vehicle.carbody.bending_stiffness * factor
+    return replace(vehicle, carbody=replace(vehicle.carbody, bending_stiffness=ei))
+
+
+# The FE mesh gets a softer "rigid" carbody: with EI x 1e6 its stiffness spread (~1e14) costs
+# eigh the low frequencies' digits; with EI x 1e4 the bending modes shift the rigid ones by
+# less than 2 (f_rigid / f_bending)², which is the tolerance used for it.
+@pytest.mark.parametrize(
+    "bars, fidelity, factor", [("none", "paper", 1e6), ("spring", "modal", 1e6), ("none", "fe", 1e4)]
+)
+def test_rigid_vehicle_frequencies_match_hand_formulas(vehicle, bars, fidelity, factor):
+    # Symmetric vehicle (suspension at l_c/2 ± a_c), rigid carbody.  Bounce: carbody m_c on 2 k_s over
+    # both bogies (2 m_b) on 4 k_w.  Pitch: J_c = m_c l_c²/12 on 2 k_s a_c² coupled to the bogies'
+    # antisymmetric bounce.  Bogie pitch is uncoupled (secondary at the bogie centre):
+    # J_b w² = 2 k_w a_b².  A lever-arm bar (spring model) does no work on a rigid carbody.
+    v = _rigid(vehicle, factor)
+    cb, b = v.carbody, v.bogie
+    ks, kw = v.suspension.vertical_stiffness, b.wheelset_stiffness
+    ac, ab = (v.suspension.position_1 - v.suspension.position_2) / 2, b.wheelbase / 2
+    assert v.suspension.position_1 - ac == pytest.approx(cb.length / 2)
+    bounce = _two_dof(cb.mass, 2 * b.mass, 2 * ks, -2 * ks, 2 * ks + 4 * kw)
+    pitch = _two_dof(cb.mass * cb.length**2 / 12, 2 * b.mass, 2 * ks * ac**2, -2 * ks * ac, 2 * ks + 4 * kw)
+    bogie_pitch = math.sqrt(2 * kw * ab**2 / b.pitch_inertia) / (2 * math.pi)
+    expected = sorted([*bounce, *pitch, bogie_pitch, bogie_pitch])
+    modes = natural_modes(_build(v, bars, fidelity, damped=False))
+    f = modes.natural_frequency_hz
+    f_bending = f[modes.find("carbody bending")]
+    # The bending modes (8 kHz at EI x 1e6) shift the rigid ones by ~(f/f_bending)² < 1e-7.
+    rtol = 1e-6 if factor == 1e6 else 2 * (max(expected) / f_bending) ** 2
+    np.testing.assert_allclose(f[:6], expected, rtol=rtol)
+
+
+def test_stiff_primary_gives_the_carbody_on_its_secondary_suspension(vehicle):
+    # Uncoupled limit: wheelsets rigidly under the bogie pivots -> carbody bounce sqrt(2 k_s/m_c),
+    # pitch sqrt(2 k_s a_c² / J_c); the neglected coupling is of order k_s/k_w = 1e-6.
+    v = update_vehicle(_rigid(vehicle), {"bogie.axle_box_stiffness": 1.2e12})
+    ks, cb = v.suspension.vertical_stiffness, v.carbody
+    ac = (v.suspension.position_1 - v.suspension.position_2) / 2
+    modes = natural_modes(build_vehicle_system(v, "none", damped=False))
+    f_bounce = modes.natural_frequency_hz[modes.find("carbody bounce")]
+    f_pitch = modes.natural_frequency_hz[modes.find("carbody pitch")]
+    assert f_bounce == pytest.approx(math.sqrt(2 * ks / cb.mass) / (2 * math.pi), rel=2e-6)
+    assert f_pitch == pytest.approx(math.sqrt(2 * ks * ac**2 / (cb.mass * cb.length**2 / 12)) / (2 * math.pi), rel=2e-6)
+
+
+def test_wheelset_delays(vehicle):
+    # shared/spec/vehicle.md §1: d_j = 0, 2 a_b, 2 a_c, 2 a_c + 2 a_b with 2 a_c = 19 m, 2 a_b = 2.56 m.
+    np.testing.assert_allclose(wheelset_delays(vehicle), [0.0, 2.56, 19.0, 21.56], atol=1e-12)
+
+
+@pytest.mark.parametrize("bars, fidelity", VARIANTS)
+def test_wheelbase_filter_at_the_centre(vehicle, bars, fidelity):
+    # At the centre of a symmetric vehicle every wheelset acts alike (bogie pitch is uncoupled, the
+    # bogies mirror), so sum_j H_j exp(-i w d_j/V) = 4 H_1 exp(-i w (a_c + a_b)/V) cos(w a_b/V) cos(w a_c/V).
+    system = _build(vehicle, bars, fidelity)
+    speed = 160 / 3.6
+    f = np.array([0.7, 1.3, 3.1, 7.7, 8.2, 12.0])
+    tr = wheelset_transfer(system, f, ["carbody centre"])
+    h = tr.values[:, 0, :]
+    np.testing.assert_allclose(h, np.repeat(h[:, :1], 4, axis=1), rtol=1e-7)
+    ac, ab = 9.5, 1.28
+    w = 2 * np.pi * f
+    filt = np.exp(-1j * w * (ac + ab) / speed) * np.cos(w * ab / speed) * np.cos(w * ac / speed)
+    np.testing.assert_allclose(tr.combined(speed)[:, 0], 4 * h[:, 0] * filt, rtol=1e-7)
+
+
+def test_wheelbase_filter_zeros_at_160_kmh(vehicle):
+    # shared/spec/vehicle.md §3: with 2 a_c = 19 m and 2 a_b = 2.56 m the bounce filter
+    # cos(w a_b/V) cos(w a_c/V) has zeros at 1.170 Hz and 8.68 Hz at 160 km/h.
+    speed = 160 / 3.6
+    d = wheelset_delays(vehicle)
+    ab, ac = d[1] / 2, d[2] / 2
+    f_c = brentq(lambda f: math.cos(2 * math.pi * f * ac / speed), 0.5, 2.0)
+    f_b = brentq(lambda f: math.cos(2 * math.pi * f * ab / speed), 5.0, 12.0)
+    assert f_c == pytest.approx(1.170, abs=5e-4)
+    assert f_b == pytest.approx(8.68, abs=5e-3)
+    # The model's centre response vanishes there.
+    system = build_vehicle_system(vehicle, "beam")
+    tr = wheelset_transfer(system, [f_c, f_b, 1.0], ["carbody centre"])
+    combined = np.abs(tr.combined(speed)[:, 0])
+    scale = 4 * np.abs(tr.values[:, 0, 0])
+    assert np.all(combined[:2] < 1e-9 * scale[:2]) and combined[2] > 0.1 * scale[2]
+
+
+@pytest.mark.parametrize("bars, fidelity", VARIANTS)
+def test_static_response(vehicle, bars, fidelity):
+    # At 0 Hz the vehicle follows the track rigidly: all wheelsets up by 1 -> everything up by 1;
+    # one wheelset up by 1 -> its bogie pivot by 1/2, the other by 0, the carbody centre by 1/4.
+    system = _build(vehicle, bars, fidelity)
+    pts = list(system.metadata["points"])
+    all_up = frequency_response(system, [0.0], pts, [1, 1, 1, 1]).values[0]
+    np.testing.assert_allclose(all_up, 1.0, rtol=1e-9)
+    for j in range(4):
+        one = frequency_response(system, [0.0], ["carbody centre"], np.eye(4)[j]).values[0, 0]
+        assert one == pytest.approx(0.25, rel=1e-9)
+
+
+@pytest.mark.parametrize("bars", ["none", "spring", "beam"])
+@pytest.mark.parametrize("fidelity", ["paper", "modal", "fe"])
+def test_carbody_and_bars_are_the_article_arrangement(vehicle, bars, fidelity):
+    """The carbody–bars block of the full vehicle is build_system's system (the shared arrangement)."""
+    article = build_system(vehicle, bars, fidelity, modes=2, elements=8)
+    full = _build(vehicle, bars, fidelity)
+    n = article.n_dof
+    for name in ("mass", "stiffness", "damping"):
+        np.testing.assert_array_equal(getattr(full, name)[:n, :n], getattr(article, name))
+    assert full.coordinate_names[:n] == article.coordinate_names
+
+
+def test_bogie_parameters_are_keys_and_replaceable(vehicle):
+    assert vehicle.bogie == manchester_benchmark_bogie()
+    # shared/spec/vehicle.md §1: 1.2 MN/m and 4 kN s/m per axle box -> 2.4 MN/m and 8 kN s/m per wheelset.
+    assert vehicle.bogie.wheelset_stiffness == 2.4e6 and vehicle.bogie.wheelset_damping == 8e3
+    heavy = apply_overrides(vehicle, ["bogie.pitch_inertia=2952"])
+    f = natural_modes(build_vehicle_system(heavy, "none", damped=False))
+    f0 = natural_modes(build_vehicle_system(vehicle, "none", damped=False))
+    i, i0 = f.find("front bogie pitch"), f0.find("front bogie pitch")
+    assert f.natural_frequency_hz[i] == pytest.approx(f0.natural_frequency_hz[i0] / math.sqrt(2), rel=1e-9)
+    with pytest.raises(ParameterError, match="bogie.wheelbase"):
+        build_vehicle_system(update_vehicle(vehicle, {"bogie.wheelbase": 19.5}), "none")
+    with pytest.raises(ParameterError, match="bogie.mass"):
+        update_vehicle(vehicle, {"bogie.mass": -1.0})
+
+
+def test_front_is_the_bogie_at_the_larger_position(vehicle):
+    swapped = update_vehicle(vehicle, {"suspension.position_1": 3.7, "suspension.position_2": 22.7})
+    a, b = build_vehicle_system(vehicle, "none"), build_vehicle_system(swapped, "none")
+    assert a.metadata["points"][POSITIONS["front"]].x == b.metadata["points"][POSITIONS["front"]].x == 22.7
+    f = [1.0, 5.0]
+    for pos in POSITIONS.values():
+        np.testing.assert_allclose(
+            wheelset_transfer(a, f, [pos]).combined(30.0), wheelset_transfer(b, f, [pos]).combined(30.0), rtol=1e-10
+        )
+
+
+@pytest.mark.parametrize("bars, fidelity", VARIANTS)
+def test_state_space_matches_the_frequency_response(vehicle, bars, fidelity):
+    """Second method: C (iwI - A)^-1 B + D of the time-domain state space equals the direct FRF solve."""
+    system = _build(vehicle, bars, fidelity)
+    outputs = default_outputs(system)
+    a, b, c, d = acceleration_state_space(system, outputs)
+    f = np.array([0.3, 1.2, 8.0, 25.0])
+    direct = wheelset_transfer(system, f, outputs).values
+    for i, fi in enumerate(f):
+        h = c @ np.linalg.solve(2j * np.pi * fi * np.eye(len(a)) - a, b) + d
+        # The first-order form of the stiff FE model loses digits with its conditioning (~1e9):
+        # compare to 1e-8 of the largest response at that frequency.
+        np.testing.assert_allclose(h, direct[i], rtol=1e-8, atol=1e-8 * np.abs(direct[i]).max())
