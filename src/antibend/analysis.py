@@ -2,7 +2,8 @@ r"""Analyses of an assembled :class:`~antibend.assembly.System`.
 
 * :func:`natural_modes` — undamped modes (``K φ = ω² M φ``) paired with the damped
   poles of the state-space model, with symmetry and an energy-based label;
-* :func:`frequency_response` — displacement or acceleration FRFs at points, by a
+* :func:`frequency_response` — displacement or acceleration FRFs at points, by modal
+  superposition of the state-space eigen-decomposition (:mod:`antibend.fast`) or by a
   direct (batched, chunked) solve of :math:`(K + i\omega C - \omega^2 M) Q = F(\omega)`;
 * :func:`response_peaks` — every local maximum of ``|H|`` in a band, located by
   root-finding on the analytic derivative :math:`d|H|^2/d\omega`, not on a grid.
@@ -18,6 +19,7 @@ from scipy.optimize import brentq, linear_sum_assignment
 
 from .assembly import System
 from .bodies import Point
+from .fast import pole_residue
 from .parameters import ParameterError
 from .results import FrequencyResponse, Modes, Peak
 
@@ -161,12 +163,32 @@ def _transfer(system: System, omega: np.ndarray, rows: np.ndarray, u: np.ndarray
     return out
 
 
+#: Methods of :func:`frequency_response`.
+FRF_METHODS = ("auto", "modal", "direct")
+#: Below this many frequencies ``"auto"`` solves directly: cheaper than an eigen-decomposition,
+#: and exact to rounding however stiff the connections (the modal sum loses ~eps·ω_max²/ω_min²).
+_MODAL_MIN_FREQUENCIES = 64
+
+
+def _transfer_by(system: System, omega: np.ndarray, rows: np.ndarray, u: np.ndarray, method: str) -> np.ndarray:
+    """``_transfer`` by ``method``; ``"auto"``: modal for many frequencies with well-conditioned eigenvectors."""
+    if method not in FRF_METHODS:
+        raise ParameterError("method", method, f"must be one of {', '.join(FRF_METHODS)}")
+    if method == "direct" or (method == "auto" and len(omega) < _MODAL_MIN_FREQUENCIES):
+        return _transfer(system, omega, rows, u)
+    form = pole_residue(system, rows, u)
+    if method == "auto" and form.eigenvector_error > 1e-9:
+        return _transfer(system, omega, rows, u)
+    return form.evaluate(omega)
+
+
 def frequency_response(
     system: System,
     frequency_hz,
     points: Sequence = ("carbody centre",),
     excitation="symmetric",
     quantity: str = "displacement",
+    method: str = "auto",
 ) -> FrequencyResponse:
     r"""FRFs of the vertical displacement or acceleration at ``points``.
 
@@ -184,6 +206,12 @@ def frequency_response(
     quantity : {"displacement", "acceleration"}
         Displacement per unit input displacement [m/m] or acceleration per unit
         input displacement [(m/s²)/m] (``-ω²`` times the former).
+    method : {"auto", "modal", "direct"}
+        ``"modal"``: pole–residue sum (:func:`antibend.fast.pole_residue`), no
+        factorisation per frequency; ``"direct"``: one linear solve per frequency
+        (the reference); ``"auto"``: modal for 64 frequencies or more unless the
+        eigenvectors are ill-conditioned (``||V V^-1 - I|| > 1e-9``, e.g.
+        near-critical damping), direct otherwise.
 
     Returns
     -------
@@ -196,7 +224,7 @@ def frequency_response(
     pts, names = _resolve_points(system, points)
     rows = system.output_rows(pts)
     omega = 2 * np.pi * f
-    h = _transfer(system, omega, rows, u)
+    h = _transfer_by(system, omega, rows, u, method)
     if quantity == "acceleration":
         h = -(omega**2)[:, None] * h
     return FrequencyResponse(f, h, tuple(names), quantity, desc, {"system": system.name})
@@ -258,7 +286,7 @@ def response_peaks(
     f = np.unique(np.concatenate(grid))
     f = f[(f >= f_min) & (f <= f_max)]
     omega = 2 * np.pi * f
-    mag = np.abs(_transfer(system, omega, row[None], u)[:, 0])
+    mag = np.abs(_transfer_by(system, omega, row[None], u, "auto")[:, 0])
     if quantity == "acceleration":
         mag = mag * omega**2
 

@@ -1,0 +1,126 @@
+"""The modal (pole–residue) FRFs against the direct solve, on the article's studies (spec §7)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from antibend.analysis import _resolve_points, _transfer, frequency_response, natural_modes, response_peaks
+from antibend.fast import pole_residue
+from antibend.models import build_system
+from antibend.parameters import ParameterError
+from antibend.presets import reference_vehicle
+from antibend.studies import LONGITUDINAL_FACTORS, STIFF_FASTENINGS, WEAK_FASTENINGS, with_fastening
+
+F_BAND = np.geomspace(0.1, 100.0, 1500)
+
+
+def _compare(system, excitation=(1.0, 1.0), names=None):
+    """Largest relative difference, modal vs direct, over the §7 band.
+
+    Frequencies within 5 % of a natural frequency are left out (there both forms are
+    limited by the conditioning of the pole), and so are points where |H| is below
+    1 % of its largest value in the band (near a zero, a relative difference only
+    measures where the zero sits).
+    """
+    if names is None:
+        names = [p for p in ("carbody centre", "bars middle") if p in system.metadata["points"]]
+    pts, _ = _resolve_points(system, names)
+    rows = system.output_rows(pts)
+    fn = natural_modes(system).damped_frequency_hz
+    fn = fn[fn > 0]
+    f = F_BAND[np.min(np.abs(F_BAND[:, None] / fn[None, :] - 1.0), axis=1) > 0.05]
+    w = 2 * np.pi * f
+    u = np.asarray(excitation, dtype=complex)
+    direct = _transfer(system, w, rows, u)
+    modal = pole_residue(system, rows, u).evaluate(w)
+    big = np.abs(direct) >= 1e-2 * np.abs(direct).max(axis=0)
+    return float((np.abs(modal - direct) / np.abs(direct))[big].max())
+
+
+def _cases():
+    yield "none", math.inf, 1e10
+    yield "spring", math.inf, 1e10
+    for kz in WEAK_FASTENINGS + STIFF_FASTENINGS:
+        yield "beam", math.inf, kz
+    for kz in STIFF_FASTENINGS:
+        for factor in LONGITUDINAL_FACTORS[1:]:
+            yield "beam", factor, kz
+
+
+# The tolerance: 1e-10 where the stiffness spread of the model is moderate.  With a
+# 100 GN/m fastening (the stiffest of Fig. 9/Table 3), and in the FE model whose top
+# modes are far above the band, the low poles are computed with a relative error of
+# ~eps·ω_max/ω_min by any eigen-solver; measured against a 40-digit solve the modal
+# sum there is within ~6e-10 and the direct solve itself within ~2e-10.
+def _tolerance(fidelity, kz):
+    return 1e-10 if fidelity == "paper" and kz <= 1e10 else 1e-9
+
+
+@pytest.mark.parametrize("damped", [True, False], ids=["damped", "undamped"])
+@pytest.mark.parametrize(("bars", "factor", "kz"), list(_cases()))
+def test_modal_equals_direct_paper(bars, factor, kz, damped):
+    v = with_fastening(reference_vehicle(), vertical_stiffness=kz, longitudinal_factor=factor)
+    system = build_system(v, bars, "paper", damped=damped)
+    assert _compare(system) < _tolerance("paper", kz)
+
+
+@pytest.mark.parametrize("damped", [True, False], ids=["damped", "undamped"])
+@pytest.mark.parametrize(
+    ("bars", "factor", "kz"),
+    [("none", math.inf, 1e10), ("spring", math.inf, 1e10), ("beam", math.inf, 1e6), ("beam", 2.0, 1e10)],
+)
+def test_modal_equals_direct_fe(bars, factor, kz, damped):
+    v = with_fastening(reference_vehicle(), vertical_stiffness=kz, longitudinal_factor=factor)
+    system = build_system(v, bars, "fe", elements=12, damped=damped)
+    assert _compare(system) < _tolerance("fe", kz)
+
+
+def test_antisymmetric_and_general_excitation():
+    system = build_system(reference_vehicle(), "beam", "modal", modes=3)
+    off_centre = [system.body("carbody").at(3.0), system.body("bars").at(1.0)]  # the centres do not pitch
+    assert _compare(system, (1.0, -1.0), off_centre) < _tolerance("modal", 1e10)
+    assert _compare(system, (0.3 + 0.2j, -1.1), off_centre) < _tolerance("modal", 1e10)
+
+
+def test_frequency_response_methods_agree():
+    system = build_system(reference_vehicle(), "beam")
+    f = np.linspace(0.5, 30.0, 500)
+    modal = frequency_response(system, f, ["carbody centre", "bars middle"], method="modal").values
+    direct = frequency_response(system, f, ["carbody centre", "bars middle"], method="direct").values
+    auto = frequency_response(system, f, ["carbody centre", "bars middle"], quantity="acceleration").values
+    np.testing.assert_allclose(modal, direct, rtol=1e-9)
+    np.testing.assert_allclose(auto, -((2 * np.pi * f) ** 2)[:, None] * direct, rtol=1e-9)
+    with pytest.raises(ParameterError, match="method"):
+        frequency_response(system, f, method="fast")
+
+
+def test_derivatives_match_finite_differences():
+    system = build_system(reference_vehicle(), "beam")
+    pts, _ = _resolve_points(system, ["carbody centre"])
+    form = pole_residue(system, system.output_rows(pts), np.array([1.0, 1.0]))
+    w, dw = 2 * np.pi * 7.3, 1e-4
+    h, dh, d2h = form.derivatives([w - dw, w, w + dw])
+    np.testing.assert_allclose(dh[1], (h[2] - h[0]) / (2 * dw), rtol=1e-6)
+    np.testing.assert_allclose(d2h[1], (dh[2] - dh[0]) / (2 * dw), rtol=1e-6)
+    np.testing.assert_allclose(h[:, 0], form.evaluate([w - dw, w, w + dw])[:, 0], rtol=1e-12)
+
+
+def test_undamped_poles_are_the_natural_frequencies():
+    system = build_system(reference_vehicle(), "beam", damped=False)
+    pts, _ = _resolve_points(system, ["carbody centre"])
+    form = pole_residue(system, system.output_rows(pts), np.array([1.0, 1.0]))
+    modes = natural_modes(system)
+    np.testing.assert_allclose(form.omega_n / (2 * np.pi), modes.natural_frequency_hz, rtol=1e-10)
+
+
+def test_peaks_unchanged_by_modal_bracketing():
+    """The peaks are roots of the exact derivative; the grid only brackets them."""
+    system = build_system(with_fastening(reference_vehicle(), vertical_stiffness=1e9, longitudinal_factor=2.0), "beam")
+    peaks = response_peaks(system)
+    for p in peaks:
+        w = 2 * np.pi * p.frequency_hz
+        mags = np.abs(frequency_response(system, [p.frequency_hz * (1 - 1e-7), p.frequency_hz * (1 + 1e-7)]).values)
+        assert np.all(mags[:, 0] <= p.magnitude * (1 + 1e-12)), w
