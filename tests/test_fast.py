@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from antibend.analysis import _resolve_points, _transfer, frequency_response, natural_modes, response_peaks
-from antibend.fast import pole_residue
+from antibend.fast import modal_transfer, pole_residue
 from antibend.models import build_system
 from antibend.parameters import ParameterError
 from antibend.presets import reference_vehicle
@@ -35,7 +35,7 @@ def _compare(system, excitation=(1.0, 1.0), names=None):
     w = 2 * np.pi * f
     u = np.asarray(excitation, dtype=complex)
     direct = _transfer(system, w, rows, u)
-    modal = pole_residue(system, rows, u).evaluate(w)
+    modal, _ = modal_transfer(system, w, rows, u)
     big = np.abs(direct) >= 1e-2 * np.abs(direct).max(axis=0)
     return float((np.abs(modal - direct) / np.abs(direct))[big].max())
 

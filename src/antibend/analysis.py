@@ -19,7 +19,7 @@ from scipy.optimize import brentq, linear_sum_assignment
 
 from .assembly import System
 from .bodies import Point
-from .fast import pole_residue
+from .fast import modal_transfer
 from .parameters import ParameterError
 from .results import FrequencyResponse, Modes, Peak
 
@@ -176,10 +176,10 @@ def _transfer_by(system: System, omega: np.ndarray, rows: np.ndarray, u: np.ndar
         raise ParameterError("method", method, f"must be one of {', '.join(FRF_METHODS)}")
     if method == "direct" or (method == "auto" and len(omega) < _MODAL_MIN_FREQUENCIES):
         return _transfer(system, omega, rows, u)
-    form = pole_residue(system, rows, u)
-    if method == "auto" and form.eigenvector_error > 1e-9:
+    h, eigenvector_error = modal_transfer(system, omega, rows, u)
+    if method == "auto" and eigenvector_error > 1e-9:
         return _transfer(system, omega, rows, u)
-    return form.evaluate(omega)
+    return h
 
 
 def frequency_response(

@@ -200,7 +200,7 @@ def pole_residue(system: System, rows: np.ndarray, u: np.ndarray) -> PoleResidue
     rows : numpy.ndarray
         Output rows over the free coordinates (n_outputs, n_dof) [m/m or rad/m].
     u : numpy.ndarray
-        Input amplitudes (n_inputs,) [m].
+        Real input amplitudes (n_inputs,) [m].
 
     Returns
     -------
@@ -209,6 +209,9 @@ def pole_residue(system: System, rows: np.ndarray, u: np.ndarray) -> PoleResidue
     m, c, k = system.mass, system.damping, system.stiffness
     rows = np.atleast_2d(np.asarray(rows, dtype=float))
     u = np.asarray(u)
+    if np.iscomplexobj(u) and np.any(u.imag):
+        raise ValueError("pole_residue needs real input amplitudes; modal_transfer splits complex ones")
+    u = np.real(u)
     b0 = system.input_stiffness @ u
     b1 = system.input_damping @ u
     if not np.any(c) and not np.any(b1):
@@ -248,6 +251,23 @@ def pole_residue(system: System, rows: np.ndarray, u: np.ndarray) -> PoleResidue
     return PoleResidue(lam, residues, False, omega_n, np.zeros((n, rows.shape[0])), error)
 
 
-def modal_transfer(system: System, omega, rows: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """Displacement transfer ``rows · Q(ω)`` per unit ``u`` by modal superposition, (n_freq, n_rows)."""
-    return pole_residue(system, rows, u).evaluate(omega)
+def modal_transfer(system: System, omega, rows: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, float]:
+    """Displacement transfer ``rows · Q(ω)`` per unit ``u`` by modal superposition.
+
+    A complex ``u`` is split into its real and imaginary parts (the conjugate-pair
+    sum assumes a real input).
+
+    Returns
+    -------
+    h : numpy.ndarray
+        (n_freq, n_rows), complex.
+    eigenvector_error : float
+        :attr:`PoleResidue.eigenvector_error` of the decomposition.
+    """
+    u = np.asarray(u)
+    if np.iscomplexobj(u) and np.any(u.imag):
+        re = pole_residue(system, rows, u.real)
+        im = pole_residue(system, rows, u.imag)
+        return re.evaluate(omega) + 1j * im.evaluate(omega), max(re.eigenvector_error, im.eigenvector_error)
+    form = pole_residue(system, rows, np.real(u))
+    return form.evaluate(omega), form.eigenvector_error
