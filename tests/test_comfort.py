@@ -285,3 +285,34 @@ def test_new_modules_keep_the_core_free_of_plotting_and_cli():
     code += "print(','.join(m for m in ('matplotlib', 'click', 'tqdm', 'pandas', 'xarray') if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
     assert out == ""
+
+
+@pytest.mark.parametrize("fidelity, reference", [("paper", "none"), ("modal", "none"), ("fe", "spring")])
+def test_zero_stiffness_bars_leave_the_carbody_response_unchanged(vehicle, fidelity, reference):
+    """Library level, to rounding: the decoupled bar body changes nothing on the carbody floor.
+
+    At fe the meshes of "none" and "beam" differ (the bar supports become carbody nodes), so the
+    reference there is the spring model with the same near-zero axial coupling, on the same mesh.
+    """
+    from antibend.config import update_vehicle
+
+    zero = update_vehicle(
+        vehicle,
+        {
+            "fastening.vertical_stiffness": 0.0,
+            "fastening.rotational_stiffness": 0.0,
+            "fastening.longitudinal_factor": 1e-300,
+        },
+    )
+    f = np.geomspace(0.5, 60, 300)
+    outputs = ["carbody centre", "carbody above front bogie", "carbody above rear bogie"]
+    kw = dict(modes=3, elements=8)
+    ref = build_vehicle_system(zero, reference, fidelity, **kw)
+    beam = build_vehicle_system(zero, "beam", fidelity, **kw)
+    # The FE systems are solved at condition numbers up to ~1e7 (stiff mesh against soft suspension),
+    # and a different matrix size changes the order of the blocked LU's rounding: 1e-6 there.
+    rtol = 1e-6 if fidelity == "fe" else 1e-9
+    for speed in (25.0, 50.0):
+        a = random_response(ref, TRACKS["ore-low"], speed, f, outputs).psd
+        b = random_response(beam, TRACKS["ore-low"], speed, f, outputs).psd
+        np.testing.assert_allclose(b, a, rtol=rtol, atol=1e-12 * a.max())

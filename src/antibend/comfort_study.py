@@ -274,7 +274,12 @@ def comparison_figure(studies: dict[str, ComfortStudy], key: str = "weighted_rms
             ax.set_title(f"{label}: {position}", fontsize=8)
             ax.grid(True, alpha=0.3)
             if j == 0:
-                ax.set_ylabel(f"{key} [{'m/s²' if key.endswith('rms') else '-'}]", fontsize=8)
+                names = {
+                    "weighted_rms": f"a_w ({study.settings['weighting']}) [m/s²]",
+                    "sperling_wz": "Sperling Wz [-]",
+                    "n_mvz": f"N_MVZ ({study.settings['weighting']}) [-]",
+                }
+                ax.set_ylabel(names.get(key, key), fontsize=8)
             if i == len(studies) - 1:
                 ax.set_xlabel("speed [km/h]")
     axes[0, 0].legend(fontsize=8)
@@ -321,7 +326,9 @@ def _findings(study: ComfortStudy) -> list[str]:
         diff = max(abs(r["td_weighted_rms"] / r["weighted_rms"] - 1) for r in study.rows)
         out.append(
             f"Time-domain a_w over the whole {s['duration_s']:g}-s run agrees with the frequency-domain a_w "
-            f"within {100 * diff:.2f} % (largest difference over all rows)."
+            f"within {100 * diff:.2f} % (largest difference over all rows; with the default fixed-amplitude "
+            "profile the whole-run mean square has no statistical scatter, and the difference is the first-order "
+            "hold's sinc²(f Δt) attenuation and the profile's line spectrum)."
         )
     if study.bars_middle_rms:
         (b, v), a = max(study.bars_middle_rms.items(), key=lambda kv: kv[1])
