@@ -190,6 +190,36 @@ class System:
         omega = np.atleast_1d(omega)
         return self.input_stiffness[None] + 1j * omega[:, None, None] * self.input_damping[None]
 
+    def terms(self) -> list[tuple[str, str, np.ndarray]]:
+        """The assembled matrices as a sum of their parts, free and prescribed coordinates together.
+
+        Each part is ``(matrix, source, value)``: ``matrix`` is ``"mass"``,
+        ``"damping"`` or ``"stiffness"``, ``source`` the body or connector name and
+        ``value`` its (n_dof + n_inputs)² contribution (a body's block, or a
+        connector's ``k r rᵀ`` / ``c r rᵀ``).  The sum of the parts of one kind is the
+        full matrix whose free block is :attr:`mass`, :attr:`damping` or
+        :attr:`stiffness` (no damping parts when ``damped`` is False).  Parametric
+        studies scale the parts (:mod:`antibend.sweep`).
+        """
+        offset, n_free, n_in = self._layout
+        n = n_free + n_in
+        out = []
+        for b in self.bodies:
+            sl = slice(offset[id(b)], offset[id(b)] + b.n_dof)
+            for kind, local in (("mass", b.mass_matrix()), ("stiffness", b.stiffness_matrix())) + (
+                (("damping", b.damping_matrix()),) if self.damped else ()
+            ):
+                full = np.zeros((n, n))
+                full[sl, sl] = local
+                out.append((kind, b.name, full))
+        for con in self.connectors:
+            r = con.relative_row(self._full_rows)
+            rr = np.outer(r, r)
+            out.append(("stiffness", con.name, con.stiffness * rr))
+            if self.damped:
+                out.append(("damping", con.name, con.damping * rr))
+        return out
+
     def with_damping(self, enabled: bool) -> System:
         """The same system with its damping kept (True) or removed (False)."""
         return replace(self, damped=enabled)

@@ -17,6 +17,8 @@ is accurate to rounding.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from scipy.optimize import brentq
 
@@ -91,6 +93,14 @@ def mode_shape(lam: float, length: float, x, derivative: int = 0) -> np.ndarray:
     return a**k * (trig + hyper)
 
 
+@functools.lru_cache(maxsize=64)
+def _gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss–Legendre nodes and weights on [-1, 1] (cached: computing them costs an eigen-solve)."""
+    nodes, weights = np.polynomial.legendre.leggauss(n)
+    nodes.flags.writeable = weights.flags.writeable = False
+    return nodes, weights
+
+
 def modal_integrals(lam: float, length: float, n_points: int | None = None) -> dict[str, float]:
     r"""Integrals of one mode shape over the beam, by Gauss–Legendre quadrature.
 
@@ -112,7 +122,7 @@ def modal_integrals(lam: float, length: float, n_points: int | None = None) -> d
         (both zero for a free–free mode: orthogonality to the rigid modes).
     """
     n = n_points or int(60 + 4 * lam)
-    nodes, weights = np.polynomial.legendre.leggauss(n)
+    nodes, weights = _gauss_legendre(n)
     x = (nodes + 1) * length / 2
     w = weights * length / 2
     y = mode_shape(lam, length, x)
