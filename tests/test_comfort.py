@@ -316,3 +316,15 @@ def test_zero_stiffness_bars_leave_the_carbody_response_unchanged(vehicle, fidel
         a = random_response(ref, TRACKS["ore-low"], speed, f, outputs).psd
         b = random_response(beam, TRACKS["ore-low"], speed, f, outputs).psd
         np.testing.assert_allclose(b, a, rtol=rtol, atol=1e-12 * a.max())
+
+
+def test_comfort_scales_with_the_track_level(system):
+    """Invariant: ORE high and low differ only in A, so a_w scales by sqrt(A_high/A_low), Wz by its 1/6.67 power."""
+    f = response_frequencies(system)
+    lo = random_response(system, TRACKS["ore-low"], 40.0, f)
+    hi = random_response(system, TRACKS["ore-high"], 40.0, f)
+    ratio = TRACKS["ore-high"].coefficient / TRACKS["ore-low"].coefficient
+    np.testing.assert_allclose(
+        weighted_rms(f, hi.psd, "wb-iso") / weighted_rms(f, lo.psd, "wb-iso"), math.sqrt(ratio), rtol=1e-12
+    )
+    np.testing.assert_allclose(sperling_index(f, hi.psd) / sperling_index(f, lo.psd), ratio ** (1 / 6.67), rtol=1e-12)

@@ -356,6 +356,13 @@ def report_markdown(study: ComfortStudy) -> str:
             f"* time domain: {s['duration_s']:g} s per run at {s['sample_rate_hz']:g} Hz, seed {s['seed']}, "
             "exact (first-order-hold) discretisation, periodic steady state, 5-s blocks, 95th percentile"
         )
+        v_lo, v_hi = min(s["speeds_kmh"]) / 3.6, max(s["speeds_kmh"]) / 3.6
+        f_lo, f_hi = s["band_hz"]
+        lines.append(
+            f"* profile: sum of harmonics with seeded random phases and amplitudes sqrt(2 S dOmega), one line every "
+            f"1/{s['duration_s']:g} Hz, wavelengths V/{f_hi:g} Hz to V/{f_lo:g} Hz "
+            f"({v_lo / f_hi:.3g}–{v_lo / f_lo:.4g} m at the lowest speed, {v_hi / f_hi:.3g}–{v_hi / f_lo:.4g} m at the highest)"
+        )
     else:
         lines.append("* N_MVZ not computed (no time-domain run; use --time-domain)")
     lines += [
