@@ -5,6 +5,8 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.optimize import brentq
 
 from antibend.analysis import frequency_response, natural_modes
@@ -176,7 +178,50 @@ def test_state_space_matches_the_frequency_response(vehicle, bars, fidelity):
     f = np.array([0.3, 1.2, 8.0, 25.0])
     direct = wheelset_transfer(system, f, outputs).values
     for i, fi in enumerate(f):
-        h = c @ np.linalg.solve(2j * np.pi * fi * np.eye(len(a)) - a, b) + d
-        # The first-order form of the stiff FE model loses digits with its conditioning (~1e9):
-        # compare to 1e-8 of the largest response at that frequency.
-        np.testing.assert_allclose(h, direct[i], rtol=1e-8, atol=1e-8 * np.abs(direct[i]).max())
+        resolvent = 2j * np.pi * fi * np.eye(len(a)) - a
+        h = c @ np.linalg.solve(resolvent, b) + d
+        # The first-order form of the stiff FE model loses digits with the condition number of
+        # (i w I - A) (1e8–1e10 here): allow 10 eps times it, of the largest response.
+        tol = max(1e-10, 10 * np.finfo(float).eps * np.linalg.cond(resolvent))
+        np.testing.assert_allclose(h, direct[i], rtol=tol, atol=tol * np.abs(direct[i]).max())
+
+
+@settings(max_examples=25, deadline=None, derandomize=True)
+@given(
+    mass=st.floats(500.0, 8000.0),
+    inertia=st.floats(300.0, 6000.0),
+    wheelbase=st.floats(1.5, 3.5),
+    stiffness=st.floats(2e5, 5e6),
+    damping=st.floats(0.0, 2e4),
+    speed=st.floats(10.0, 90.0),
+)
+def test_wheelbase_filter_for_any_bogie(vehicle, mass, inertia, wheelbase, stiffness, damping, speed):
+    """Invariant over bogie data and speed: the centre sees the four wheelsets through the product filter."""
+    v = update_vehicle(
+        vehicle,
+        {
+            "bogie.mass": mass,
+            "bogie.pitch_inertia": inertia,
+            "bogie.wheelbase": wheelbase,
+            "bogie.axle_box_stiffness": stiffness,
+            "bogie.axle_box_damping": damping,
+        },
+    )
+    f = np.array([0.9, 4.0, 11.0])
+    tr = wheelset_transfer(build_vehicle_system(v, "beam"), f, ["carbody centre"])
+    w, ab, ac = 2 * np.pi * f, wheelbase / 2, 9.5
+    filt = np.exp(-1j * w * (ac + ab) / speed) * np.cos(w * ab / speed) * np.cos(w * ac / speed)
+    np.testing.assert_allclose(
+        tr.combined(speed)[:, 0], 4 * tr.values[:, 0, 0] * filt, rtol=1e-7, atol=1e-9 * np.abs(tr.values).max()
+    )
+
+
+def test_bogie_table_in_toml(vehicle, tmp_path):
+    from antibend.config import load_vehicle, save_vehicle
+
+    path = tmp_path / "v.toml"
+    path.write_text("[bogie]\nmass = 3000.0\naxle_box_stiffness = 1.0e6\n")
+    v = load_vehicle(path)
+    assert (v.bogie.mass, v.bogie.axle_box_stiffness, v.bogie.wheelbase) == (3000.0, 1.0e6, 2.56)
+    save_vehicle(v, tmp_path / "w.toml")
+    assert load_vehicle(tmp_path / "w.toml") == v
