@@ -201,7 +201,9 @@ def sperling_index(frequency_hz, psd) -> np.ndarray:
     r"""Sperling's ride index ``Wz``, spectral form over 0.5–30 Hz [-].
 
     :math:`W_z = (2\int_{0.5}^{30} G_a(f)\,B_z(f)^2\,df)^{1/6.67}` with ``G_a``
-    the one-sided acceleration PSD in (cm/s²)²/Hz.
+    the one-sided acceleration PSD in (cm/s²)²/Hz.  With the ``B_z``-weighted rms
+    ``a`` in m/s² this is :math:`(2\cdot 10^4)^{1/6.67} a^{2/6.67} = 4.414\,a^{0.2999}`,
+    which the usual shorthand ``4.42 a^0.3`` rounds (0.14 % high).
 
     Parameters
     ----------
