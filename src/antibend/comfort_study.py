@@ -173,7 +173,10 @@ def comfort_study(
     for bars in variants:
         system = build_vehicle_system(vehicle, bars, model.fidelity, modes=model.modes, elements=model.elements)
         modes = natural_modes(system)
-        bending[bars] = float(modes.damped_frequency_hz[modes.find("carbody bending")])
+        try:
+            bending[bars] = float(modes.damped_frequency_hz[modes.find("carbody bending")])
+        except KeyError:  # no mode dominated by the carbody's bending (an extreme parameter set)
+            pass
         transfer = wheelset_transfer(system)
         keep = (transfer.frequency_hz >= band_hz[0]) & (transfer.frequency_hz <= band_hz[1])
         for v in speeds_kmh:
