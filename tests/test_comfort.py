@@ -125,8 +125,8 @@ def system(vehicle):
     return build_vehicle_system(vehicle, "beam", "paper")
 
 
-@pytest.mark.parametrize("amplitudes", ["fixed", "rayleigh"])
-def test_time_domain_is_the_exact_discretisation(system, amplitudes):
+@pytest.mark.parametrize("amplitudes, fidelity", [("fixed", "paper"), ("rayleigh", "paper"), ("fixed", "fe")])
+def test_time_domain_is_the_exact_discretisation(vehicle, amplitudes, fidelity):
     """The run's mean square is the sum over the profile's lines of |W H|² a_k²/2 sinc⁴(f_k dt).
 
     The first-order hold makes the discrete system exact for the linear interpolant of the
@@ -135,6 +135,7 @@ def test_time_domain_is_the_exact_discretisation(system, amplitudes):
     one period the harmonics are orthogonal, so no statistical scatter enters: the agreement is
     to rounding (weighted) and to the images (unweighted, < 1e-4).
     """
+    system = build_vehicle_system(vehicle, "beam", fidelity, elements=8)
     run = simulate(
         system, TRACKS["ore-high"], SPEED, 30.0, seed=5, sample_rate_hz=RATE, band_hz=BAND, amplitudes=amplitudes
     )
