@@ -380,6 +380,17 @@ def report_markdown(study: ComfortStudy) -> str:
         lines.append(
             f"| {r['speed_kmh']:g} | {r['bars']} | {r['position']} | {r['weighted_rms']:.4f} | {r['sperling_wz']:.3f} | {n} |"
         )
+    if study.bars_middle_rms:
+        lines += [
+            "",
+            "## The bars' middle (bars as beams)",
+            "",
+            "| speed [km/h] | rms acceleration [m/s²] |",
+            "|---|---|",
+        ]
+        lines += [
+            f"| {v:g} | {a:.4f} |" for (_, v), a in sorted(study.bars_middle_rms.items(), key=lambda kv: kv[0][1])
+        ]
     lines += ["", "## Findings", ""] + [f"* {f}" for f in _findings(study)]
     lines += ["", "Figures: `comfort_speed.png` (indices against speed), `psd_centre.png` (PSD at the centre).", ""]
     return "\n".join(lines)
