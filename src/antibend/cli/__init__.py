@@ -11,7 +11,7 @@ import sys
 import click
 
 from ..parameters import ParameterError
-from . import comfort, core  # noqa: F401  (register comfort; modes, frf, reproduce, params)
+from . import comfort, core, sweep  # noqa: F401  (register comfort, sweep; modes, frf, reproduce, params)
 from .common import cli
 
 __all__ = ["cli", "main"]

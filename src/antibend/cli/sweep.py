@@ -1,0 +1,100 @@
+"""The command ``sweep``: modes and carbody bending peak over a parameter grid."""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import click
+
+from .._io import atomic_write
+from ..parameters import ParameterError
+from .common import bars_option, cli, fidelity_options, parameter_options
+
+__all__ = ["sweep"]
+
+_FORMATS = (".nc", ".csv")
+
+
+def _require(module: str, extra: str = "sweep"):
+    try:
+        return __import__(module)
+    except ImportError:
+        raise ParameterError(
+            "antibend sweep", module, f"needs the optional package {module}: pip install 'antibend[{extra}]'"
+        ) from None
+
+
+def dataset_bytes(ds, path: Path) -> bytes | str:
+    """``ds`` encoded for ``path``: netCDF (scipy engine, netCDF3) for ``.nc``, CSV for ``.csv``."""
+    if path.suffix == ".nc":
+        _require("scipy")
+        return bytes(ds.to_netcdf(path=None, engine="scipy"))
+    frame = ds.to_dataframe().reset_index()
+    return frame.to_csv(index=False)
+
+
+@cli.command()
+@parameter_options
+@bars_option
+@fidelity_options
+@click.option(
+    "--grid",
+    "grids",
+    multiple=True,
+    required=True,
+    metavar="KEY=START:STOP:N[:log]",
+    help="One grid axis (repeatable): N values of parameter KEY from START to STOP, geometric with :log.",
+)
+@click.option("--out", "out", required=True, type=click.Path(dir_okay=False), help="Output file: .nc (netCDF) or .csv.")
+@click.option("--undamped", is_flag=True, help="Drop all damping (peaks are then the poles).")
+@click.option("--n-modes", "n_modes", type=int, default=None, help="Lowest modes to report (default all; fe: 12).")
+@click.option("--chunk", type=int, default=20_000, show_default=True, help="Designs per batched eigen-solve.")
+@click.option(
+    "--scheduler", default=None, metavar="ADDRESS", help="Send chunks to this running dask.distributed scheduler."
+)
+@click.option("--quiet", is_flag=True, help="No progress bar.")
+def sweep(vehicle, bars, model, grids, out, undamped, n_modes, chunk, scheduler, quiet):
+    """Natural frequencies, damping ratios and the carbody bending peak of every design of a grid.
+
+    Each --grid adds one dimension, named by its key; e.g.
+
+        antibend sweep --grid fastening.vertical_stiffness=1e6:1e11:1000:log
+        --grid fastening.longitudinal_factor=0.5:5:1000 --out sweep.nc
+    """
+    from ..sweep import parse_grid, plan_sweep, run_sweep
+
+    path = Path(out)
+    if path.suffix not in _FORMATS:
+        raise ParameterError("--out", out, "must end in .nc (netCDF) or .csv")
+    if not path.parent.is_dir():
+        raise ParameterError("--out", out, "its folder does not exist")
+    if chunk < 1:
+        raise ParameterError("--chunk", chunk, "must be a whole number >= 1")
+    if n_modes is not None and n_modes < 1:
+        raise ParameterError("--n-modes", n_modes, "must be a whole number >= 1")
+    _require("xarray")
+    if scheduler is not None:
+        _require("distributed")
+    axes = [parse_grid(g) for g in grids]
+    t0 = time.perf_counter()
+    plan = plan_sweep(vehicle, axes, bars, model, damped=not undamped, n_modes=n_modes)
+    bar = None
+    if not quiet and sys.stderr.isatty():
+        try:
+            from tqdm import tqdm
+
+            bar = tqdm(total=plan.n_designs, desc="sweep", unit="design", unit_scale=True, file=sys.stderr, leave=False)
+        except ImportError:  # the bar is a convenience
+            bar = None
+    try:
+        result = run_sweep(plan, chunk=chunk, scheduler=scheduler, progress=bar.update if bar else None)
+    finally:
+        if bar is not None:
+            bar.close()
+    ds = result.to_xarray()
+    ds.attrs["grid"] = " ".join(grids)
+    atomic_write(path, dataset_bytes(ds, path))
+    elapsed = time.perf_counter() - t0
+    click.echo(f"wrote {path}: {plan.n_designs} designs × {plan.n_modes} modes in {elapsed:.2f} s")

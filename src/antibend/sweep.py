@@ -1,0 +1,768 @@
+r"""Parameter sweeps: modes and the carbody bending peak of every design of a grid, batched.
+
+A design's matrices are sums of parts (:meth:`antibend.assembly.System.terms`):
+each body's blocks and each connector's :math:`k\,r r^T`.  Changing one
+parameter either scales parts (a stiffness, a mass, a damping: the part's
+matrix is the same up to a factor) or changes their shape (a length, a
+position: new rows).  :func:`plan_sweep` finds out which, for every grid axis,
+by building the one-parameter variations with the ordinary model builder:
+
+* *scaling* axes give, per value, one factor per part; the factors of several
+  axes multiply (every part's coefficient is a product of per-parameter terms:
+  ``2 k_theta = 2 k_z (b/d)^2 d^2 / 12``, ``k_e = (E A / l) K/(K + 2)``, …);
+* *shape* axes (few values) are built once per combination of their values.
+
+The plan checks the product rule on sample designs against the builder before
+it is used.  Each chunk of designs is then assembled as one matrix product
+(coefficients × parts), and solved by stacked eigen-decompositions
+(:func:`numpy.linalg.eigh` for the undamped modes, :func:`numpy.linalg.eig` of
+the balanced modal state matrix for the damped poles, as in
+:mod:`antibend.fast`).  The carbody-centre peak of the carbody bending mode is
+the root of :math:`d|H|^2/d\omega` by a vectorised Newton iteration on the
+pole–residue form, started from that mode's damped pole — the quantity of
+:func:`antibend.studies.carbody_bending_peak`.
+
+Chunks run one after another, or on a dask.distributed cluster
+(``scheduler=ADDRESS``).
+"""
+
+from __future__ import annotations
+
+import difflib
+import itertools
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .config import update_vehicle
+from .parameters import ParameterError, Vehicle, parameter_keys
+from .studies import ModelChoice
+
+__all__ = ["GridAxis", "SweepPlan", "SweepResult", "parse_grid", "plan_sweep", "run_sweep", "sweep"]
+
+#: Designs per chunk of the batched solve (bounds memory to ~ a few hundred MB).
+DEFAULT_CHUNK = 20_000
+#: Relative tolerance of the proportionality and product-rule checks.
+_RTOL = 1e-11
+#: Most combinations of shape-changing values built one by one.
+MAX_SHAPE_COMBINATIONS = 100_000
+
+
+@dataclass(frozen=True)
+class GridAxis:
+    """One axis of a sweep grid.
+
+    Attributes
+    ----------
+    key : str
+        Parameter key ``section.field`` (a dimension name of the result).
+    values : numpy.ndarray
+        The values along the axis [SI unit of the key].
+    """
+
+    key: str
+    values: np.ndarray
+
+    @property
+    def size(self) -> int:
+        return len(self.values)
+
+
+def _check_key(key: str, option: str = "--grid") -> str:
+    keys = parameter_keys()
+    if key not in keys:
+        close = difflib.get_close_matches(key, list(keys), n=1, cutoff=0.5)
+        hint = f"did you mean {close[0]}?" if close else f"known keys: {', '.join(sorted(keys))}"
+        raise ParameterError(option, key, f"is not a parameter; {hint}")
+    return key
+
+
+def parse_grid(text: str) -> GridAxis:
+    """Parse ``KEY=START:STOP:N[:log]`` into a :class:`GridAxis`.
+
+    ``N`` equally spaced values from ``START`` to ``STOP`` (both included),
+    geometrically spaced with ``:log``; ``N = 1`` gives ``START`` alone.
+    """
+    form = "must be KEY=START:STOP:N or KEY=START:STOP:N:log, e.g. fastening.vertical_stiffness=1e6:1e11:50:log"
+    if "=" not in text:
+        raise ParameterError("--grid", text, form)
+    key, spec = (p.strip() for p in text.split("=", 1))
+    _check_key(key)
+    parts = [p.strip() for p in spec.split(":")]
+    if len(parts) not in (3, 4) or (len(parts) == 4 and parts[3].lower() != "log"):
+        raise ParameterError("--grid", text, form)
+    try:
+        start, stop = float(parts[0]), float(parts[1])
+    except ValueError:
+        raise ParameterError("--grid", text, "START and STOP must be numbers") from None
+    if not (math.isfinite(start) and math.isfinite(stop)):
+        raise ParameterError("--grid", text, "START and STOP must be finite numbers")
+    try:
+        n = int(parts[2])
+    except ValueError:
+        raise ParameterError("--grid", text, "N must be a whole number >= 1") from None
+    if n < 1:
+        raise ParameterError("--grid", text, "N must be a whole number >= 1")
+    if len(parts) == 4:
+        if start <= 0 or stop <= 0:
+            raise ParameterError("--grid", text, "a log grid needs START > 0 and STOP > 0")
+        values = np.geomspace(start, stop, n)
+    else:
+        values = np.linspace(start, stop, n)
+    if n == 1:
+        values = np.array([start])
+    return GridAxis(key, values)
+
+
+# Parts --------------------------------------------------------------------------------
+_KINDS = ("mass", "damping", "stiffness")
+
+
+def _parts(system) -> tuple[tuple, np.ndarray]:
+    """Signature (kinds, sources, n_dof, n_inputs) and the stacked part matrices of ``system``."""
+    terms = system.terms()
+    sig = (tuple(t[0] for t in terms), tuple(t[1] for t in terms), system.n_dof, system.n_inputs)
+    return sig, np.stack([t[2] for t in terms])
+
+
+def _ratios(base: np.ndarray, other: np.ndarray) -> np.ndarray | None:
+    """Per-part factor ``other_j = rho_j base_j``; None if some part is not a multiple of its base."""
+    b = base.reshape(len(base), -1)
+    o = other.reshape(len(other), -1)
+    nb = np.einsum("ij,ij->i", b, b)
+    rho = np.where(nb > 0, np.einsum("ij,ij->i", o, b) / np.where(nb > 0, nb, 1.0), 0.0)
+    resid = np.abs(o - rho[:, None] * b).max(axis=1)
+    scale = np.maximum(np.abs(o).max(axis=1), np.abs(b).max(axis=1))
+    if np.any(resid > _RTOL * scale):
+        return None
+    return rho
+
+
+@dataclass(frozen=True)
+class SweepPlan:
+    """Everything a chunk of designs needs: parts, factors, outputs (plain arrays, picklable).
+
+    Attributes
+    ----------
+    axes : tuple of GridAxis
+        The grid, in the order of the result's dimensions.
+    scaling_axes, shape_axes : tuple of int
+        Indices into ``axes`` of the axes that scale parts and of those that change them.
+    factors : tuple of numpy.ndarray
+        For each scaling axis, the part factors (n_values, n_parts).
+    parts : numpy.ndarray
+        Part matrices for each combination of shape values (n_shape, n_parts, N, N).
+    kinds : numpy.ndarray
+        Index into ``("mass", "damping", "stiffness")`` of each part.
+    n_dof : int
+        Free coordinates (the rest of ``N`` are inputs).
+    output_row : numpy.ndarray
+        Carbody-centre displacement row per shape combination (n_shape, n_dof).
+    projectors : numpy.ndarray
+        Shape-energy projectors per shape combination (n_shape, n_components, n_dof):
+        component ``c`` of a mode ``phi`` holds kinetic energy ``(P_c · phi)²``.
+    component_body, component_label : numpy.ndarray
+        Body index of each component, and its label index into ``labels``.
+    labels : tuple of str
+        Mode labels ("carbody bending", "bars bounce", …).
+    bending_label : int
+        Index of ``"carbody bending"`` in ``labels`` (-1 if absent).
+    n_modes : int
+        Modes reported per design (the lowest).
+    damped : bool
+        Whether damping is kept.
+    """
+
+    axes: tuple[GridAxis, ...]
+    scaling_axes: tuple[int, ...]
+    shape_axes: tuple[int, ...]
+    factors: tuple[np.ndarray, ...]
+    parts: np.ndarray
+    kinds: np.ndarray
+    n_dof: int
+    output_row: np.ndarray
+    projectors: np.ndarray
+    component_body: np.ndarray
+    component_label: np.ndarray
+    labels: tuple[str, ...]
+    bending_label: int
+    n_modes: int
+    damped: bool
+    description: dict = field(default_factory=dict)
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return tuple(a.size for a in self.axes)
+
+    @property
+    def n_scaling_designs(self) -> int:
+        return int(np.prod([self.axes[i].size for i in self.scaling_axes], dtype=np.int64))
+
+    @property
+    def n_designs(self) -> int:
+        return int(np.prod(self.shape, dtype=np.int64))
+
+    def tasks(self, chunk: int = DEFAULT_CHUNK) -> list[tuple[int, int, int]]:
+        """Chunks ``(shape combination, first, last + 1)`` over the scaling designs."""
+        n = self.n_scaling_designs
+        return [(g, a, min(a + chunk, n)) for g in range(len(self.parts)) for a in range(0, n, chunk)]
+
+
+# Mode labels without a Python loop over designs ------------------------------------
+def _body_projector(body) -> np.ndarray | None:
+    """Rows ``p_c`` with ``shape_components(phi)[c].kinetic_energy == (p_c · phi)²``, by polarisation.
+
+    Bodies may provide ``shape_projector()`` directly; otherwise the quadratic
+    forms are recovered from ``shape_components`` at unit vectors and their sums,
+    and checked at a random vector.  None if the body's energies are not of that form.
+    """
+    if hasattr(body, "shape_projector"):
+        return body.shape_projector()
+    n = body.n_dof
+    eye = np.eye(n)
+
+    def energies(v):
+        return np.array([c.kinetic_energy for c in body.shape_components(v)])
+
+    diag = np.array([energies(eye[i]) for i in range(n)]).T  # (n_comp, n): p_ci²
+    pairs: dict[int, np.ndarray] = {}
+    p = np.zeros_like(diag)
+    for c in range(len(diag)):
+        i0 = int(np.argmax(diag[c]))
+        if diag[c, i0] <= 0:
+            continue
+        if i0 not in pairs:  # energies at e_i0 + e_i, all components at once
+            pairs[i0] = np.array([energies(eye[i0] + eye[i]) for i in range(n)]).T
+        p0 = math.sqrt(diag[c, i0])
+        p[c] = (pairs[i0][c] - diag[c, i0] - diag[c]) / (2 * p0)
+        p[c, i0] = p0
+    v = np.random.default_rng(0).standard_normal(n)
+    if not np.allclose((p @ v) ** 2, energies(v), rtol=1e-8, atol=1e-12 * max(energies(v).max(), 1e-300)):
+        return None
+    return p
+
+
+def _labelling(system):
+    """Projectors over the free coordinates, and the body and label of each component."""
+    rows, bodies, labels = [], [], []
+    for ib, body in enumerate(system.free_bodies):
+        p = _body_projector(body)
+        comps = body.shape_components(np.zeros(body.n_dof))
+        if p is None:
+            return None
+        full = np.zeros((len(p), system.n_dof))
+        full[:, system.slice(body)] = p
+        rows.append(full)
+        bodies += [ib] * len(p)
+        labels += [f"{body.name} {c.shape}" for c in comps]
+    return np.concatenate(rows), np.array(bodies), labels
+
+
+# Planning ------------------------------------------------------------------------------
+def _builder(vehicle: Vehicle, bars: str, model: ModelChoice, damped: bool):
+    def build(values: dict):
+        v = update_vehicle(vehicle, values) if values else vehicle
+        system = model.build(v, bars, damped)
+        if model.fidelity == "fe":
+            from .rom import reduce_system
+
+            system = reduce_system(system)
+        return system
+
+    return build
+
+
+def plan_sweep(
+    vehicle: Vehicle,
+    axes,
+    bars: str = "beam",
+    model: ModelChoice = ModelChoice(),
+    *,
+    damped: bool = True,
+    n_modes: int | None = None,
+    n_checks: int = 4,
+) -> SweepPlan:
+    """Work out how the grid's parameters enter the matrices (see the module docstring).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Base design (values of every key not on the grid).
+    axes : sequence of GridAxis
+        The grid.
+    bars, model : str, ModelChoice
+        Bars variant and beam model (``fe`` sweeps use the reduced-order model of
+        :mod:`antibend.rom`).
+    damped : bool
+        Keep damping.
+    n_modes : int, optional
+        Lowest modes to report (default: all of ``paper``/``modal``, 12 for ``fe``).
+    n_checks : int
+        Sample designs on which the product rule is checked against the builder.
+    """
+    axes = tuple(axes)
+    keys = [a.key for a in axes]
+    if not axes:
+        raise ParameterError("--grid", "(none)", "give at least one KEY=START:STOP:N")
+    if len(set(keys)) != len(keys):
+        dup = next(k for k in keys if keys.count(k) > 1)
+        raise ParameterError("--grid", dup, "each key may appear on one axis only")
+    build = _builder(vehicle, bars, model, damped)
+    base = build({})
+    sig0, parts0 = _parts(base)
+
+    scaling, shape, factors = [], [], []
+    for ia, axis in enumerate(axes):
+        rhos = []
+        for value in axis.values:
+            sig, parts = _parts(build({axis.key: float(value)}))
+            rho = _ratios(parts0, parts) if sig == sig0 else None
+            if rho is None:
+                break
+            rhos.append(rho)
+        if len(rhos) == axis.size:
+            scaling.append(ia)
+            factors.append(np.array(rhos))
+        else:
+            shape.append(ia)
+    n_shape = int(np.prod([axes[i].size for i in shape], dtype=np.int64))
+    if n_shape > MAX_SHAPE_COMBINATIONS:
+        raise ParameterError(
+            "--grid",
+            " × ".join(axes[i].key for i in shape),
+            f"these keys change the model's geometry: at most {MAX_SHAPE_COMBINATIONS} combinations of them",
+        )
+    combos = list(itertools.product(*[axes[i].values for i in shape]))
+    systems = [build({axes[i].key: float(v) for i, v in zip(shape, combo)}) for combo in combos]
+    parts_list, rows, projs = [], [], []
+    labelling = None
+    for s in systems:
+        sig, parts = _parts(s)
+        if sig[0] != sig0[0] or sig[2:] != sig0[2:]:
+            raise ParameterError("--grid", ", ".join(axes[i].key for i in shape), "changes the model's size")
+        parts_list.append(parts)
+        rows.append(s.output_rows([s.metadata["points"]["carbody centre"]])[0])
+        lab = _labelling(s)
+        if lab is None:
+            raise ParameterError("--fidelity", model.fidelity, "mode labels cannot be computed for this model")
+        projs.append(lab[0])
+        labelling = lab
+    kinds = np.array([_KINDS.index(k) for k in sig0[0]])
+    _, comp_body, comp_labels = labelling
+    vocab = tuple(dict.fromkeys(comp_labels))
+    comp_label = np.array([vocab.index(lab) for lab in comp_labels])
+    n_dof = sig0[2]
+    default_modes = 12 if model.fidelity == "fe" else n_dof
+    n_modes = min(n_dof, n_modes or default_modes)
+    plan = SweepPlan(
+        axes=axes,
+        scaling_axes=tuple(scaling),
+        shape_axes=tuple(shape),
+        factors=tuple(factors),
+        parts=np.stack(parts_list),
+        kinds=kinds,
+        n_dof=n_dof,
+        output_row=np.stack(rows),
+        projectors=np.stack(projs),
+        component_body=comp_body,
+        component_label=comp_label,
+        labels=vocab,
+        bending_label=vocab.index("carbody bending") if "carbody bending" in vocab else -1,
+        n_modes=n_modes,
+        damped=damped,
+        description={"vehicle": vehicle.name, "bars": bars, "model": model.description, "damped": str(damped)},
+    )
+    _check_products(plan, build, n_checks)
+    return plan
+
+
+def _check_products(plan: SweepPlan, build, n_checks: int) -> None:
+    """The product rule at the grid's corners and random designs, against the builder."""
+    rng = np.random.default_rng(12345)
+    shape = plan.shape
+    picks = {tuple(0 for _ in shape), tuple(n - 1 for n in shape)}
+    while len(picks) < min(n_checks, plan.n_designs):
+        picks.add(tuple(int(rng.integers(n)) for n in shape))
+    for idx in picks:
+        values = {a.key: float(a.values[i]) for a, i in zip(plan.axes, idx)}
+        actual = np.stack([t[2] for t in build(values).terms()])
+        g = int(np.ravel_multi_index([idx[i] for i in plan.shape_axes], [shape[i] for i in plan.shape_axes]))
+        coef = np.ones(len(plan.kinds))
+        for a, f in zip(plan.scaling_axes, plan.factors):
+            coef *= f[idx[a]]
+        predicted = coef[:, None, None] * plan.parts[g]
+        for k in range(3):
+            sel = plan.kinds == k
+            got, want = predicted[sel].sum(axis=0), actual[sel].sum(axis=0)
+            if np.abs(got - want).max() > 1e-9 * max(np.abs(want).max(), 1e-300):
+                raise ParameterError(
+                    "--grid",
+                    ", ".join(plan.axes[i].key for i in plan.scaling_axes),
+                    "these keys do not combine as products of per-key factors; sweep them one at a time",
+                )
+
+
+# Evaluation ----------------------------------------------------------------------------
+def _assemble(plan: SweepPlan, g: int, start: int, stop: int):
+    """Full mass, damping and stiffness matrices (B, N, N) of designs ``start:stop`` of combination ``g``."""
+    sizes = [plan.axes[i].size for i in plan.scaling_axes]
+    flat = np.arange(start, stop)
+    coef = np.ones((len(flat), len(plan.kinds)))
+    if sizes:
+        for f, idx in zip(plan.factors, np.unravel_index(flat, sizes)):
+            coef *= f[idx]
+    parts = plan.parts[g]
+    n_full = parts.shape[-1]
+    out = []
+    for k in range(3):
+        sel = plan.kinds == k
+        if not np.any(sel):
+            out.append(np.zeros((len(flat), n_full, n_full)))
+            continue
+        out.append((coef[:, sel] @ parts[sel].reshape(int(sel.sum()), -1)).reshape(len(flat), n_full, n_full))
+    return out
+
+
+def _newton_peak(poles, residues, w0, width, iterations=40):
+    """Stationary point of |H|² nearest ``w0`` for each design (vectorised Newton, steps ≤ ``width``)."""
+    w = w0.copy()
+    for _ in range(iterations):
+        d = 1.0 / (1j * w[:, None] - poles)
+        h = np.einsum("bk,bk->b", d, residues)
+        dh = np.einsum("bk,bk->b", -1j * d**2, residues)
+        d2h = np.einsum("bk,bk->b", -2 * d**3, residues)
+        g = np.real(np.conj(h) * dh)
+        gp = np.abs(dh) ** 2 + np.real(np.conj(h) * d2h)
+        step = np.where(gp < 0, -g / np.where(gp < 0, gp, -1.0), np.sign(g) * width)
+        step = np.clip(step, -width, width)
+        w = w + step
+        if np.all(np.abs(step) <= 1e-14 * np.abs(w)):
+            break
+    d = 1.0 / (1j * w[:, None] - poles)
+    h = np.einsum("bk,bk->b", d, residues)
+    dh = np.einsum("bk,bk->b", -1j * d**2, residues)
+    d2h = np.einsum("bk,bk->b", -2 * d**3, residues)
+    g = np.real(np.conj(h) * dh)
+    gp = np.abs(dh) ** 2 + np.real(np.conj(h) * d2h)
+    ok = (gp < 0) & (np.abs(g) <= 1e-8 * np.abs(gp) * np.abs(w))
+    return np.where(ok, w, np.nan), np.where(ok, np.abs(h), np.nan)
+
+
+def _blocks(m, c, k) -> list[np.ndarray]:
+    """Sets of coordinates that no matrix of any design couples (e.g. the symmetric and
+    antisymmetric motions of a symmetric design), by the connected components of the
+    coupling graph; couplings below 1e-13 of the diagonal are rounding."""
+    from scipy.sparse.csgraph import connected_components
+
+    coupled = np.zeros(m.shape[1:], bool)
+    for a in (m, c, k):  # symmetric positive semi-definite: |a_ij| <= sqrt(a_ii a_jj)
+        d = np.sqrt(np.maximum(np.einsum("bii->bi", np.abs(a)), 1e-300))
+        coupled |= (np.abs(a) / (d[:, :, None] * d[:, None, :])).max(axis=0) > 1e-13
+    n_comp, comp = connected_components(coupled, directed=False)
+    return [np.flatnonzero(comp == i) for i in range(n_comp)]
+
+
+def _modes_of_block(m, c, k, damped):
+    """Undamped modes and paired damped poles of one block (see :func:`evaluate_chunk`)."""
+    from scipy.optimize import linear_sum_assignment
+
+    bsz, n = m.shape[:2]
+    # Undamped modes: M = L Lᵀ, eigh of L⁻¹ K L⁻ᵀ, Rayleigh quotients (as antibend.fast).
+    linv = np.linalg.inv(np.linalg.cholesky(m))
+    _, y = np.linalg.eigh(linv @ k @ linv.transpose(0, 2, 1))
+    phi = linv.transpose(0, 2, 1) @ y
+    mm = np.einsum("bir,bij,bjr->br", phi, m, phi)
+    kk = np.einsum("bir,bij,bjr->br", phi, k, phi)
+    phi = phi / np.sqrt(mm)[:, None, :]
+    omega = np.sqrt(np.clip(kk / mm, 0.0, None))
+    if not damped:
+        return omega, phi, None, None, None
+    # Damped poles of the balanced modal state matrix, paired with the modes by MAC.
+    a = np.zeros((bsz, 2 * n, 2 * n))
+    idx = np.arange(n)
+    a[:, idx, n + idx] = omega
+    a[:, n + idx, idx] = -omega
+    a[:, n:, n:] = -(phi.transpose(0, 2, 1) @ c @ phi)
+    lam, v = np.linalg.eig(a)
+    eta2 = np.abs(v[:, :n, :] / omega[:, :, None]) ** 2
+    keep = lam.imag >= -1e-12 * np.maximum(1.0, np.abs(lam))
+    mac = np.where(keep[:, None, :], eta2 / eta2.sum(axis=1, keepdims=True), -1.0)
+    choice = mac.argmax(axis=2)  # (B, n)
+    srt = np.sort(choice, axis=1)
+    for b in np.flatnonzero(np.any(srt[:, 1:] == srt[:, :-1], axis=1)):  # a tie: optimal assignment
+        cols = np.flatnonzero(keep[b])
+        r, cc = linear_sum_assignment(-mac[b][:, cols])
+        choice[b, r] = cols[cc]
+    return omega, phi, np.take_along_axis(lam, choice, axis=1), lam, v
+
+
+def evaluate_chunk(plan: SweepPlan, task: tuple[int, int, int]) -> dict[str, np.ndarray]:
+    """Modes and peak of the designs of one task (see :meth:`SweepPlan.tasks`)."""
+    g, start, stop = task
+    mf, cf, kf = _assemble(plan, g, start, stop)
+    n = plan.n_dof
+    m, c, k = mf[:, :n, :n], cf[:, :n, :n], kf[:, :n, :n]
+    bsz = len(m)
+    damped = plan.damped and bool(np.any(c))
+    u = np.array([1.0, 1.0])
+    b0 = -kf[:, :n, n:] @ u
+    b1 = -cf[:, :n, n:] @ u
+    row = plan.output_row[g]
+    omega = np.empty((bsz, n))
+    phi = np.zeros((bsz, n, n))
+    s = np.empty((bsz, n), complex) if damped else None
+    poles, residues = [], []
+    col = 0
+    for blk in _blocks(m, c, k):
+        sub = np.ix_(np.arange(bsz), blk, blk)
+        om, ph, sb, lam, v = _modes_of_block(m[sub], c[sub], k[sub], damped)
+        nb = len(blk)
+        cols = slice(col, col + nb)
+        omega[:, cols] = om
+        phi[:, blk[:, None], np.arange(col, col + nb)[None, :]] = ph
+        if damped:
+            s[:, cols] = sb
+            out_modal = np.einsum("j,bjr->br", row[blk], ph)
+            f0 = np.einsum("bjr,bj->br", ph, b0[:, blk])
+            f1 = np.einsum("bjr,bj->br", ph, b1[:, blk])
+            if np.any(out_modal) and (np.any(f0) or np.any(f1)):
+                # Residues of the carbody-centre displacement per unit symmetric input (antibend.fast).
+                winv = np.linalg.inv(v)
+                outs = np.einsum("br,brk->bk", out_modal / om, v[:, :nb, :])
+                r0 = np.einsum("bkr,br->bk", winv[:, :, nb:], f0)
+                r1 = np.einsum("bkr,br->bk", winv[:, :, nb:], f1)
+                poles.append(lam)
+                residues.append(outs * (r0 + lam * r1))
+        col += nb
+    order = np.argsort(omega, axis=1, kind="stable")
+    omega = np.take_along_axis(omega, order, axis=1)
+    phi = np.take_along_axis(phi, order[:, None, :], axis=2)
+    # Labels: dominant body by kinetic energy, then its dominant shape.
+    energy = np.einsum("cj,bjr->bcr", plan.projectors[g], phi) ** 2
+    n_bodies = plan.component_body.max() + 1
+    body_energy = np.stack([energy[:, plan.component_body == ib].sum(axis=1) for ib in range(n_bodies)], axis=1)
+    dominant = body_energy.argmax(axis=1)  # (B, n_modes)
+    masked = np.where(plan.component_body[None, :, None] == dominant[:, None, :], energy, -1.0)
+    label = plan.component_label[masked.argmax(axis=1)]
+    if damped:
+        s = np.take_along_axis(s, order, axis=1)
+        fd = np.abs(s.imag) / (2 * np.pi)
+        mag = np.abs(s)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            zeta = np.where(mag > 1e-9 * np.maximum(1.0, mag.max(axis=1, keepdims=True)), -s.real / mag, np.nan)
+    else:
+        fd = omega / (2 * np.pi)
+        zeta = np.where(omega > 0, 0.0, np.nan)
+    # The carbody bending peak.
+    is_bending = label == plan.bending_label
+    has = is_bending.any(axis=1)
+    r_b = is_bending.argmax(axis=1)
+    rows_b = np.arange(bsz)
+    if not damped:
+        peak_w = np.where(has, omega[rows_b, r_b], np.nan)
+        peak_mag = np.where(has, np.inf, np.nan)
+    elif poles:
+        pole = s[rows_b, r_b]
+        lam_all, res_all = np.concatenate(poles, axis=1), np.concatenate(residues, axis=1)
+        width = np.maximum(np.abs(pole.real), 1e-9)
+        peak_w, peak_mag = _newton_peak(lam_all, res_all, np.abs(pole.imag), width)
+        peak_w = np.where(has, peak_w, np.nan)
+        peak_mag = np.where(has, peak_mag, np.nan)
+    else:
+        peak_w = peak_mag = np.full(bsz, np.nan)
+    nm = plan.n_modes
+    return {
+        "natural_frequency_hz": omega[:, :nm] / (2 * np.pi),
+        "damped_frequency_hz": fd[:, :nm],
+        "damping_ratio": zeta[:, :nm],
+        "mode_label": label[:, :nm].astype(np.int16),
+        "peak_frequency_hz": peak_w / (2 * np.pi),
+        "peak_magnitude": peak_mag,
+    }
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """Results of a sweep over a grid.
+
+    Attributes
+    ----------
+    axes : tuple of GridAxis
+        The grid (dimension names are the keys).
+    natural_frequency_hz, damped_frequency_hz, damping_ratio : numpy.ndarray
+        (grid shape..., n_modes), modes ascending in undamped frequency [Hz, Hz, -].
+    mode_label : numpy.ndarray
+        Index into ``labels`` of each mode's label (grid shape..., n_modes).
+    labels : tuple of str
+        Mode labels.
+    peak_frequency_hz : numpy.ndarray
+        Frequency of the carbody-centre FRF peak of the carbody bending mode
+        (grid shape) [Hz]; NaN where there is none.
+    peak_magnitude : numpy.ndarray
+        ``|H_c(l_c/2)|`` at that peak [m/m] (inf without damping).
+    attrs : dict
+        Description of the model.
+    """
+
+    axes: tuple[GridAxis, ...]
+    natural_frequency_hz: np.ndarray
+    damped_frequency_hz: np.ndarray
+    damping_ratio: np.ndarray
+    mode_label: np.ndarray
+    labels: tuple[str, ...]
+    peak_frequency_hz: np.ndarray
+    peak_magnitude: np.ndarray
+    attrs: dict = field(default_factory=dict)
+
+    def to_xarray(self):
+        """An :class:`xarray.Dataset` with the grid keys as dimensions and a ``mode`` dimension."""
+        import xarray as xr
+
+        dims = [a.key for a in self.axes]
+        coords = {a.key: a.values for a in self.axes}
+        coords["mode"] = np.arange(1, self.natural_frequency_hz.shape[-1] + 1)
+        md = [*dims, "mode"]
+        flags = " ".join(lab.replace(" ", "_") for lab in self.labels)
+        ds = xr.Dataset(
+            {
+                "natural_frequency_hz": (md, self.natural_frequency_hz, {"units": "Hz", "long_name": "undamped"}),
+                "damped_frequency_hz": (md, self.damped_frequency_hz, {"units": "Hz"}),
+                "damping_ratio": (md, self.damping_ratio, {"units": "1"}),
+                "mode_label": (
+                    md,
+                    self.mode_label,
+                    {"flag_values": np.arange(len(self.labels), dtype=np.int16), "flag_meanings": flags},
+                ),
+                "peak_frequency_hz": (
+                    dims,
+                    self.peak_frequency_hz,
+                    {"units": "Hz", "long_name": "carbody bending peak"},
+                ),
+                "peak_magnitude": (
+                    dims,
+                    self.peak_magnitude,
+                    {"units": "m/m", "long_name": "|H_c(l_c/2)| at the peak"},
+                ),
+            },
+            coords=coords,
+            attrs=dict(self.attrs),
+        )
+        return ds
+
+    def label_of(self, index) -> np.ndarray:
+        """The mode labels as strings, for ``mode_label[index]``."""
+        return np.asarray(self.labels, dtype=object)[self.mode_label[index]]
+
+
+_FIELDS = ("natural_frequency_hz", "damped_frequency_hz", "damping_ratio", "mode_label")
+
+
+def run_sweep(
+    plan: SweepPlan, *, chunk: int = DEFAULT_CHUNK, scheduler: str | None = None, progress=None
+) -> SweepResult:
+    """Evaluate every design of ``plan``, locally or on the dask.distributed cluster at ``scheduler``.
+
+    ``progress`` is a callable taking the number of designs just finished (e.g. a
+    tqdm bar's ``update``), or None.
+    """
+    tasks = plan.tasks(chunk)
+    n_scal = plan.n_scaling_designs
+    n_shape = len(plan.parts)
+    nm = plan.n_modes
+    flat = {
+        "natural_frequency_hz": np.full((n_shape, n_scal, nm), np.nan),
+        "damped_frequency_hz": np.full((n_shape, n_scal, nm), np.nan),
+        "damping_ratio": np.full((n_shape, n_scal, nm), np.nan),
+        "mode_label": np.zeros((n_shape, n_scal, nm), np.int16),
+        "peak_frequency_hz": np.full((n_shape, n_scal), np.nan),
+        "peak_magnitude": np.full((n_shape, n_scal), np.nan),
+    }
+
+    def store(task, res):
+        g, a, b = task
+        for name, arr in res.items():
+            flat[name][g, a:b] = arr
+        if progress is not None:
+            progress(b - a)
+
+    if scheduler is None:
+        for task in tasks:
+            store(task, evaluate_chunk(plan, task))
+    else:
+        try:
+            from distributed import Client, as_completed
+        except ImportError:  # pragma: no cover - depends on the installation
+            raise ParameterError(
+                "--scheduler", scheduler, "needs dask.distributed: pip install 'antibend[sweep]'"
+            ) from None
+        with Client(scheduler) as client:
+            shared = client.scatter(plan, broadcast=True)
+            futures = {client.submit(evaluate_chunk, shared, t, pure=False): t for t in tasks}
+            for fut in as_completed(futures):
+                store(futures[fut], fut.result())
+    # (shape combos, scaling designs) -> grid order
+    shape_sizes = [plan.axes[i].size for i in plan.shape_axes]
+    scal_sizes = [plan.axes[i].size for i in plan.scaling_axes]
+    order = list(plan.shape_axes) + list(plan.scaling_axes)
+    perm = np.argsort(order)
+
+    def to_grid(arr, extra):
+        arr = arr.reshape(*shape_sizes, *scal_sizes, *extra)
+        return np.transpose(arr, [*perm, *range(len(order), len(order) + len(extra))])
+
+    return SweepResult(
+        axes=plan.axes,
+        natural_frequency_hz=to_grid(flat["natural_frequency_hz"], (nm,)),
+        damped_frequency_hz=to_grid(flat["damped_frequency_hz"], (nm,)),
+        damping_ratio=to_grid(flat["damping_ratio"], (nm,)),
+        mode_label=to_grid(flat["mode_label"], (nm,)),
+        labels=plan.labels,
+        peak_frequency_hz=to_grid(flat["peak_frequency_hz"], ()),
+        peak_magnitude=to_grid(flat["peak_magnitude"], ()),
+        attrs=dict(plan.description),
+    )
+
+
+def sweep(
+    vehicle: Vehicle,
+    axes,
+    bars: str = "beam",
+    model: ModelChoice = ModelChoice(),
+    *,
+    damped: bool = True,
+    n_modes: int | None = None,
+    chunk: int = DEFAULT_CHUNK,
+    scheduler: str | None = None,
+    progress=None,
+) -> SweepResult:
+    """Natural frequencies, damping ratios, labels and the carbody bending peak over a grid.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Base design.
+    axes : sequence of GridAxis or str
+        Grid axes (``KEY=START:STOP:N[:log]`` strings are parsed).
+    bars : {"none", "spring", "beam"}
+        Bars variant.
+    model : ModelChoice
+        Beam model; ``fe`` uses the reduced-order model of :mod:`antibend.rom`.
+    damped : bool
+        Keep damping.
+    n_modes : int, optional
+        Lowest modes to report.
+    chunk : int
+        Designs per batched solve.
+    scheduler : str, optional
+        Address of a running dask.distributed scheduler; None runs here.
+    progress : callable, optional
+        Called with the number of designs finished after each chunk.
+
+    Returns
+    -------
+    SweepResult
+    """
+    axes = [parse_grid(a) if isinstance(a, str) else a for a in axes]
+    plan = plan_sweep(vehicle, axes, bars, model, damped=damped, n_modes=n_modes)
+    return run_sweep(plan, chunk=chunk, scheduler=scheduler, progress=progress)
