@@ -285,6 +285,8 @@ def response_peaks(
             grid.append(fd + width * np.linspace(-8, 8, 81))
     f = np.unique(np.concatenate(grid))
     f = f[(f >= f_min) & (f <= f_max)]
+    # Points closer than rounding would let noise pass for a local maximum.
+    f = f[np.r_[True, np.diff(f) > 1e-9 * f[1:]]]
     omega = 2 * np.pi * f
     mag = np.abs(_transfer_by(system, omega, row[None], u, "auto")[:, 0])
     if quantity == "acceleration":
@@ -297,10 +299,9 @@ def response_peaks(
     peaks = []
     for i in np.flatnonzero((mag[1:-1] > mag[:-2]) & (mag[1:-1] >= mag[2:])) + 1:
         lo, hi = omega[i - 1], omega[i + 1]
-        if slope(lo) > 0 > slope(hi):
-            w = brentq(slope, lo, hi, xtol=1e-13 * hi, rtol=1e-14)
-        else:  # flat to rounding: the grid point is the maximum
-            w = omega[i]
+        if not slope(lo) > 0 > slope(hi):
+            continue  # no stationary point between the neighbours: a ripple of rounding, not a peak
+        w = brentq(slope, lo, hi, xtol=1e-13 * hi, rtol=1e-14)
         h, _ = _response_and_slope(system, w, row, u, quantity)
         peaks.append(Peak(float(w / (2 * np.pi)), float(abs(h)), name))
     return peaks
