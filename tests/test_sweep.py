@@ -1,0 +1,240 @@
+"""Batched sweeps against single-design runs; the reduced-order FE model; outputs and CLI errors."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from antibend.analysis import natural_modes
+from antibend.cli import main
+from antibend.config import update_vehicle
+from antibend.models import build_system
+from antibend.parameters import ParameterError
+from antibend.presets import reference_vehicle
+from antibend.rom import reduce_system
+from antibend.studies import ModelChoice, carbody_bending_peak, with_fastening
+from antibend.sweep import parse_grid, plan_sweep, run_sweep, sweep
+
+GRID = [
+    "fastening.vertical_stiffness=1e4:1e11:6:log",
+    "fastening.longitudinal_factor=0.5:5:3",
+    "bars.length=5.28:8.48:3",
+]
+
+
+@pytest.fixture(scope="module")
+def vehicle():
+    return reference_vehicle()
+
+
+@pytest.fixture(scope="module")
+def result(vehicle):
+    return sweep(vehicle, GRID, chunk=7)  # a small chunk: several chunks per shape combination
+
+
+def _design(result, idx):
+    return {a.key: float(a.values[i]) for a, i in zip(result.axes, idx)}
+
+
+def _sample(result, n=8):
+    rng = np.random.default_rng(2024)
+    picks = {tuple(0 for _ in result.axes), tuple(a.size - 1 for a in result.axes)}
+    while len(picks) < n:
+        picks.add(tuple(int(rng.integers(a.size)) for a in result.axes))
+    return sorted(picks)
+
+
+def test_stiffness_axes_scale_and_length_axis_changes_shape(vehicle):
+    plan = plan_sweep(vehicle, [parse_grid(g) for g in GRID])
+    assert [plan.axes[i].key for i in plan.scaling_axes] == [
+        "fastening.vertical_stiffness",
+        "fastening.longitudinal_factor",
+    ]
+    assert [plan.axes[i].key for i in plan.shape_axes] == ["bars.length"]
+
+
+def test_parts_sum_to_the_matrices(vehicle):
+    s = build_system(vehicle, "beam", "modal", modes=2)
+    n = s.n_dof
+    for kind, ref in (("mass", s.mass), ("damping", s.damping), ("stiffness", s.stiffness)):
+        total = sum(v for k, _, v in s.terms() if k == kind)
+        np.testing.assert_array_equal(total[:n, :n], ref)
+    np.testing.assert_array_equal(-sum(v for k, _, v in s.terms() if k == "stiffness")[:n, n:], s.input_stiffness)
+
+
+def test_sweep_equals_single_design_runs(vehicle, result):
+    assert result.natural_frequency_hz.shape == (6, 3, 3, 6)
+    for idx in _sample(result):
+        system = build_system(update_vehicle(vehicle, _design(result, idx)), "beam")
+        modes = natural_modes(system)
+        # natural_modes's plain eigh carries ~eps·ω_max²/ω² (1.4e-9 at 100 GN/m); the sweep refines by
+        # Rayleigh quotients, so the two agree to that, and the damped poles to ~1e-10.
+        np.testing.assert_allclose(result.natural_frequency_hz[idx], modes.natural_frequency_hz, rtol=1e-8)
+        np.testing.assert_allclose(result.damped_frequency_hz[idx], modes.damped_frequency_hz, rtol=1e-9)
+        np.testing.assert_allclose(result.damping_ratio[idx], modes.damping_ratio, rtol=1e-8)
+        assert list(result.label_of(idx)) == list(modes.label)
+        peak = carbody_bending_peak(system)
+        assert result.peak_frequency_hz[idx] == pytest.approx(peak.frequency_hz, rel=1e-10)
+        assert result.peak_magnitude[idx] == pytest.approx(peak.magnitude, rel=1e-9)
+
+
+def test_table3_designs(vehicle):
+    """The 20 designs of the article's Table 3 as one sweep, against carbody_bending_peak."""
+    res = sweep(vehicle, ["fastening.vertical_stiffness=1e8:1e11:4:log", "fastening.longitudinal_factor=0.5:5:4"])
+    for i, kz in enumerate(res.axes[0].values):
+        for j, factor in enumerate(res.axes[1].values):
+            system = build_system(with_fastening(vehicle, vertical_stiffness=kz, longitudinal_factor=factor), "beam")
+            assert res.peak_frequency_hz[i, j] == pytest.approx(carbody_bending_peak(system).frequency_hz, rel=1e-10)
+
+
+def test_undamped_sweep_peaks_are_the_poles(vehicle):
+    res = sweep(vehicle, ["fastening.vertical_stiffness=1e6:1e10:3:log"], damped=False)
+    for i, kz in enumerate(res.axes[0].values):
+        system = build_system(with_fastening(vehicle, vertical_stiffness=kz), "beam", damped=False)
+        peak = carbody_bending_peak(system)
+        assert res.peak_frequency_hz[i] == pytest.approx(peak.frequency_hz, rel=1e-9)
+        assert math.isinf(res.peak_magnitude[i])
+        np.testing.assert_allclose(res.damping_ratio[i], 0.0)
+
+
+@pytest.mark.parametrize("bars", ["none", "spring"])
+def test_other_bars_variants(vehicle, bars):
+    res = sweep(vehicle, ["suspension.vertical_stiffness=0.6e6:2.4e6:3", "carbody.bending_stiffness=2e9:4e9:2"], bars)
+    for idx in _sample(res, 4):
+        system = build_system(update_vehicle(vehicle, _design(res, idx)), bars)
+        np.testing.assert_allclose(res.natural_frequency_hz[idx], natural_modes(system).natural_frequency_hz, rtol=1e-9)
+        assert res.peak_frequency_hz[idx] == pytest.approx(carbody_bending_peak(system).frequency_hz, rel=1e-10)
+
+
+@pytest.mark.parametrize(
+    ("kz", "factor", "bars"),
+    [(1e4, math.inf, "beam"), (1e7, 0.5, "beam"), (1e10, 2.0, "beam"), (1e11, math.inf, "beam"), (1e10, 1.0, "none")],
+)
+def test_reduced_fe_keeps_the_carbody_bending_frequency(vehicle, kz, factor, bars):
+    """Craig–Bampton against the full FE model (default mesh): within 0.05 % (issue target)."""
+    full = build_system(with_fastening(vehicle, vertical_stiffness=kz, longitudinal_factor=factor), bars, "fe")
+    reduced = reduce_system(full)
+    assert reduced.n_dof < full.n_dof / 2
+    mf, mr = natural_modes(full), natural_modes(reduced)
+    f_full = mf.natural_frequency_hz[mf.find("carbody bending")]
+    f_red = mr.natural_frequency_hz[mr.find("carbody bending")]
+    assert abs(f_red / f_full - 1) < 5e-4
+    # A Ritz reduction can only raise the frequencies (Rayleigh–Ritz bound), up to eigen-solver rounding.
+    low = mf.natural_frequency_hz < 100
+    assert np.all(mr.natural_frequency_hz[: low.sum()] >= mf.natural_frequency_hz[low] * (1 - 1e-8))
+
+
+def test_reduced_fe_is_exact_in_statics(vehicle):
+    """Constraint modes make the reduction exact at 0 Hz (H = 1 under a symmetric bogie motion)."""
+    from antibend.analysis import frequency_response
+
+    reduced = reduce_system(build_system(vehicle, "beam", "fe"))
+    h = frequency_response(reduced, [0.0], ["carbody centre", "bars middle"]).values[0]
+    np.testing.assert_allclose(h, 1.0, rtol=1e-9)
+
+
+def test_fe_sweep_equals_reduced_single_runs(vehicle):
+    res = sweep(vehicle, ["fastening.vertical_stiffness=1e6:1e10:2:log"], model=ModelChoice("fe", elements=12))
+    for i, kz in enumerate(res.axes[0].values):
+        full = build_system(with_fastening(vehicle, vertical_stiffness=kz), "beam", "fe", elements=12)
+        red = reduce_system(full)
+        modes = natural_modes(red)
+        n = res.natural_frequency_hz.shape[-1]
+        np.testing.assert_allclose(res.natural_frequency_hz[i], modes.natural_frequency_hz[:n], rtol=1e-8)
+        assert res.peak_frequency_hz[i] == pytest.approx(carbody_bending_peak(red).frequency_hz, rel=1e-9)
+        bending = carbody_bending_peak(full).frequency_hz
+        assert res.peak_frequency_hz[i] == pytest.approx(bending, rel=5e-4)
+
+
+def test_dask_local_cluster_gives_the_same_numbers(vehicle):
+    distributed = pytest.importorskip("distributed")
+    plan = plan_sweep(vehicle, [parse_grid(g) for g in GRID[:2]])
+    local = run_sweep(plan, chunk=5)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as c:
+        remote = run_sweep(plan, chunk=5, scheduler=c.scheduler_address)
+    for name in ("natural_frequency_hz", "damping_ratio", "peak_frequency_hz", "mode_label"):
+        np.testing.assert_array_equal(getattr(remote, name), getattr(local, name))
+
+
+@pytest.mark.parametrize("suffix", [".nc", ".csv"])
+def test_cli_writes_files_that_load_back(tmp_path, capsys, suffix):
+    xr = pytest.importorskip("xarray")
+    out = tmp_path / f"grid{suffix}"
+    code = main(
+        [
+            "sweep",
+            "--grid",
+            "fastening.vertical_stiffness=1e6:1e10:3:log",
+            "--grid",
+            "fastening.longitudinal_factor=1:5:2",
+            "--out",
+            str(out),
+            "--quiet",
+        ]
+    )
+    assert code == 0, capsys.readouterr().err
+    if suffix == ".nc":
+        ds = xr.open_dataset(out, engine="scipy")
+        ds.load()
+        ds.close()
+    else:
+        import pandas as pd
+
+        frame = pd.read_csv(out).set_index(["fastening.vertical_stiffness", "fastening.longitudinal_factor", "mode"])
+        ds = frame.to_xarray()
+    assert ds["natural_frequency_hz"].dims == ("fastening.vertical_stiffness", "fastening.longitudinal_factor", "mode")
+    assert ds["natural_frequency_hz"].shape == (3, 2, 6)
+    assert np.all(np.diff(ds["natural_frequency_hz"].values, axis=-1) > 0)  # modes ascending
+    np.testing.assert_allclose(ds["fastening.vertical_stiffness"].values, [1e6, 1e8, 1e10])
+    system = build_system(with_fastening(reference_vehicle(), vertical_stiffness=1e8, longitudinal_factor=5.0))
+    peak = ds["peak_frequency_hz"].values[1, 1]
+    if suffix == ".csv":
+        peak = peak[0]
+    assert peak == pytest.approx(carbody_bending_peak(system).frequency_hz, rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--grid", "fastening.vertical_stifness=1:2:3"], "did you mean fastening.vertical_stiffness"),
+        (["--grid", "fastening.vertical_stiffness=a:2:3"], "START and STOP must be numbers"),
+        (["--grid", "fastening.vertical_stiffness=1e6:1e7:0"], "N must be a whole number >= 1"),
+        (["--grid", "fastening.vertical_stiffness=1e6:1e7:2.5"], "N must be a whole number >= 1"),
+        (["--grid", "fastening.vertical_stiffness=0:1e7:3:log"], "log grid needs START > 0"),
+        (["--grid", "fastening.vertical_stiffness=1e6:1e7:3:lin"], "must be KEY=START:STOP:N"),
+        (["--grid", "fastening.vertical_stiffness"], "must be KEY=START:STOP:N"),
+        (["--grid", "fastening.vertical_stiffness=1e6:inf:3"], "finite"),
+        (["--grid", "bars.length=5:30:3"], "bars.length"),
+        (["--grid", "fastening.vertical_stiffness=1:2:2", "--grid", "fastening.vertical_stiffness=1:2:2"], "one axis"),
+    ],
+)
+def test_cli_errors_are_one_line(tmp_path, capsys, args, message):
+    out = tmp_path / "s.nc"
+    assert main(["sweep", *args, "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+    assert not out.exists()
+
+
+def test_cli_rejects_unknown_format(tmp_path, capsys):
+    assert main(["sweep", "--grid", "fastening.vertical_stiffness=1:2:2", "--out", str(tmp_path / "s.txt")]) == 2
+    assert ".nc" in capsys.readouterr().err
+
+
+def test_parse_grid_values():
+    np.testing.assert_allclose(parse_grid("bars.length=5:6:3").values, [5.0, 5.5, 6.0])
+    np.testing.assert_allclose(parse_grid("fastening.vertical_stiffness=1e6:1e8:3:log").values, [1e6, 1e7, 1e8])
+    np.testing.assert_allclose(parse_grid("bars.length=5:6:1").values, [5.0])
+    with pytest.raises(ParameterError):
+        parse_grid("nosuch.key=1:2:3")
+
+
+def test_cli_names_a_missing_extra(tmp_path, capsys, monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "xarray", None)  # import xarray now raises ImportError
+    assert main(["sweep", "--grid", "fastening.vertical_stiffness=1:2:2", "--out", str(tmp_path / "s.nc")]) == 2
+    err = capsys.readouterr().err
+    assert "antibend[sweep]" in err and err.count("\n") == 1
