@@ -238,6 +238,13 @@ def _hermite(xi: np.ndarray, h: float, derivative: int) -> np.ndarray:
     return np.column_stack([(-6 * s + 6 * s**2) / h, 1 - 4 * s + 3 * s**2, (6 * s - 6 * s**2) / h, -2 * s + 3 * s**2])
 
 
+#: Cubic Hermite Euler–Bernoulli element on [0, h], DOFs (w1, h t1, w2, h t2): consistent mass
+#: ``rho h / 420 *`` and stiffness ``EI / h^3 *`` these (Przemieniecki, *Theory of Matrix
+#: Structural Analysis*, McGraw-Hill, 1968, beam element stiffness and consistent mass).
+_HERMITE_MASS = np.array([[156, 22, 54, -13], [22, 4, 13, -3], [54, 13, 156, -22], [-13, -3, -22, 4]], float)
+_HERMITE_STIFFNESS = np.array([[12, 6, -12, 6], [6, 4, -6, 2], [-12, -6, 12, -6], [6, 2, -6, 4]], float)
+
+
 @dataclass(frozen=True, eq=False)
 class FiniteElementBeam(Body):
     r"""Free–free Euler–Bernoulli beam meshed with cubic Hermite elements.
@@ -295,38 +302,18 @@ class FiniteElementBeam(Body):
         return tuple(f"{kind} {i}" for i in range(len(self.nodes)) for kind in ("w", "theta"))
 
     def _assemble(self, kind: str) -> np.ndarray:
-        n = 2 * len(self.nodes)
-        out = np.zeros((n, n))
-        rho, ei = self.mass / self.length, self.bending_stiffness
-        for e, h in enumerate(np.diff(self.nodes)):
-            if kind == "mass":
-                ke = (
-                    rho
-                    * h
-                    / 420
-                    * np.array(
-                        [
-                            [156, 22 * h, 54, -13 * h],
-                            [22 * h, 4 * h * h, 13 * h, -3 * h * h],
-                            [54, 13 * h, 156, -22 * h],
-                            [-13 * h, -3 * h * h, -22 * h, 4 * h * h],
-                        ]
-                    )
-                )
-            else:
-                ke = (
-                    ei
-                    / h**3
-                    * np.array(
-                        [
-                            [12, 6 * h, -12, 6 * h],
-                            [6 * h, 4 * h * h, -6 * h, 2 * h * h],
-                            [-12, -6 * h, 12, -6 * h],
-                            [6 * h, 2 * h * h, -6 * h, 4 * h * h],
-                        ]
-                    )
-                )
-            out[2 * e : 2 * e + 4, 2 * e : 2 * e + 4] += ke
+        """Consistent mass (``kind="mass"``) or stiffness matrix, all elements at once."""
+        h = np.diff(self.nodes)
+        scale = np.ones((len(h), 4))
+        scale[:, 1::2] = h[:, None]  # rotation DOFs carry a length: D = diag(1, h, 1, h)
+        if kind == "mass":
+            blocks = (self.mass / self.length * h / 420)[:, None, None] * _HERMITE_MASS
+        else:
+            blocks = (self.bending_stiffness / h**3)[:, None, None] * _HERMITE_STIFFNESS
+        blocks = scale[:, :, None] * blocks * scale[:, None, :]
+        dofs = 2 * np.arange(len(h))[:, None] + np.arange(4)
+        out = np.zeros((2 * len(self.nodes),) * 2)
+        np.add.at(out, (dofs[:, :, None], dofs[:, None, :]), blocks)
         return out
 
     @cached_property

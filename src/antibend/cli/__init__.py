@@ -12,6 +12,7 @@ import click
 
 from ..parameters import ParameterError
 from . import comfort, core, sweep  # noqa: F401  (register comfort, sweep; modes, frf, reproduce, params)
+from . import convergence  # noqa: F401  (registers convergence)
 from .common import cli
 
 __all__ = ["cli", "main"]

@@ -1,0 +1,179 @@
+"""The command ``convergence``: is one bending mode enough?"""
+
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+
+import click
+
+from .._io import atomic_write, ensure_writable_dir
+from .common import cli, parameter_options
+
+__all__ = ["convergence", "convergence_figure", "convergence_markdown"]
+
+_STUDY_COLOURS = {"reference": "k", "fastening": "tab:blue", "longitudinal": "tab:orange", "bar length": "tab:green"}
+
+
+def _fmt(x, spec: str) -> str:
+    return "" if x is None or (isinstance(x, float) and not math.isfinite(x)) else format(x, spec)
+
+
+def convergence_figure(result):
+    """Log–log relative error of the carbody bending and the bars' modes against ``h`` and ``N``."""
+    import numpy as np
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(10, 7.5), layout="constrained")
+    axes = fig.subplots(2, 2)
+    panels = [
+        (axes[0, 0], "fe", ("carbody bending",), "carbody bending, finite elements"),
+        (axes[0, 1], "modal", ("carbody bending",), "carbody bending, N free–free modes per beam"),
+        (axes[1, 0], "fe", ("bars bounce", "bars bending"), "bars' modes, finite elements"),
+        (axes[1, 1], "modal", ("bars bounce", "bars bending"), "bars' modes, N free–free modes per beam"),
+    ]
+    cases = list(dict.fromkeys(r["case"] for r in result.rows))
+    for ax, model, modes, title in panels:
+        key = "h_m" if model == "fe" else "modes"
+        xs = []
+        for case in cases:
+            for mode, style in zip(modes, ("-", "--")):
+                rows = [r for r in result.rows if (r["case"], r["model"], r["mode"]) == (case, model, mode)]
+                x = np.array([r[key] for r in rows], float)
+                e = np.abs([r["relative_error"] for r in rows])
+                ok = np.isfinite(e) & (e > 0)
+                if ok.sum() < 2:
+                    continue
+                study = rows[0]["study"]
+                ax.loglog(
+                    x[ok],
+                    e[ok],
+                    style,
+                    marker=".",
+                    color=_STUDY_COLOURS[study],
+                    lw=1.6 if study == "reference" else 0.6,
+                )
+                xs.append(x[ok])
+        if xs:
+            x = np.concatenate(xs)
+            lo, hi = x.min(), x.max()
+            guide = np.array([lo, hi])
+            if model == "fe":
+                ax.loglog(guide, 1e-4 * (guide / hi) ** 4, ":", color="grey", lw=1.5, label="slope h⁴")
+            else:
+                ax.loglog(guide, 1e-1 * (guide / lo) ** -1.0, ":", color="grey", lw=1.5, label="slope N⁻¹")
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel("largest element length h [m]" if model == "fe" else "bending modes per beam N")
+        ax.set_ylabel(f"|f / f_ref − 1| (ref: FE, {result.reference_elements} carbody elements)")
+        ax.grid(True, which="both", alpha=0.3)
+    for study, colour in _STUDY_COLOURS.items():
+        axes[0, 0].plot([], [], color=colour, label=study)
+    axes[1, 0].plot([], [], "k-", label="bars bounce")
+    axes[1, 0].plot([], [], "k--", label="bars bending")
+    for ax in axes.ravel():
+        ax.legend(fontsize=7)
+    fig.suptitle("Convergence of the undamped natural frequencies (studies of the article)", fontsize=11)
+    return fig
+
+
+def convergence_markdown(vehicle, result, summary, elapsed: float) -> str:
+    """The Markdown summary of a convergence run."""
+    import numpy as np
+
+    from ..convergence import ELEMENTS, MODES
+    from ..models import DEFAULT_ELEMENTS
+
+    default = np.array([s["default_error"] for s in summary], float)
+    fe_orders = np.array([s["fe_order"] for s in summary], float)
+    modal_orders = np.array([s["modal_order"] for s in summary], float)
+    paper = np.abs([s["paper_error"] for s in summary])
+    modal = np.abs([s["modal_error"] for s in summary])
+    studies = list(dict.fromkeys(s["study"] for s in summary))
+    worst = float(np.nanmax(np.abs(default)))
+    lines = [
+        "# Is one bending mode enough? Convergence of the carbody bending frequency",
+        "",
+        f"Vehicle: `{vehicle.name}`. {len(summary)} cases from the studies: {', '.join(studies)} "
+        f"(run in {elapsed:.0f} s). Reference for every error: the finite-element model with "
+        f"{result.reference_elements} carbody elements (same element size on the bars). "
+        f"Finite-element meshes: {', '.join(map(str, ELEMENTS))} and the default {DEFAULT_ELEMENTS} "
+        f"carbody elements; modal models: N = {', '.join(map(str, MODES))} bending modes per beam "
+        "(N = 1 is the article's model). Frequencies are undamped natural frequencies.",
+        "",
+        "## Findings",
+        "",
+        f"* Default mesh ({DEFAULT_ELEMENTS} carbody elements): largest relative error of the carbody "
+        f"bending frequency over all cases {worst:.2e} "
+        f"({'within' if worst <= 1e-4 else 'NOT within'} the 0.01 % target).",
+        f"* Observed order of the finite elements (fit of log error against log h, meshes of "
+        f"{min(ELEMENTS)}–{max(ELEMENTS)} elements): median {np.nanmedian(fe_orders):.2f}, range "
+        f"{np.nanmin(fe_orders):.2f}–{np.nanmax(fe_orders):.2f} (theory for cubic Hermite elements: 4).",
+        f"* The article's one-mode model: relative error of the carbody bending frequency from "
+        f"{np.nanmin(paper):.2e} to {np.nanmax(paper):.2e} (median {np.nanmedian(paper):.2e}).",
+        f"* The modal model converges only algebraically, error ∝ N^-q with q median "
+        f"{np.nanmedian(modal_orders):.2f} (range {np.nanmin(modal_orders):.2f}–{np.nanmax(modal_orders):.2f}); "
+        f"with N = {max(MODES)} modes per beam the error is still up to {np.nanmax(modal):.2e}: the bars' "
+        "concentrated moments put a jump in the carbody's curvature that smooth free–free modes "
+        "resolve slowly, while the mesh has a node at every connection.",
+        "",
+        "## Carbody bending frequency per case",
+        "",
+        "| case | study | converged [Hz] | article's model [Hz] | its error | "
+        f"N = {max(MODES)} error | FE {DEFAULT_ELEMENTS} el. error | FE order | modal order |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for s in summary:
+        lines.append(
+            f"| {s['case']} | {s['study']} | {_fmt(s['reference_hz'], '.5f')} | {_fmt(s['paper_hz'], '.4f')} | "
+            f"{_fmt(s['paper_error'], '+.2%')} | {_fmt(s['modal_error'], '+.2e')} | "
+            f"{_fmt(s['default_error'], '+.1e')} | {_fmt(s['fe_order'], '.2f')} | {_fmt(s['modal_order'], '.2f')} |"
+        )
+    lines += [
+        "",
+        "## Files",
+        "",
+        "* `convergence.png`: relative error against element size and mode count (log–log).",
+        "* `convergence.csv`: every case, model, resolution and mode (frequency, reference, error).",
+        "* `orders.csv`: the fitted order per case, model and mode.",
+        "* `summary.csv`: the table above.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+@cli.command()
+@parameter_options
+@click.option(
+    "--out", "out", type=click.Path(file_okay=False), default="convergence", show_default=True, help="Output folder."
+)
+@click.option(
+    "--study",
+    "studies",
+    multiple=True,
+    type=click.Choice(["reference", "fastening", "longitudinal", "bar length"]),
+    help="Groups of cases to run (repeatable; default all): reference cases, Figs. 7–11, Table 3, Fig. 13.",
+)
+def convergence(vehicle, out, studies):
+    """Carbody bending and bars' frequencies against mode count and element size."""
+    from threadpoolctl import threadpool_limits
+
+    from ..convergence import CONVERGENCE_STUDIES, case_summary, convergence_study, study_cases
+    from ..plotting import save_png
+    from ..report import csv_text
+
+    folder = Path(ensure_writable_dir(out))
+    start = time.perf_counter()
+    with threadpool_limits(1):  # small dense matrices: threads only add overhead
+        cases = study_cases(vehicle, studies or CONVERGENCE_STUDIES)
+        result = convergence_study(vehicle, cases, progress=lambda m: click.echo(f"  {m}", err=True))
+    summary = case_summary(result)
+    elapsed = time.perf_counter() - start
+    rows, orders = result.to_pandas()
+    atomic_write(folder / "convergence.csv", rows.to_csv(index=False, float_format="%.12g"))
+    atomic_write(folder / "orders.csv", orders.to_csv(index=False, float_format="%.6g"))
+    header = list(summary[0]) if summary else []
+    atomic_write(folder / "summary.csv", csv_text(header, [[s[k] for k in header] for s in summary]))
+    save_png(convergence_figure(result), folder / "convergence.png")
+    atomic_write(folder / "convergence.md", convergence_markdown(vehicle, result, summary, elapsed))
+    click.echo(f"wrote {folder}/convergence.md, convergence.png and the tables in {elapsed:.1f} s")

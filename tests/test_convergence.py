@@ -1,0 +1,94 @@
+"""Convergence of the carbody bending frequency, and ``antibend convergence``."""
+
+from __future__ import annotations
+
+import csv
+import math
+
+import numpy as np
+import pytest
+from threadpoolctl import threadpool_limits
+
+from antibend.cli import main
+from antibend.convergence import (
+    CONVERGENCE_STUDIES,
+    case_summary,
+    convergence_study,
+    mode_frequencies,
+    observed_order,
+    study_cases,
+)
+from antibend.models import DEFAULT_ELEMENTS, build_system
+from antibend.presets import reference_vehicle
+
+
+@pytest.fixture(autouse=True, scope="module")
+def _one_blas_thread():
+    with threadpool_limits(1):
+        yield
+
+
+def test_observed_order_of_a_power_law():
+    h = np.array([1.0, 0.5, 0.25, 0.125])
+    assert observed_order(h, 3.0 * h**4) == pytest.approx(4.0, rel=1e-12)
+    assert observed_order([1, 2, 4], [1.0, 0.5, 0.25]) == pytest.approx(-1.0, rel=1e-12)
+    assert math.isnan(observed_order([1.0, 2.0], [0.0, math.nan]))
+
+
+def test_study_cases_cover_every_configuration_once():
+    cases = study_cases(reference_vehicle())
+    keys = [(c.bars, c.vehicle) for c in cases]
+    assert len(set(keys)) == len(keys)
+    # 3 reference cases; 8 k_z at K = inf (one is the built-in fastening); the 20 of Table 3
+    # (its K = inf row already listed); the 10 of the length study (l = 5.28 m already listed).
+    assert len(cases) == 3 + 7 + 16 + 8
+    assert {c.study for c in cases} == set(CONVERGENCE_STUDIES)
+
+
+def test_default_mesh_converges_carbody_bending_to_0_01_percent_in_every_study():
+    """Evidence for DEFAULT_ELEMENTS: every case of the reference cases and the §7 studies."""
+    worst = 0.0
+    for case in study_cases(reference_vehicle()):
+        default = mode_frequencies(build_system(case.vehicle, case.bars, "fe"))["carbody bending"]
+        fine = mode_frequencies(build_system(case.vehicle, case.bars, "fe", elements=2 * DEFAULT_ELEMENTS))
+        # With an h^4 error the doubled mesh keeps 1/16 of it: error(default) ≈ 16/15 |f - f_fine|.
+        worst = max(worst, 16 / 15 * abs(default / fine["carbody bending"] - 1))
+    assert worst < 1e-4
+
+
+def test_fe_order_is_four_and_modal_model_converges_slowly():
+    cases = study_cases(reference_vehicle(), ["reference"])
+    result = convergence_study(reference_vehicle(), cases, modes=(1, 5, 9, 17))
+    summary = {s["case"]: s for s in case_summary(result)}
+    for s in summary.values():
+        # Strang & Fix §6.3: O(h^4) for cubic Hermite elements with nodes at the loads.
+        assert s["fe_order"] == pytest.approx(4.0, abs=0.5)
+        assert abs(s["default_error"]) < 1e-4
+    # With bars, the article's one-mode model is over-stiff by more than 30 % ...
+    assert summary["spring model"]["paper_error"] > 0.3
+    assert summary["bars as beams, built-in fastening"]["paper_error"] > 0.3
+    # ... and the modal model converges algebraically (order about 1), not like the mesh.
+    assert 0.5 < summary["spring model"]["modal_order"] < 2.0
+    # Without bars one mode is already close (the suspension forces are the only loads).
+    assert abs(summary["no bars"]["paper_error"]) < 1e-4
+
+
+def test_cli_convergence_writes_its_files(tmp_path, capsys):
+    out = tmp_path / "conv"
+    assert main(["convergence", "--out", str(out), "--study", "reference"]) == 0
+    for name in ("convergence.csv", "orders.csv", "summary.csv", "convergence.png", "convergence.md"):
+        assert (out / name).stat().st_size > 0
+    with open(out / "summary.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert [r["case"] for r in rows] == ["no bars", "spring model", "bars as beams, built-in fastening"]
+    text = (out / "convergence.md").read_text()
+    assert "Observed order" in text and "within the 0.01 % target" in text
+    assert (out / "convergence.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_cli_convergence_bad_output_is_one_line(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    assert main(["convergence", "--out", str(blocker / "sub")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
