@@ -124,3 +124,17 @@ def test_peaks_unchanged_by_modal_bracketing():
         w = 2 * np.pi * p.frequency_hz
         mags = np.abs(frequency_response(system, [p.frequency_hz * (1 - 1e-7), p.frequency_hz * (1 + 1e-7)]).values)
         assert np.all(mags[:, 0] <= p.magnitude * (1 + 1e-12)), w
+
+
+def test_numpy_and_numexpr_sums_agree(monkeypatch):
+    """The fused (numexpr) and the chunked numpy evaluation of the same pole–residue form."""
+    import antibend.fast as fast
+
+    system = build_system(with_fastening(reference_vehicle(), longitudinal_factor=2.0), "beam", "modal", modes=2)
+    pts, _ = _resolve_points(system, ["carbody centre", "bars middle"])
+    form = pole_residue(system, system.output_rows(pts), np.array([1.0, -0.5]))
+    w = 2 * np.pi * np.geomspace(0.1, 100.0, 3000)
+    fused = form.evaluate(w)
+    monkeypatch.setattr(fast, "_numexpr", lambda: None)
+    plain = form.evaluate(w, chunk=256)
+    np.testing.assert_allclose(fused, plain, rtol=1e-12, atol=1e-14 * np.abs(plain).max())

@@ -56,6 +56,24 @@ __all__ = ["PoleResidue", "modal_transfer", "pole_residue", "undamped_modes"]
 
 #: Frequencies per evaluation chunk (keeps the work arrays in cache).
 CHUNK_FREQUENCIES = 4096
+#: Frequencies per numexpr call (bounds the temporaries to a few tens of MB).
+_NUMEXPR_CHUNK = 1_000_000
+
+
+def _lit(x) -> str:
+    """A float as an exact numexpr literal."""
+    return repr(float(x))
+
+
+def _numexpr():
+    """The numexpr module if installed (optional: the ``fast`` extra), else None."""
+    try:
+        import numexpr
+    except ImportError:
+        return None
+    return numexpr
+
+
 #: Largest ``||V V^{-1} - I||`` for which the modal form is trusted.
 _EIGENVECTOR_TOLERANCE = 1e-9
 
@@ -106,10 +124,48 @@ class PoleResidue:
         a0 = np.abs(lu) ** 2
         return alpha, beta, a1, a0, lam[real].real, np.real(res[real])
 
+    def _expressions(self) -> list[tuple[str, str]]:
+        """For each output, numexpr expressions of ``Re H`` and ``Im H / w`` in ``t = w²``.
+
+        Pairs whose largest possible contribution, ``|R|/|Re λ|`` at the pole, is
+        below 1e-14 of the static scale ``Σ|R_k|/|λ_k|`` are left out (the residues
+        of modes the output or the input does not see, zero but for rounding).
+        """
+        alpha, beta, a1, a0, real_poles, real_res = self._pairs()
+        scale = np.sum(np.abs(self.residues) / np.maximum(np.abs(self.poles), 1e-300)[:, None], axis=0)
+        lam = self.poles[self.poles.imag > 1e-12 * np.maximum(np.abs(self.poles), 1.0)]
+        res = self.residues[self.poles.imag > 1e-12 * np.maximum(np.abs(self.poles), 1.0)]
+        out = []
+        for o in range(self.n_outputs):
+            seen = np.abs(res[:, o]) > 1e-14 * np.abs(lam.real) * scale[o]
+            re, im = ["0.0"], ["0.0"]
+            for j in np.flatnonzero(seen):
+                x, d = f"({_lit(a0[j])} - t)", f"(({_lit(a0[j])} - t)**2 + {_lit(a1[j] ** 2)} * t)"
+                re.append(f"({_lit(alpha[j, o])} * {x} + {_lit(a1[j] * beta[j, o])} * t) / {d}")
+                im.append(f"({_lit(beta[j, o])} * {x} - {_lit(a1[j] * alpha[j, o])}) / {d}")
+            for p, r in zip(real_poles, real_res[:, o]):
+                re.append(f"({_lit(-r * p)}) / ({_lit(p * p)} + t)")
+                im.append(f"({_lit(-r)}) / ({_lit(p * p)} + t)")
+            out.append((" + ".join(re), " + ".join(im)))
+        return out
+
     def evaluate(self, omega, chunk: int = CHUNK_FREQUENCIES) -> np.ndarray:
-        """:math:`H(i\\omega)` at angular frequencies ``omega`` [rad/s], shape (n_freq, n_outputs)."""
+        """:math:`H(i\\omega)` at angular frequencies ``omega`` [rad/s], shape (n_freq, n_outputs).
+
+        With numexpr installed the damped sum is evaluated as one fused,
+        multi-threaded expression per output; otherwise in cache-sized numpy chunks.
+        """
         omega = np.ascontiguousarray(np.atleast_1d(np.asarray(omega, dtype=float)))
         out = np.empty((omega.size, self.n_outputs), dtype=complex)
+        if not self.undamped and _numexpr() is not None:
+            ne = _numexpr()
+            for o, (re, im) in enumerate(self._expressions()):
+                for start in range(0, omega.size, _NUMEXPR_CHUNK):
+                    w = omega[start : start + _NUMEXPR_CHUNK]
+                    t = w * w
+                    out[start : start + _NUMEXPR_CHUNK, o].real = ne.evaluate(re, local_dict={"t": t})
+                    out[start : start + _NUMEXPR_CHUNK, o].imag = ne.evaluate(im, local_dict={"t": t}) * w
+            return out
         if self.undamped:
             wn2, gain = self.omega_n**2, self.modal_gain
             for start in range(0, omega.size, chunk):
