@@ -217,3 +217,74 @@ def test_cli_modes_fe_spring_json(capsys):
     assert bending["natural_frequency_hz"] == pytest.approx(fine, rel=1e-4)
     assert bending["symmetry"] == "symmetric"
     assert math.isfinite(bending["damping_ratio"]) and 0 < bending["damping_ratio"] < 1
+
+
+def _synthetic(none=8.0, spring=14.0, weak_share=0.05, kinf=(12.0, 13.0, 13.5, 13.6), soft_keep=0.3, lengths=(11, 12)):
+    """Conclusion data of an imaginary model whose behaviour is set by the arguments."""
+    from antibend.studies import LONGITUDINAL_FACTORS, STIFF_FASTENINGS, WEAK_FASTENINGS
+
+    t3 = []
+    for k, f_inf in zip(STIFF_FASTENINGS, kinf):
+        for i, factor in enumerate(LONGITUDINAL_FACTORS):  # inf ... 0.5: falls to soft_keep of the rise
+            share = 1 - (1 - soft_keep) * i / (len(LONGITUDINAL_FACTORS) - 1)
+            t3.append({"vertical_stiffness": k, "K": factor, "peak_frequency_hz": none + share * (f_inf - none)})
+    bar_length = [
+        {"K": factor, "bar_length": length, "peak_frequency_hz": lengths[0] + j * (lengths[1] - lengths[0]) / 4}
+        for factor in (2.0, 5.0)
+        for j, length in enumerate((5.28, 6.08, 6.88, 7.68, 8.48))
+    ]
+    series = [
+        {"vertical_stiffness": k, "bending_hz": none + weak_share * (spring - none), "resonances": 4}
+        for k in WEAK_FASTENINGS
+    ] + [{"vertical_stiffness": k, "bending_hz": f, "resonances": 3} for k, f in zip(STIFF_FASTENINGS, kinf)]
+    return {
+        "none_peak_hz": none,
+        "spring_peak_hz": spring,
+        "none_hz": none,
+        "spring_hz": spring,
+        "spring_resonances": 2,
+        "series": series,
+        "table3": t3,
+        "bar_length": bar_length,
+    }
+
+
+def test_conclusion_verdicts_follow_the_numbers():
+    from antibend.studies import evaluate_conclusions
+
+    good = {c["letter"]: c["models"]["m"]["verdict"] for c in evaluate_conclusions({"m": _synthetic()})}
+    assert good == dict.fromkeys("abcdef", "holds")
+    bad = _synthetic(weak_share=0.9, kinf=(15.0, 13.0, 13.5, 13.6), soft_keep=0.8, lengths=(12, 11))
+    verdicts = {c["letter"]: c["models"]["m"]["verdict"] for c in evaluate_conclusions({"m": bad})}
+    assert verdicts["b"] == "does not hold"  # rises 90 % of the spring model's rise
+    assert verdicts["c"] == "does not hold"  # falls from 100 MN/m to 1 GN/m
+    assert verdicts["d"] == "partly"  # 15 Hz > 14 Hz at 100 MN/m only
+    assert verdicts["e"] == "does not hold"  # keeps 80 % of the rise
+    assert verdicts["f"] == "does not hold"
+    assert verdicts["a"] == "holds"
+
+
+def test_reproduce_report_judges_every_conclusion_in_both_models(tmp_path, capsys):
+    import csv
+
+    assert main(["reproduce", "--out", str(tmp_path)]) == 0
+    report = (tmp_path / "report.md").read_text()
+    assert "## The article's conclusions, model by model" in report
+    for letter in "abcdef":
+        assert f"### ({letter})" in report
+    assert report.count("**article's model (one bending mode per beam):") == 6
+    assert report.count("**finite elements, 40 carbody elements:") == 6
+    with open(tmp_path / "table3_fe.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert list(rows[0]) == ["vertical_stiffness", "K", "peak_frequency_hz"] and len(rows) == 20
+    # (e) re-judged from the written table: falling with K at every k_z, and the report agrees.
+    monotone = []
+    for k in {r["vertical_stiffness"] for r in rows}:
+        f = [float(r["peak_frequency_hz"]) for r in rows if r["vertical_stiffness"] == k]
+        monotone.append(all(b < a for a, b in zip(f, f[1:])))
+    section = report.split("### (e)")[1].split("###")[0]
+    fe_line = next(line for line in section.splitlines() if line.startswith("* **finite elements"))
+    assert ("holds." in fe_line) <= all(monotone)
+    for n in (6, 7, 9, 10, 11, 12, 13):
+        assert (tmp_path / f"fig{n:02d}_fe.csv").stat().st_size > 0
+    assert (tmp_path / "fig08_fe.png").exists()

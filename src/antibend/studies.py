@@ -23,6 +23,7 @@ from .results import FrequencyResponse, Peak
 
 __all__ = [
     "BAR_LENGTHS",
+    "CONCLUSIONS",
     "Curve",
     "Figure",
     "LONGITUDINAL_FACTORS",
@@ -30,7 +31,10 @@ __all__ = [
     "STIFF_FASTENINGS",
     "WEAK_FASTENINGS",
     "bar_length_study",
+    "bending_frequency",
     "carbody_bending_peak",
+    "conclusion_data",
+    "evaluate_conclusions",
     "fastening_series",
     "fourth_resonance_zoom",
     "longitudinal_study",
@@ -294,3 +298,200 @@ def natural_frequency_checks(vehicle: Vehicle, model: ModelChoice = ModelChoice(
             }
         )
     return rows
+
+
+# The article's conclusions ------------------------------------------------------------
+#: The article's conclusions (a)–(f), as restated here from its studies (the article
+#: does not number them; ``shared/spec/model.md`` §7 lists the studies they rest on).
+CONCLUSIONS = {
+    "a": "The bars raise the carbody bending frequency (they stiffen the carbody).",
+    "b": "With weak vertical fastening (k_z <= 10 MN/m) the bars act as dynamic absorbers and add "
+    "resonances, but barely stiffen the carbody.",
+    "c": "Stiffer vertical fastening increases the bending frequency, saturating toward the spring model.",
+    "d": "The bars-as-beams model predicts a lower bending frequency than the spring model (the bars' own "
+    "elasticity and inertia).",
+    "e": "Longitudinal fastening elasticity (smaller K) strongly lowers the bending frequency, i.e. the bars' "
+    "effectiveness.",
+    "f": "Longer bars raise the bending frequency.",
+}
+#: Thresholds that turn the words of the conclusions into tests: "barely stiffens" is a
+#: rise below this share of the spring model's rise; "strongly lowers" leaves the bars
+#: less than this share of their K = inf rise at the softest K; "toward the spring model"
+#: ends within this relative distance of it.
+BARELY_SHARE = 0.1
+STRONG_LOSS_SHARE = 0.5
+SATURATION_GAP = 0.05
+
+
+def bending_frequency(system: System) -> float:
+    """Undamped natural frequency of the lowest mode labelled ``carbody bending`` [Hz]."""
+    modes = natural_modes(system.with_damping(False))
+    return float(modes.natural_frequency_hz[modes.find("carbody bending")])
+
+
+def conclusion_data(vehicle: Vehicle, model: ModelChoice, table3: list[dict], bar_length: list[dict]) -> dict:
+    """The numbers the conclusions (a)–(f) are judged on, for one model.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    model : ModelChoice
+        Beam model.
+    table3, bar_length : list of dict
+        The rows of :func:`longitudinal_study` and :func:`bar_length_study` for ``model``.
+
+    Returns
+    -------
+    dict
+        ``none_peak_hz``, ``spring_peak_hz`` (damped carbody bending peaks of the
+        reference cases), ``none_hz``, ``spring_hz`` (their undamped natural
+        frequencies), ``spring_resonances`` (undamped peaks of ``|H_c(l_c/2)|`` in
+        0.1–100 Hz), ``series`` (per ``k_z`` at ``K = inf``: ``bending_hz``,
+        ``resonances``), and the two tables.
+    """
+    refs = {bars: model.build(vehicle, bars) for bars in ("none", "spring")}
+    data = {
+        "model": model.description,
+        "none_peak_hz": carbody_bending_peak(refs["none"]).frequency_hz,
+        "spring_peak_hz": carbody_bending_peak(refs["spring"]).frequency_hz,
+        "none_hz": bending_frequency(refs["none"]),
+        "spring_hz": bending_frequency(refs["spring"]),
+        "spring_resonances": len(response_peaks(refs["spring"].with_damping(False), "carbody centre", f_min=0.1)),
+        "series": [],
+        "table3": table3,
+        "bar_length": bar_length,
+    }
+    for k in WEAK_FASTENINGS + STIFF_FASTENINGS:
+        s = model.build(with_fastening(vehicle, vertical_stiffness=k, longitudinal_factor=math.inf), "beam", False)
+        data["series"].append(
+            {
+                "vertical_stiffness": k,
+                "bending_hz": bending_frequency(s),
+                "resonances": len(response_peaks(s, "carbody centre", f_min=0.1)),
+            }
+        )
+    return data
+
+
+def _hz(x: float) -> str:
+    return f"{x:.3f} Hz"
+
+
+def _verdict(passed: list[bool]) -> str:
+    return "holds" if all(passed) else ("partly" if any(passed) else "does not hold")
+
+
+def _conclusion(letter: str, d: dict) -> tuple[str, str]:
+    """(verdict, evidence) of one conclusion for one model's data ``d``."""
+    none, spring = d["none_peak_hz"], d["spring_peak_hz"]
+    t3 = d["table3"]
+    kinf = sorted((r for r in t3 if math.isinf(r["K"])), key=lambda r: r["vertical_stiffness"])
+    if letter == "a":
+        rows = t3 + d["bar_length"]
+        low = min(rows, key=lambda r: r["peak_frequency_hz"])
+        passed = [r["peak_frequency_hz"] > none for r in rows]
+        ref = [r for r in kinf if r["vertical_stiffness"] == BAR_LENGTH_FASTENING]
+        text = f"no bars {_hz(none)}; "
+        if ref:
+            f = ref[0]["peak_frequency_hz"]
+            text += f"bars as beams, k_z = 10 GN/m, K = inf: {_hz(f)} ({f / none - 1:+.1%}); "
+        text += (
+            f"lowest of the {len(rows)} bar cases (Table 3, length study) {_hz(low['peak_frequency_hz'])} "
+            f"({low['peak_frequency_hz'] / none - 1:+.1%}); above the no-bars value in {sum(passed)} of {len(rows)}"
+        )
+        return _verdict(passed), text
+    if letter == "b":
+        weak = [r for r in d["series"] if r["vertical_stiffness"] in WEAK_FASTENINGS]
+        rise = d["spring_hz"] - d["none_hz"]
+        share = [(r["bending_hz"] - d["none_hz"]) / rise for r in weak]
+        adds = [r["resonances"] > d["spring_resonances"] for r in weak]
+        barely = [s < BARELY_SHARE for s in share]
+        text = (
+            f"resonances of |H_c(l_c/2)| in 0.1–100 Hz (undamped): spring model {d['spring_resonances']}, "
+            + ", ".join(f"k_z = {_format_stiffness(r['vertical_stiffness'])}: {r['resonances']}" for r in weak)
+            + f"; rise of the bending frequency as a share of the spring model's ({_hz(d['none_hz'])} → "
+            f"{_hz(d['spring_hz'])}): "
+            + ", ".join(f"{s:.0%}" for s in share)
+            + f' ("barely" read as < {BARELY_SHARE:.0%}; the absorber action is judged by the added '
+            "resonances only)"
+        )
+        return _verdict([a and b for a, b in zip(adds, barely)]), text
+    if letter == "c":
+        f = [r["peak_frequency_hz"] for r in kinf]
+        steps = np.diff(f)
+        increasing = bool(np.all(steps > 0))
+        saturating = bool(len(steps) >= 2 and abs(steps[-1]) < abs(steps[0]))
+        gap = f[-1] / spring - 1
+        text = (
+            "Table 3, K = inf: "
+            + ", ".join(f"{_format_stiffness(r['vertical_stiffness'])}: {r['peak_frequency_hz']:.3f}" for r in kinf)
+            + f" Hz; increasing: {'yes' if increasing else 'no'}; steps "
+            + ", ".join(f"{s:+.3f}" for s in steps)
+            + f" Hz; stiffest {gap:+.1%} from the spring model ({_hz(spring)})"
+        )
+        passed = [increasing, saturating, abs(gap) < SATURATION_GAP]
+        return ("holds" if all(passed) else "partly" if increasing else "does not hold"), text
+    if letter == "d":
+        below = [r["peak_frequency_hz"] < spring for r in kinf]
+        text = (
+            f"spring model {_hz(spring)}; bars as beams, K = inf: "
+            + ", ".join(
+                f"{_format_stiffness(r['vertical_stiffness'])}: {r['peak_frequency_hz'] / spring - 1:+.1%}"
+                for r in kinf
+            )
+            + f"; below the spring model in {sum(below)} of {len(below)}"
+        )
+        return _verdict(below), text
+    if letter == "e":
+        passed, parts = [], []
+        for k in sorted({r["vertical_stiffness"] for r in t3}):
+            rows = sorted((r for r in t3 if r["vertical_stiffness"] == k), key=lambda r: -r["K"])
+            f = np.array([r["peak_frequency_hz"] for r in rows])
+            kept = (f[-1] - none) / (f[0] - none)
+            monotone = bool(np.all(np.diff(f) < 0))
+            passed.append(monotone and kept < STRONG_LOSS_SHARE)
+            parts.append(
+                f"{_format_stiffness(k)}: {f[0]:.3f} → {f[-1]:.3f} Hz (K = inf → {rows[-1]['K']:g}), keeps {kept:.0%} "
+                f"of the rise{'' if monotone else ', not monotone in K'}"
+            )
+        text = "; ".join(parts) + f' ("strongly" read as keeping < {STRONG_LOSS_SHARE:.0%})'
+        return _verdict(passed), text
+    if letter == "f":
+        passed, parts = [], []
+        for factor in sorted({r["K"] for r in d["bar_length"]}):
+            rows = sorted((r for r in d["bar_length"] if r["K"] == factor), key=lambda r: r["bar_length"])
+            f = np.array([r["peak_frequency_hz"] for r in rows])
+            passed.append(bool(np.all(np.diff(f) > 0)))
+            parts.append(
+                f"K = {factor:g}: "
+                + ", ".join(f"{r['bar_length']:g} m {r['peak_frequency_hz']:.3f}" for r in rows)
+                + " Hz"
+            )
+        return _verdict(passed), "; ".join(parts)
+    raise KeyError(letter)
+
+
+def evaluate_conclusions(data: dict[str, dict]) -> list[dict]:
+    """Judge the conclusions (a)–(f) on each model's :func:`conclusion_data`.
+
+    Parameters
+    ----------
+    data : dict
+        Model name → :func:`conclusion_data` of that model.
+
+    Returns
+    -------
+    list of dict
+        Per conclusion: ``letter``, ``statement``, and per model name a dict with
+        ``verdict`` (``"holds"``, ``"partly"``, ``"does not hold"``) and ``evidence``
+        (the numbers, as text).
+    """
+    out = []
+    for letter, statement in CONCLUSIONS.items():
+        row = {"letter": letter, "statement": statement, "models": {}}
+        for name, d in data.items():
+            verdict, evidence = _conclusion(letter, d)
+            row["models"][name] = {"verdict": verdict, "evidence": evidence}
+        out.append(row)
+    return out
