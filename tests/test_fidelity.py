@@ -288,3 +288,15 @@ def test_reproduce_report_judges_every_conclusion_in_both_models(tmp_path, capsy
     for n in (6, 7, 9, 10, 11, 12, 13):
         assert (tmp_path / f"fig{n:02d}_fe.csv").stat().st_size > 0
     assert (tmp_path / "fig08_fe.png").exists()
+
+
+def test_fe_damping_ratios_of_proportional_damping_including_overdamped_modes():
+    """C = (mu/E) K on a free beam: every flexible mode has zeta_n = (mu/E) omega_n / 2 exactly,
+    above 1 for the high FE modes (two real poles), not just below it."""
+    mu = 6e-4
+    beam = FiniteElementBeam("beam", 20.0, 3e4, 3e9, mu, 1.0)
+    modes = natural_modes(System((beam,), ()))
+    omega = 2 * np.pi * modes.natural_frequency_hz[2:]
+    np.testing.assert_allclose(modes.damping_ratio[2:], mu * omega / 2, rtol=1e-8)
+    assert np.sum(modes.damping_ratio[2:] > 1) > 10
+    assert np.all(np.isnan(modes.damping_ratio[:2]))  # rigid modes

@@ -112,11 +112,20 @@ def natural_modes(system: System) -> Modes:
         rows, cols = linear_sum_assignment(-mac)
         order = np.empty(n, int)
         order[rows] = cols
-        s = s[order]
+        s_kept, s = s, s[order]
         fd = np.abs(s.imag)
         mag = np.abs(s)
         with np.errstate(invalid="ignore", divide="ignore"):
             zeta = np.where(mag > 1e-9 * max(1.0, mag.max()), -s.real / mag, np.nan)
+        # An overdamped mode has two real poles with s1 s2 = w^2, s1 + s2 = -2 zeta w: pair the
+        # one assigned above with the best-matching unassigned real pole.
+        spare = [j for j in np.flatnonzero(s_kept.imag == 0) if j not in set(cols)]
+        for i in np.flatnonzero((s.imag == 0) & (omega > 0)):
+            if not spare:
+                break
+            j = spare.pop(int(np.argmax(mac[i, spare])))
+            if s[i].real * s_kept[j].real > 0:
+                zeta[i] = -(s[i].real + s_kept[j].real) / (2 * np.sqrt(s[i].real * s_kept[j].real))
     labels, syms, fracs = zip(*(_label(system, phi[:, i]) for i in range(n)))
     return Modes(
         natural_frequency_hz=omega / (2 * np.pi),
