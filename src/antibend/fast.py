@@ -56,6 +56,8 @@ __all__ = ["PoleResidue", "modal_transfer", "pole_residue", "undamped_modes"]
 
 #: Frequencies per evaluation chunk (keeps the work arrays in cache).
 CHUNK_FREQUENCIES = 4096
+#: Terms per numexpr expression (its compiler has a limited number of registers).
+_TERMS_PER_EXPRESSION = 12
 #: Frequencies per numexpr call (bounds the temporaries to a few tens of MB).
 _NUMEXPR_CHUNK = 1_000_000
 
@@ -125,7 +127,7 @@ class PoleResidue:
         return alpha, beta, a1, a0, lam[real].real, np.real(res[real])
 
     def _expressions(self) -> list[tuple[str, str]]:
-        """For each output, numexpr expressions of ``Re H`` and ``Im H / w`` in ``t = w²``.
+        """For each output, numexpr expressions (pieces to be summed) of ``Re H`` and ``Im H / w`` in ``t = w²``.
 
         Pairs whose largest possible contribution, ``|R|/|Re λ|`` at the pole, is
         below 1e-14 of the static scale ``Σ|R_k|/|λ_k|`` are left out (the residues
@@ -144,9 +146,12 @@ class PoleResidue:
                 re.append(f"({_lit(alpha[j, o])} * {x} + {_lit(a1[j] * beta[j, o])} * t) / {d}")
                 im.append(f"({_lit(beta[j, o])} * {x} - {_lit(a1[j] * alpha[j, o])}) / {d}")
             for p, r in zip(real_poles, real_res[:, o]):
-                re.append(f"({_lit(-r * p)}) / ({_lit(p * p)} + t)")
-                im.append(f"({_lit(-r)}) / ({_lit(p * p)} + t)")
-            out.append((" + ".join(re), " + ".join(im)))
+                if abs(r) > 1e-14 * abs(p) * scale[o]:
+                    re.append(f"({_lit(-r * p)}) / ({_lit(p * p)} + t)")
+                    im.append(f"({_lit(-r)}) / ({_lit(p * p)} + t)")
+            # numexpr compiles at most ~255 registers: sums of a few terms each.
+            size = _TERMS_PER_EXPRESSION
+            out.append([(" + ".join(re[i : i + size]), " + ".join(im[i : i + size])) for i in range(0, len(re), size)])
         return out
 
     def evaluate(self, omega, chunk: int = CHUNK_FREQUENCIES) -> np.ndarray:
@@ -159,12 +164,14 @@ class PoleResidue:
         out = np.empty((omega.size, self.n_outputs), dtype=complex)
         if not self.undamped and _numexpr() is not None:
             ne = _numexpr()
-            for o, (re, im) in enumerate(self._expressions()):
+            for o, pieces in enumerate(self._expressions()):
                 for start in range(0, omega.size, _NUMEXPR_CHUNK):
                     w = omega[start : start + _NUMEXPR_CHUNK]
                     t = w * w
-                    out[start : start + _NUMEXPR_CHUNK, o].real = ne.evaluate(re, local_dict={"t": t})
-                    out[start : start + _NUMEXPR_CHUNK, o].imag = ne.evaluate(im, local_dict={"t": t}) * w
+                    re = sum(ne.evaluate(e, local_dict={"t": t}) for e, _ in pieces)
+                    im = sum(ne.evaluate(e, local_dict={"t": t}) for _, e in pieces)
+                    out[start : start + _NUMEXPR_CHUNK, o].real = re
+                    out[start : start + _NUMEXPR_CHUNK, o].imag = im * w
             return out
         if self.undamped:
             wn2, gain = self.omega_n**2, self.modal_gain

@@ -31,6 +31,8 @@ from __future__ import annotations
 import difflib
 import itertools
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -527,13 +529,15 @@ def evaluate_chunk(plan: SweepPlan, task: tuple[int, int, int]) -> dict[str, np.
             f0 = np.einsum("bjr,bj->br", ph, b0[:, blk])
             f1 = np.einsum("bjr,bj->br", ph, b1[:, blk])
             if np.any(out_modal) and (np.any(f0) or np.any(f1)):
-                # Residues of the carbody-centre displacement per unit symmetric input (antibend.fast).
-                winv = np.linalg.inv(v)
-                outs = np.einsum("br,brk->bk", out_modal / om, v[:, :nb, :])
-                r0 = np.einsum("bkr,br->bk", winv[:, :, nb:], f0)
-                r1 = np.einsum("bkr,br->bk", winv[:, :, nb:], f1)
+                # Residues of the carbody-centre displacement per unit symmetric input, from the
+                # symmetric pencil s²I + sC̃ + Ω² (no inverse of V):
+                #   R_k = (c·x_k)(x_k·(f0 + λ_k f1)) / (x_kᵀ(2λ_k I + C̃)x_k),  x_k = η part of v_k.
+                x = v[:, :nb, :] / om[:, :, None]
+                ct = ph.transpose(0, 2, 1) @ c[sub] @ ph
+                norm = 2 * lam * np.einsum("brk,brk->bk", x, x) + np.einsum("brk,brs,bsk->bk", x, ct, x)
+                cx = np.einsum("br,brk->bk", out_modal, x)
+                residues.append(cx * (np.einsum("br,brk->bk", f0, x) + lam * np.einsum("br,brk->bk", f1, x)) / norm)
                 poles.append(lam)
-                residues.append(outs * (r0 + lam * r1))
         col += nb
     order = np.argsort(omega, axis=1, kind="stable")
     omega = np.take_along_axis(omega, order, axis=1)
@@ -659,9 +663,16 @@ _FIELDS = ("natural_frequency_hz", "damped_frequency_hz", "damping_ratio", "mode
 
 
 def run_sweep(
-    plan: SweepPlan, *, chunk: int = DEFAULT_CHUNK, scheduler: str | None = None, progress=None
+    plan: SweepPlan,
+    *,
+    chunk: int = DEFAULT_CHUNK,
+    scheduler: str | None = None,
+    progress=None,
+    workers: int | None = None,
 ) -> SweepResult:
     """Evaluate every design of ``plan``, locally or on the dask.distributed cluster at ``scheduler``.
+
+    Locally the chunks run on ``workers`` threads (default: one per core).
 
     ``progress`` is a callable taking the number of designs just finished (e.g. a
     tqdm bar's ``update``), or None.
@@ -687,8 +698,15 @@ def run_sweep(
             progress(b - a)
 
     if scheduler is None:
-        for task in tasks:
-            store(task, evaluate_chunk(plan, task))
+        # numpy's stacked LAPACK calls release the GIL: chunks run on ``workers`` threads.
+        workers = max(1, min(workers or os.cpu_count() or 1, len(tasks)))
+        if workers == 1:
+            for task in tasks:
+                store(task, evaluate_chunk(plan, task))
+        else:
+            with ThreadPoolExecutor(workers) as pool:
+                for task, res in zip(tasks, pool.map(lambda t: evaluate_chunk(plan, t), tasks)):
+                    store(task, res)
     else:
         try:
             from distributed import Client, as_completed
@@ -735,6 +753,7 @@ def sweep(
     chunk: int = DEFAULT_CHUNK,
     scheduler: str | None = None,
     progress=None,
+    workers: int | None = None,
 ) -> SweepResult:
     """Natural frequencies, damping ratios, labels and the carbody bending peak over a grid.
 
@@ -758,6 +777,8 @@ def sweep(
         Address of a running dask.distributed scheduler; None runs here.
     progress : callable, optional
         Called with the number of designs finished after each chunk.
+    workers : int, optional
+        Threads for local chunks (default: one per core).
 
     Returns
     -------
@@ -765,4 +786,4 @@ def sweep(
     """
     axes = [parse_grid(a) if isinstance(a, str) else a for a in axes]
     plan = plan_sweep(vehicle, axes, bars, model, damped=damped, n_modes=n_modes)
-    return run_sweep(plan, chunk=chunk, scheduler=scheduler, progress=progress)
+    return run_sweep(plan, chunk=chunk, scheduler=scheduler, progress=progress, workers=workers)
