@@ -14,11 +14,9 @@ from antibend.convergence import (
     CONVERGENCE_STUDIES,
     case_summary,
     convergence_study,
-    mode_frequencies,
     observed_order,
     study_cases,
 )
-from antibend.models import DEFAULT_ELEMENTS, build_system
 from antibend.presets import reference_vehicle
 
 
@@ -43,17 +41,6 @@ def test_study_cases_cover_every_configuration_once():
     # (its K = inf row already listed); the 10 of the length study (l = 5.28 m already listed).
     assert len(cases) == 3 + 7 + 16 + 8
     assert {c.study for c in cases} == set(CONVERGENCE_STUDIES)
-
-
-def test_default_mesh_converges_carbody_bending_to_0_01_percent_in_every_study():
-    """Evidence for DEFAULT_ELEMENTS: every case of the reference cases and the §7 studies."""
-    worst = 0.0
-    for case in study_cases(reference_vehicle()):
-        default = mode_frequencies(build_system(case.vehicle, case.bars, "fe"))["carbody bending"]
-        fine = mode_frequencies(build_system(case.vehicle, case.bars, "fe", elements=2 * DEFAULT_ELEMENTS))
-        # With an h^4 error the doubled mesh keeps 1/16 of it: error(default) ≈ 16/15 |f - f_fine|.
-        worst = max(worst, 16 / 15 * abs(default / fine["carbody bending"] - 1))
-    assert worst < 1e-4
 
 
 def test_fe_order_is_four_and_modal_model_converges_slowly():

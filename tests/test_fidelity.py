@@ -17,8 +17,8 @@ from antibend.beam import free_free_roots
 from antibend.bodies import FiniteElementBeam
 from antibend.cli import main
 from antibend.connectors import RotationalSpring, Spring
-from antibend.convergence import mode_frequencies, observed_order
-from antibend.models import build_system
+from antibend.convergence import mode_frequencies, observed_order, study_cases
+from antibend.models import DEFAULT_ELEMENTS, build_system
 from antibend.presets import reference_vehicle
 
 
@@ -300,3 +300,33 @@ def test_fe_damping_ratios_of_proportional_damping_including_overdamped_modes():
     np.testing.assert_allclose(modes.damping_ratio[2:], mu * omega / 2, rtol=1e-8)
     assert np.sum(modes.damping_ratio[2:] > 1) > 10
     assert np.all(np.isnan(modes.damping_ratio[:2]))  # rigid modes
+
+
+def test_default_mesh_converges_carbody_bending_to_0_01_percent_in_every_study():
+    """Evidence for DEFAULT_ELEMENTS: every case of the reference cases and the §7 studies."""
+    worst = 0.0
+    for case in study_cases(reference_vehicle()):
+        default = mode_frequencies(build_system(case.vehicle, case.bars, "fe"))["carbody bending"]
+        fine = mode_frequencies(build_system(case.vehicle, case.bars, "fe", elements=2 * DEFAULT_ELEMENTS))
+        # With an h^4 error the doubled mesh keeps 1/16 of it: error(default) ≈ 16/15 |f - f_fine|.
+        worst = max(worst, 16 / 15 * abs(default / fine["carbody bending"] - 1))
+    assert worst < 1e-4
+
+
+def test_fe_fourth_resonance_zero_is_a_zero_not_the_pole():
+    """The FE eigenvalue is exact only to rounding; the zero found next to it must be a true zero."""
+    from antibend.studies import ModelChoice, fourth_resonance_zoom, with_fastening
+
+    v = reference_vehicle()
+    _, rows = fourth_resonance_zoom(v, ModelChoice("fe"))
+    for r in rows:
+        assert r["zero_hz"] is not None and r["pole_zero_gap_hz"] > 1e-9 * r["pole_hz"]
+        system = build_system(
+            with_fastening(v, vertical_stiffness=r["vertical_stiffness"], longitudinal_factor=math.inf),
+            "beam",
+            "fe",
+            damped=False,
+        )
+        gap = r["pole_zero_gap_hz"]
+        h = np.abs(frequency_response(system, [r["zero_hz"], r["zero_hz"] + gap / 2, r["zero_hz"] - gap / 2]).values)
+        assert h[0, 0] < 1e-6 * h[1:, 0].min()

@@ -193,17 +193,30 @@ def fastening_series(
 
 
 def antiresonance_near(system: System, f_pole: float, point: str = "carbody centre") -> float | None:
-    """The zero of an undamped, real FRF closest above or below the pole ``f_pole`` [Hz]."""
+    """The zero of an undamped, real FRF closest above or below the pole ``f_pole`` [Hz].
+
+    Sign changes of ``H`` are bracketed on log-spaced offsets 1e-13 … 1e-1 on each
+    side of the pole; a bracket whose root has a larger ``|H|`` than its ends holds
+    the pole itself (``f_pole`` comes from an eigen-solver, exact only to rounding)
+    and is skipped.  Returns the root nearest the pole, or None.
+    """
 
     def h(f):
         return float(np.real(frequency_response(system, [f], [point]).values[0, 0]))
 
-    for rel in np.logspace(-12, -1, 45):
-        for sign in (1, -1):
-            a, b = f_pole * (1 + sign * 1e-13), f_pole * (1 + sign * rel)
-            if np.sign(h(a)) != np.sign(h(b)):
-                return brentq(h, min(a, b), max(a, b), xtol=1e-15 * f_pole, rtol=4 * np.finfo(float).eps)
-    return None
+    rels = np.logspace(-13, -1, 49)
+    found = []
+    for sign in (1, -1):
+        f = f_pole * (1 + sign * rels)
+        v = [h(x) for x in f]
+        for i in range(len(f) - 1):
+            if np.sign(v[i]) != np.sign(v[i + 1]):
+                lo, hi = min(f[i], f[i + 1]), max(f[i], f[i + 1])
+                z = brentq(h, lo, hi, xtol=1e-15 * f_pole, rtol=4 * np.finfo(float).eps)
+                if abs(h(z)) < min(abs(v[i]), abs(v[i + 1])):
+                    found.append(z)
+                    break
+    return min(found, key=lambda z: abs(z - f_pole)) if found else None
 
 
 def fourth_resonance_zoom(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> tuple[Figure, list[dict]]:
