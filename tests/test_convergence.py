@@ -79,3 +79,19 @@ def test_cli_convergence_bad_output_is_one_line(tmp_path, capsys):
     assert main(["convergence", "--out", str(blocker / "sub")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_odd_mode_counts_suffice_only_for_symmetric_cases():
+    from dataclasses import replace
+
+    from antibend.convergence import MODES_ASYMMETRIC, ConvergenceCase, mode_frequencies
+    from antibend.models import build_system
+
+    v = reference_vehicle()
+    f = [mode_frequencies(build_system(v, "beam", "modal", modes=n))["carbody bending"] for n in (1, 2)]
+    assert f[1] == pytest.approx(f[0], rel=1e-12)  # an antisymmetric mode does not couple
+    shifted = replace(v, bars=replace(v.bars, centre_position=10.0))
+    f = [mode_frequencies(build_system(shifted, "beam", "modal", modes=n))["carbody bending"] for n in (1, 2)]
+    assert f[1] < f[0] * (1 - 1e-3)
+    result = convergence_study(shifted, [ConvergenceCase("shifted", "reference", "beam", shifted)], elements=(8, 16))
+    assert result.modes == MODES_ASYMMETRIC

@@ -47,6 +47,7 @@ __all__ = [
     "ConvergenceResult",
     "ELEMENTS",
     "MODES",
+    "MODES_ASYMMETRIC",
     "case_summary",
     "QUANTITIES",
     "REFERENCE_ELEMENTS",
@@ -62,6 +63,8 @@ ELEMENTS = (8, 12, 16, 24, 32)
 #: Bending modes per beam of the modal models compared.  Odd counts: with centred bars
 #: and symmetric supports an even (antisymmetric) mode leaves every symmetric mode unchanged.
 MODES = (1, 3, 5, 7, 9, 13, 17, 25, 33)
+#: The mode counts used instead when a case is not symmetric about the carbody centre.
+MODES_ASYMMETRIC = (1, 2, 3, 4, 6, 8, 12, 16, 24, 32)
 #: Carbody elements of the reference mesh.
 REFERENCE_ELEMENTS = 128
 #: Modes followed: the carbody bending and the bars' two lowest labelled modes.
@@ -158,6 +161,14 @@ def study_cases(vehicle: Vehicle, studies=CONVERGENCE_STUDIES) -> list[Convergen
     return unique
 
 
+def _symmetric(case: ConvergenceCase) -> bool:
+    """True if the case is symmetric about the carbody centre (bars, if any, centred)."""
+    v = case.vehicle
+    lc = v.carbody.length
+    sus = math.isclose(v.suspension.position_1 + v.suspension.position_2, lc, rel_tol=1e-12)
+    return sus and (case.bars == "none" or math.isclose(v.bars_centre, lc / 2, rel_tol=1e-12))
+
+
 def mode_frequencies(system, quantities=QUANTITIES) -> dict[str, float]:
     """Undamped natural frequency [Hz] of the lowest mode of each label (NaN if none)."""
     modes = natural_modes(system.with_damping(False))
@@ -206,11 +217,17 @@ class ConvergenceResult:
         ``order`` (``p`` of ``e ∝ h^p``, or ``q`` of ``e ∝ N^-q``), ``points``.
     reference_elements : int
         Carbody elements of the reference mesh.
+    elements : tuple of int
+        Carbody element counts run (the default mesh included).
+    modes : tuple of int
+        Mode counts run (over all cases).
     """
 
     rows: list[dict]
     orders: list[dict]
     reference_elements: int
+    elements: tuple[int, ...] = ()
+    modes: tuple[int, ...] = ()
 
     def to_pandas(self):
         """``(rows, orders)`` as two :class:`pandas.DataFrame`."""
@@ -235,7 +252,7 @@ def convergence_study(
     cases: list[ConvergenceCase] | None = None,
     *,
     elements=ELEMENTS,
-    modes=MODES,
+    modes=None,
     reference_elements: int = REFERENCE_ELEMENTS,
     include_default: bool = True,
     progress=None,
@@ -250,8 +267,9 @@ def convergence_study(
         Cases to run.
     elements : sequence of int
         Carbody element counts of the FE meshes.
-    modes : sequence of int
-        Bending modes per beam of the modal models.
+    modes : sequence of int, optional
+        Bending modes per beam of the modal models (default :data:`MODES` for a
+        case symmetric about the carbody centre, else :data:`MODES_ASYMMETRIC`).
     reference_elements : int
         Carbody elements of the reference FE mesh.
     include_default : bool
@@ -268,7 +286,7 @@ def convergence_study(
     """
     cases = study_cases(vehicle) if cases is None else cases
     mesh_list = sorted(set(elements) | ({DEFAULT_ELEMENTS} if include_default else set()))
-    rows, orders = [], []
+    rows, orders, modes_run = [], [], set()
     for case in cases:
         if progress:
             progress(case.name)
@@ -288,7 +306,9 @@ def convergence_study(
                 )
                 if n in elements and 4 * n <= reference_elements:
                     per_model.setdefault(("fe", q), []).append((h, err))
-        for n in modes:
+        case_modes = modes if modes is not None else (MODES if _symmetric(case) else MODES_ASYMMETRIC)
+        modes_run |= set(case_modes)
+        for n in case_modes:
             system = build_system(case.vehicle, case.bars, "modal", modes=n, damped=False)
             for q, f in mode_frequencies(system, quantities).items():
                 err = f / ref[q] - 1
@@ -305,7 +325,7 @@ def convergence_study(
                 {"case": case.name, "study": case.study, "model": model, "mode": q}
                 | {"order": p if model == "fe" else -p, "points": int(np.isfinite(e).sum())}
             )
-    return ConvergenceResult(rows, orders, reference_elements)
+    return ConvergenceResult(rows, orders, reference_elements, tuple(mesh_list), tuple(sorted(modes_run)))
 
 
 def case_summary(result: ConvergenceResult, mode: str = "carbody bending") -> list[dict]:

@@ -81,7 +81,6 @@ def convergence_markdown(vehicle, result, summary, elapsed: float) -> str:
     """The Markdown summary of a convergence run."""
     import numpy as np
 
-    from ..convergence import ELEMENTS, MODES
     from ..models import DEFAULT_ELEMENTS
 
     default = np.array([s["default_error"] for s in summary], float)
@@ -97,8 +96,8 @@ def convergence_markdown(vehicle, result, summary, elapsed: float) -> str:
         f"Vehicle: `{vehicle.name}`. {len(summary)} cases from the studies: {', '.join(studies)} "
         f"(run in {elapsed:.0f} s). Reference for every error: the finite-element model with "
         f"{result.reference_elements} carbody elements (same element size on the bars). "
-        f"Finite-element meshes: {', '.join(map(str, ELEMENTS))} and the default {DEFAULT_ELEMENTS} "
-        f"carbody elements; modal models: N = {', '.join(map(str, MODES))} bending modes per beam "
+        f"Finite-element meshes: {', '.join(map(str, result.elements))} carbody elements (default "
+        f"{DEFAULT_ELEMENTS}); modal models: N = {', '.join(map(str, result.modes))} bending modes per beam "
         "(N = 1 is the article's model). Frequencies are undamped natural frequencies.",
         "",
         "## Findings",
@@ -106,27 +105,31 @@ def convergence_markdown(vehicle, result, summary, elapsed: float) -> str:
         f"* Default mesh ({DEFAULT_ELEMENTS} carbody elements): largest relative error of the carbody "
         f"bending frequency over all cases {worst:.2e} "
         f"({'within' if worst <= 1e-4 else 'NOT within'} the 0.01 % target).",
-        f"* Observed order of the finite elements (fit of log error against log h, meshes of "
-        f"{min(ELEMENTS)}–{max(ELEMENTS)} elements): median {np.nanmedian(fe_orders):.2f}, range "
+        f"* Observed order of the finite elements (fit of log error against log h, meshes of at most "
+        f"{result.reference_elements // 4} elements): median {np.nanmedian(fe_orders):.2f}, range "
         f"{np.nanmin(fe_orders):.2f}–{np.nanmax(fe_orders):.2f} (theory for cubic Hermite elements: 4).",
         f"* The article's one-mode model: relative error of the carbody bending frequency from "
         f"{np.nanmin(paper):.2e} to {np.nanmax(paper):.2e} (median {np.nanmedian(paper):.2e}).",
         f"* The modal model converges only algebraically, error ∝ N^-q with q median "
         f"{np.nanmedian(modal_orders):.2f} (range {np.nanmin(modal_orders):.2f}–{np.nanmax(modal_orders):.2f}); "
-        f"with N = {max(MODES)} modes per beam the error is still up to {np.nanmax(modal):.2e}: the bars' "
+        f"with N = {max(result.modes)} modes per beam the error is still up to {np.nanmax(modal):.2e}: the bars' "
         "concentrated moments put a jump in the carbody's curvature that smooth free–free modes "
         "resolve slowly, while the mesh has a node at every connection.",
+        *_bars_lines(result),
+        "* Where two modes veer (e.g. the bars' bounce crossing the carbody bending for the longest "
+        "bars) the lowest mode of a label can change identity between resolutions; such cases show "
+        "irregular errors in the figure and a poor fit.",
         "",
         "## Carbody bending frequency per case",
         "",
         "| case | study | converged [Hz] | article's model [Hz] | its error | "
-        f"N = {max(MODES)} error | FE {DEFAULT_ELEMENTS} el. error | FE order | modal order |",
+        f"most modes run: error | FE {DEFAULT_ELEMENTS} el. error | FE order | modal order |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for s in summary:
         lines.append(
             f"| {s['case']} | {s['study']} | {_fmt(s['reference_hz'], '.5f')} | {_fmt(s['paper_hz'], '.4f')} | "
-            f"{_fmt(s['paper_error'], '+.2%')} | {_fmt(s['modal_error'], '+.2e')} | "
+            f"{_fmt(s['paper_error'], '+.2%')} | N = {_fmt(s['modal_modes'], 'g')}: {_fmt(s['modal_error'], '+.2e')} | "
             f"{_fmt(s['default_error'], '+.1e')} | {_fmt(s['fe_order'], '.2f')} | {_fmt(s['modal_order'], '.2f')} |"
         )
     lines += [
@@ -140,6 +143,28 @@ def convergence_markdown(vehicle, result, summary, elapsed: float) -> str:
         "",
     ]
     return "\n".join(lines)
+
+
+def _bars_lines(result) -> list[str]:
+    """Default-mesh errors of the bars' modes (their mesh has the carbody's element size)."""
+    import numpy as np
+
+    from ..models import DEFAULT_ELEMENTS
+
+    out = []
+    for mode in ("bars bounce", "bars bending"):
+        e = [
+            abs(r["relative_error"])
+            for r in result.rows
+            if r["model"] == "fe" and r["elements"] == DEFAULT_ELEMENTS and r["mode"] == mode
+        ]
+        e = np.array(e, float)
+        if np.isfinite(e).any():
+            out.append(
+                f"* {mode.capitalize()} (lowest mode of that label, {int(np.isfinite(e).sum())} cases): largest "
+                f"relative error at the default mesh {np.nanmax(e):.2e}."
+            )
+    return out
 
 
 @cli.command()
