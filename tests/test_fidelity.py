@@ -264,16 +264,24 @@ def test_conclusion_verdicts_follow_the_numbers():
     assert verdicts["a"] == "holds"
 
 
-def test_reproduce_report_judges_every_conclusion_in_both_models(tmp_path, capsys):
+def test_reproduce_report_judges_every_conclusion_in_both_models(tmp_path):
+    """The report's structure and its verdicts against the tables it writes.
+
+    A coarse converged mesh keeps the test fast; the command's default run (40 elements)
+    is exercised by the CLI tests.
+    """
     import csv
 
-    assert main(["reproduce", "--out", str(tmp_path)]) == 0
+    from antibend.report import reproduce
+    from antibend.studies import ModelChoice
+
+    reproduce(reference_vehicle(), tmp_path, converged=ModelChoice("fe", elements=8))
     report = (tmp_path / "report.md").read_text()
     assert "## The article's conclusions, model by model" in report
     for letter in "abcdef":
         assert f"### ({letter})" in report
     assert report.count("**article's model (one bending mode per beam):") == 6
-    assert report.count("**finite elements, 40 carbody elements:") == 6
+    assert report.count("**finite elements, 8 carbody elements:") == 6
     with open(tmp_path / "table3_fe.csv") as fh:
         rows = list(csv.DictReader(fh))
     assert list(rows[0]) == ["vertical_stiffness", "K", "peak_frequency_hz"] and len(rows) == 20

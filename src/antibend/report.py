@@ -63,12 +63,21 @@ def csv_text(header, rows) -> str:
 
 def figure_csv(fig: Figure) -> str:
     """Long-format CSV of a figure: ``panel,curve,frequency_hz,magnitude``."""
-    rows = []
-    for panel, curves in fig.panels.items():
-        for c in curves:
-            for f, h in zip(c.response.frequency_hz, np.abs(c.response.values[:, 0])):
-                rows.append((panel, c.label, float(f), float(h)))
-    return csv_text(("panel", "curve", "frequency_hz", "magnitude"), rows)
+    import pandas as pd
+
+    frames = [
+        pd.DataFrame(
+            {
+                "panel": panel,
+                "curve": c.label,
+                "frequency_hz": c.response.frequency_hz,
+                "magnitude": np.abs(c.response.values[:, 0]),
+            }
+        )
+        for panel, curves in fig.panels.items()
+        for c in curves
+    ]
+    return pd.concat(frames).to_csv(index=False, float_format="%.12g", lineterminator="\n")
 
 
 def _md_table(header, rows) -> str:
