@@ -39,10 +39,11 @@ def _free_beam_roots(n_elements: int, n_modes: int = 3, length=2.0, mass=10.0, e
 def test_fe_free_free_beam_matches_analytic_roots():
     # shared/spec/model.md §3: roots of cos(l) cosh(l) = 1, printed to 6 decimals.
     printed = np.array([4.730041, 7.853205, 10.995608])
-    lam = _free_beam_roots(64)
-    # Half a unit of the 6th decimal, plus the h^4 discretisation error of 64 elements
-    # (lambda error = 1/4 of the omega^2 error, which is below 1.3e-6 for mode 3, see the rate test).
-    np.testing.assert_allclose(lam, printed, rtol=0, atol=5e-7 + 0.25 * 1.3e-6 * printed.max())
+    lam = _free_beam_roots(128)
+    # Half a unit of the 6th decimal, plus the FE error of 128 elements: by the h^4 law (next
+    # test) 1/16 of the 64-element error of omega^2; lambda carries 1/4 of that relative error.
+    coarse = (_free_beam_roots(64) / free_free_roots(3)) ** 4 - 1
+    np.testing.assert_allclose(lam, printed, rtol=0, atol=5e-7 + np.max(0.25 * printed * coarse / 16))
     # Two rigid modes at zero frequency, relative to the first bending one.
     b = FiniteElementBeam("beam", 2.0, 10.0, 1e4, 0.0, 2.0 / 16)
     w2 = scipy.linalg.eigh(b.stiffness_matrix(), b.mass_matrix(), eigvals_only=True)
