@@ -95,3 +95,15 @@ def test_odd_mode_counts_suffice_only_for_symmetric_cases():
     assert f[1] < f[0] * (1 - 1e-3)
     result = convergence_study(shifted, [ConvergenceCase("shifted", "reference", "beam", shifted)], elements=(8, 16))
     assert result.modes == MODES_ASYMMETRIC
+
+
+def test_convergence_module_is_numeric_core():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, antibend.convergence\n"
+        "print(','.join(m for m in ('matplotlib', 'click', 'pandas', 'tomli_w') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
+    assert out == ""
