@@ -339,3 +339,24 @@ def test_fe_fourth_resonance_zero_is_a_zero_not_the_pole():
         gap = r["pole_zero_gap_hz"]
         h = np.abs(frequency_response(system, [r["zero_hz"], r["zero_hz"] + gap / 2, r["zero_hz"] - gap / 2]).values)
         assert h[0, 0] < 1e-6 * h[1:, 0].min()
+
+
+@pytest.mark.parametrize("fidelity", ["modal", "fe"])
+def test_bars_bending_labels_follow_the_free_free_modes(fidelity):
+    """Weakly held bars (k_z = 10 kN/m) are nearly free: "bars bending n" must be the n-th
+    free–free mode, alternating symmetric/antisymmetric, at its analytic frequency.
+
+    1 % covers the fastening's perturbation ((0.7 Hz bounce / 28 Hz)^2 ~ 1e-3) and, for FE, the
+    bars' 8-element mesh at the default element size (h^4 error 0.2 % for mode 3).
+    """
+    from antibend.studies import with_fastening
+
+    v = with_fastening(reference_vehicle(), vertical_stiffness=1e4, longitudinal_factor=math.inf)
+    br = v.bars
+    lam = free_free_roots(3)
+    exact = lam**2 / br.length**2 * np.sqrt(br.youngs_modulus * br.second_moment / (br.mass / br.length)) / (2 * np.pi)
+    modes = natural_modes(build_system(v, "beam", fidelity, modes=6, damped=False))
+    for n, (f, sym) in enumerate(zip(exact, ("symmetric", "antisymmetric", "symmetric")), 1):
+        i = modes.find("bars bending" if n == 1 else f"bars bending {n}")
+        assert modes.natural_frequency_hz[i] == pytest.approx(f, rel=1e-2)
+        assert modes.symmetry[i] == sym
