@@ -176,7 +176,7 @@ def _bars_lines(result) -> list[str]:
     "--study",
     "studies",
     multiple=True,
-    type=click.Choice(["reference", "fastening", "longitudinal", "bar length"]),
+    type=click.Choice(["reference", "fastening", "longitudinal", "bar-length"]),
     help="Groups of cases to run (repeatable; default all): reference cases, Figs. 7–11, Table 3, Fig. 13.",
 )
 def convergence(vehicle, out, studies):
@@ -190,7 +190,7 @@ def convergence(vehicle, out, studies):
     folder = Path(ensure_writable_dir(out))
     start = time.perf_counter()
     with threadpool_limits(1):  # small dense matrices: threads only add overhead
-        cases = study_cases(vehicle, studies or CONVERGENCE_STUDIES)
+        cases = study_cases(vehicle, [s.replace("-", " ") for s in studies] or CONVERGENCE_STUDIES)
         result = convergence_study(vehicle, cases, progress=lambda m: click.echo(f"  {m}", err=True))
     summary = case_summary(result)
     elapsed = time.perf_counter() - start
