@@ -178,7 +178,7 @@ def reproduce(
         result["converged"] = _run_studies(vehicle, converged, say) if converged else None
         say("modes of the built-in vehicle")
         result["modes"] = {
-            (m.fidelity, bars): natural_modes(m.build(vehicle, bars))
+            (m, bars): natural_modes(m.build(vehicle, bars))
             for m in filter(None, (model, converged))
             for bars in ("none", "spring", "beam")
         }
@@ -306,7 +306,7 @@ def report_markdown(vehicle: Vehicle, model: ModelChoice, result: dict) -> str:
     parts += [_md_table(header, rows), "", "## Modes of the built-in vehicle", ""]
     for m in filter(None, (model, conv["model"] if conv else None)):
         for bars in ("none", "spring", "beam"):
-            modes = result["modes"][(m.fidelity, bars)]
+            modes = result["modes"][(m, bars)]
             f_max = 100.0 if m.fidelity == "fe" else None
             parts += [f"`--bars {bars}`, {m.description}:", "", "```", _modes_table(modes, f_max), "```", ""]
     parts += [
