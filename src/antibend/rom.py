@@ -39,7 +39,7 @@ from .bodies import Body, FiniteElementBeam, Point
 __all__ = ["DEFAULT_CUTOFF_HZ", "ReducedBody", "craig_bampton", "reduce_system"]
 
 #: Fixed-interface modes are kept up to this frequency [Hz] (well above the 0.1–100 Hz band).
-DEFAULT_CUTOFF_HZ = 1000.0
+DEFAULT_CUTOFF_HZ = 600.0
 
 
 def craig_bampton(

@@ -45,6 +45,8 @@ __all__ = ["GridAxis", "SweepPlan", "SweepResult", "parse_grid", "plan_sweep", "
 
 #: Designs per chunk of the batched solve (bounds memory to ~ a few hundred MB).
 DEFAULT_CHUNK = 20_000
+#: State-matrix entries per chunk at most (caps the chunk of large models: FE).
+_STATE_ENTRIES = 2_000_000
 #: Relative tolerance of the proportionality and product-rule checks.
 _RTOL = 1e-11
 #: Most combinations of shape-changing values built one by one.
@@ -677,6 +679,8 @@ def run_sweep(
     ``progress`` is a callable taking the number of designs just finished (e.g. a
     tqdm bar's ``update``), or None.
     """
+    # Bound the work arrays: ~_STATE_ENTRIES state-matrix entries per chunk (a few hundred MB in all).
+    chunk = max(1, min(chunk, _STATE_ENTRIES // (2 * plan.n_dof) ** 2))
     tasks = plan.tasks(chunk)
     n_scal = plan.n_scaling_designs
     n_shape = len(plan.parts)
