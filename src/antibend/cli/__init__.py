@@ -11,8 +11,7 @@ import sys
 import click
 
 from ..parameters import ParameterError
-from . import comfort, core, sweep  # noqa: F401  (register comfort, sweep; modes, frf, reproduce, params)
-from . import convergence  # noqa: F401  (registers convergence)
+from . import comfort, convergence, core, sweep  # noqa: F401  (register the commands of each module)
 from .common import cli
 
 __all__ = ["cli", "main"]
