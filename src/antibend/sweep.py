@@ -476,8 +476,8 @@ def _modes_of_block(m, c, k, damped):
     linv = np.linalg.inv(np.linalg.cholesky(m))
     _, y = np.linalg.eigh(linv @ k @ linv.transpose(0, 2, 1))
     phi = linv.transpose(0, 2, 1) @ y
-    mm = np.einsum("bir,bij,bjr->br", phi, m, phi)
-    kk = np.einsum("bir,bij,bjr->br", phi, k, phi)
+    mm = (phi * (m @ phi)).sum(axis=1)
+    kk = (phi * (k @ phi)).sum(axis=1)
     phi = phi / np.sqrt(mm)[:, None, :]
     omega = np.sqrt(np.clip(kk / mm, 0.0, None))
     if not damped:
@@ -518,34 +518,55 @@ def evaluate_chunk(plan: SweepPlan, task: tuple[int, int, int]) -> dict[str, np.
     s = np.empty((bsz, n), complex) if damped else None
     poles, residues = [], []
     col = 0
+    sizes = [plan.axes[i].size for i in plan.scaling_axes]
+    multi = np.unravel_index(np.arange(start, stop), sizes) if sizes else ()
+    parts = plan.parts[g]
     for blk in _blocks(m, c, k):
-        sub = np.ix_(np.arange(bsz), blk, blk)
+        # A block that no part scaled by some axis touches is the same along that axis:
+        # solve it once per combination of the axes that do scale it.
+        touching = np.any(parts[:, blk, :] != 0, axis=(1, 2)) | np.any(parts[:, :, blk] != 0, axis=(1, 2))
+        scaling = [ia for ia, f in enumerate(plan.factors) if np.any(f[:, touching] != 1.0)]
+        rows_u, inverse = np.arange(bsz), None
+        if len(scaling) < len(sizes):
+            key = (
+                np.ravel_multi_index([multi[ia] for ia in scaling], [sizes[ia] for ia in scaling])
+                if scaling
+                else np.zeros(bsz, np.int64)
+            )
+            _, rows_u, inverse = np.unique(key, return_index=True, return_inverse=True)
+        sub = np.ix_(rows_u, blk, blk)
         om, ph, sb, lam, v = _modes_of_block(m[sub], c[sub], k[sub], damped)
+        if inverse is not None:
+            om, ph = om[inverse], ph[inverse]
+            if damped:
+                sb, lam, v = sb[inverse], lam[inverse], v[inverse]
+        sub = np.ix_(np.arange(bsz), blk, blk)
         nb = len(blk)
         cols = slice(col, col + nb)
         omega[:, cols] = om
         phi[:, blk[:, None], np.arange(col, col + nb)[None, :]] = ph
         if damped:
             s[:, cols] = sb
-            out_modal = np.einsum("j,bjr->br", row[blk], ph)
-            f0 = np.einsum("bjr,bj->br", ph, b0[:, blk])
-            f1 = np.einsum("bjr,bj->br", ph, b1[:, blk])
+            out_modal = row[blk] @ ph
+            f0 = (b0[:, None, blk] @ ph)[:, 0]
+            f1 = (b1[:, None, blk] @ ph)[:, 0]
             if np.any(out_modal) and (np.any(f0) or np.any(f1)):
                 # Residues of the carbody-centre displacement per unit symmetric input, from the
                 # symmetric pencil s²I + sC̃ + Ω² (no inverse of V):
                 #   R_k = (c·x_k)(x_k·(f0 + λ_k f1)) / (x_kᵀ(2λ_k I + C̃)x_k),  x_k = η part of v_k.
                 x = v[:, :nb, :] / om[:, :, None]
                 ct = ph.transpose(0, 2, 1) @ c[sub] @ ph
-                norm = 2 * lam * np.einsum("brk,brk->bk", x, x) + np.einsum("brk,brs,bsk->bk", x, ct, x)
-                cx = np.einsum("br,brk->bk", out_modal, x)
-                residues.append(cx * (np.einsum("br,brk->bk", f0, x) + lam * np.einsum("br,brk->bk", f1, x)) / norm)
+                norm = 2 * lam * (x * x).sum(axis=1) + (x * (ct @ x)).sum(axis=1)
+                cx = (out_modal[:, None, :] @ x)[:, 0]
+                forced = (f0[:, None, :] @ x)[:, 0] + lam * (f1[:, None, :] @ x)[:, 0]
+                residues.append(cx * forced / norm)
                 poles.append(lam)
         col += nb
     order = np.argsort(omega, axis=1, kind="stable")
     omega = np.take_along_axis(omega, order, axis=1)
     phi = np.take_along_axis(phi, order[:, None, :], axis=2)
     # Labels: dominant body by kinetic energy, then its dominant shape.
-    energy = np.einsum("cj,bjr->bcr", plan.projectors[g], phi) ** 2
+    energy = (plan.projectors[g] @ phi) ** 2
     n_bodies = plan.component_body.max() + 1
     body_energy = np.stack([energy[:, plan.component_body == ib].sum(axis=1) for ib in range(n_bodies)], axis=1)
     dominant = body_energy.argmax(axis=1)  # (B, n_modes)
