@@ -89,3 +89,11 @@ def test_modes_labels_and_symmetry(vehicle):
     df = modes.to_pandas()
     assert list(df.columns) == ["natural_frequency_hz", "damped_frequency_hz", "damping_ratio", "symmetry", "label"]
     assert len(df) == len(modes)
+
+
+def test_missing_mode_label_is_a_clear_error(vehicle):
+    from antibend.results import ModeNotFound
+
+    modes = natural_modes(build_system(vehicle, "none"))
+    with pytest.raises(ModeNotFound, match="no mode is labelled 'bars bounce'.*carbody bending"):
+        modes.find("bars bounce")

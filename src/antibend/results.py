@@ -11,7 +11,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["FrequencyResponse", "Modes", "Peak"]
+__all__ = ["FrequencyResponse", "ModeNotFound", "Modes", "Peak"]
+
+
+class ModeNotFound(KeyError):
+    """No mode carries the requested label (e.g. no mode is mostly carbody bending)."""
+
+    def __str__(self):
+        return str(self.args[0])
 
 
 def _finite_or_none(x: float):
@@ -60,7 +67,7 @@ class Modes:
         for i, lab in enumerate(self.label):
             if lab == label:
                 return i
-        raise KeyError(f"no mode labelled {label!r}; labels are {list(self.label)}")
+        raise ModeNotFound(f"no mode is labelled {label!r} for these parameters; the labels are {', '.join(self.label)}")
 
     def records(self) -> list[dict]:
         """One dict per mode with the JSON field names of ``antibend modes --json``."""

@@ -19,7 +19,7 @@ from .assembly import System
 from .models import build_system
 from .parameters import Vehicle
 from .published import PUBLISHED_FREQUENCIES
-from .results import FrequencyResponse, Peak
+from .results import FrequencyResponse, ModeNotFound, Peak
 
 __all__ = [
     "BAR_LENGTHS",
@@ -230,7 +230,12 @@ def fourth_resonance_zoom(vehicle: Vehicle, model: ModelChoice = ModelChoice()) 
     panels, rows = {}, []
     for k in WEAK_FASTENINGS[:2]:
         system = model.build(with_fastening(vehicle, vertical_stiffness=k, longitudinal_factor=math.inf), "beam", False)
-        peaks = response_peaks(system, "carbody centre", f_min=0.1, f_max=100.0)
+        peaks = response_peaks(system, "carbody centre", f_min=0.1, f_max=1000.0)
+        if len(peaks) < 4:
+            raise ModeNotFound(
+                f"Fig. 8 needs a fourth resonance of |H_c(l_c/2)| at k_z = {k:g} N/m; "
+                f"these parameters give {len(peaks)} below 1 kHz"
+            )
         pole = peaks[3].frequency_hz
         zero = antiresonance_near(system, pole)
         gap = abs(zero - pole) if zero is not None else 1e-6 * pole

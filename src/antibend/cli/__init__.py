@@ -11,6 +11,7 @@ import sys
 import click
 
 from ..parameters import ParameterError
+from ..results import ModeNotFound
 from . import comfort, convergence, core, sweep  # noqa: F401  (register the commands of each module)
 from .common import cli
 
@@ -21,7 +22,7 @@ def main(argv: list[str] | None = None) -> int:
     """Run the CLI with ``argv`` (default ``sys.argv[1:]``); return the exit status."""
     try:
         cli.main(args=argv, prog_name="antibend", standalone_mode=False)
-    except ParameterError as err:
+    except (ParameterError, ModeNotFound) as err:
         click.echo(f"antibend: error: {err}", err=True)
         return 2
     except click.UsageError as err:
