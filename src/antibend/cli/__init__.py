@@ -20,8 +20,13 @@ __all__ = ["cli", "main"]
 
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI with ``argv`` (default ``sys.argv[1:]``); return the exit status."""
+    from threadpoolctl import threadpool_limits
+
     try:
-        cli.main(args=argv, prog_name="antibend", standalone_mode=False)
+        # Every command works on small dense matrices (or splits the work itself): BLAS threads
+        # would only contend, and on a busy machine they slow such solves by an order of magnitude.
+        with threadpool_limits(limits=1, user_api="blas"):
+            cli.main(args=argv, prog_name="antibend", standalone_mode=False)
     except (ParameterError, ModeNotFound) as err:
         click.echo(f"antibend: error: {err}", err=True)
         return 2

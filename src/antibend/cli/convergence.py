@@ -181,17 +181,14 @@ def _bars_lines(result) -> list[str]:
 )
 def convergence(vehicle, out, studies):
     """Carbody bending and bars' frequencies against mode count and element size."""
-    from threadpoolctl import threadpool_limits
-
     from ..convergence import CONVERGENCE_STUDIES, case_summary, convergence_study, study_cases
     from ..plotting import save_png
     from ..report import csv_text
 
     folder = Path(ensure_writable_dir(out))
     start = time.perf_counter()
-    with threadpool_limits(1):  # small dense matrices: threads only add overhead
-        cases = study_cases(vehicle, [s.replace("-", " ") for s in studies] or CONVERGENCE_STUDIES)
-        result = convergence_study(vehicle, cases, progress=lambda m: click.echo(f"  {m}", err=True))
+    cases = study_cases(vehicle, [s.replace("-", " ") for s in studies] or CONVERGENCE_STUDIES)
+    result = convergence_study(vehicle, cases, progress=lambda m: click.echo(f"  {m}", err=True))
     summary = case_summary(result)
     elapsed = time.perf_counter() - start
     rows, orders = result.to_pandas()
