@@ -126,7 +126,11 @@ def bench_frf(quick):
     lti = scipy.signal.StateSpace(a, b, cc, d)
 
     def scipy_freqresp(fs):
-        return scipy.signal.freqresp(lti, 2 * np.pi * fs)[1]
+        import warnings
+
+        with warnings.catch_warnings():  # it converts to polynomials and warns of their conditioning
+            warnings.simplefilter("ignore", scipy.signal.BadCoefficients)
+            return scipy.signal.freqresp(lti, 2 * np.pi * fs)[1]
 
     import control
 

@@ -165,13 +165,17 @@ class PoleResidue:
         if not self.undamped and _numexpr() is not None:
             ne = _numexpr()
             for o, pieces in enumerate(self._expressions()):
+                exprs = [f"complex({re}, w * ({im}))" for re, im in pieces]
+                col = out[:, 0] if self.n_outputs == 1 else np.empty(omega.size, dtype=complex)
                 for start in range(0, omega.size, _NUMEXPR_CHUNK):
                     w = omega[start : start + _NUMEXPR_CHUNK]
-                    t = w * w
-                    re = sum(ne.evaluate(e, local_dict={"t": t}) for e, _ in pieces)
-                    im = sum(ne.evaluate(e, local_dict={"t": t}) for _, e in pieces)
-                    out[start : start + _NUMEXPR_CHUNK, o].real = re
-                    out[start : start + _NUMEXPR_CHUNK, o].imag = im * w
+                    local = {"t": w * w, "w": w}
+                    blk = col[start : start + _NUMEXPR_CHUNK]
+                    ne.evaluate(exprs[0], local_dict=local, out=blk)
+                    for e in exprs[1:]:
+                        blk += ne.evaluate(e, local_dict=local)
+                if self.n_outputs > 1:
+                    out[:, o] = col
             return out
         if self.undamped:
             wn2, gain = self.omega_n**2, self.modal_gain
