@@ -238,3 +238,17 @@ def test_cli_names_a_missing_extra(tmp_path, capsys, monkeypatch):
     assert main(["sweep", "--grid", "fastening.vertical_stiffness=1:2:2", "--out", str(tmp_path / "s.nc")]) == 2
     err = capsys.readouterr().err
     assert "antibend[sweep]" in err and err.count("\n") == 1
+
+
+def test_fe_sweep_over_bar_length_keeps_one_size(vehicle):
+    """A longer bar has more FE nodes; the reduced model keeps the base design's mode counts."""
+    from antibend.rom import fixed_interface_counts
+
+    res = sweep(vehicle, ["bars.length=5:8.5:3"], model=ModelChoice("fe", elements=12))
+    counts = fixed_interface_counts(reduce_system(build_system(vehicle, "beam", "fe", elements=12)))
+    for i, length in enumerate(res.axes[0].values):
+        full = build_system(update_vehicle(vehicle, {"bars.length": float(length)}), "beam", "fe", elements=12)
+        red = reduce_system(full, n_modes=counts)
+        n = res.natural_frequency_hz.shape[-1]
+        np.testing.assert_allclose(res.natural_frequency_hz[i], natural_modes(red).natural_frequency_hz[:n], rtol=1e-8)
+        assert res.peak_frequency_hz[i] == pytest.approx(carbody_bending_peak(full).frequency_hz, rel=5e-4)

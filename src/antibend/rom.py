@@ -36,7 +36,7 @@ import scipy.linalg
 from .assembly import System
 from .bodies import Body, FiniteElementBeam, Point
 
-__all__ = ["DEFAULT_CUTOFF_HZ", "ReducedBody", "craig_bampton", "reduce_system"]
+__all__ = ["DEFAULT_CUTOFF_HZ", "ReducedBody", "craig_bampton", "fixed_interface_counts", "reduce_system"]
 
 #: Fixed-interface modes are kept up to this frequency [Hz] (well above the 0.1–100 Hz band).
 DEFAULT_CUTOFF_HZ = 600.0
@@ -150,7 +150,18 @@ def _points_on(system: System, body: Body) -> list[Point]:
     return pts
 
 
-def reduce_system(system: System, cutoff_hz: float = DEFAULT_CUTOFF_HZ, n_modes: int | None = None) -> System:
+def fixed_interface_counts(system: System) -> dict[str, int]:
+    """Fixed-interface modes kept per reduced body of ``system`` (by body name)."""
+    return {
+        b.name: sum(n.startswith("fixed-interface") for n in b.coordinate_names)
+        for b in system.bodies
+        if isinstance(b, ReducedBody)
+    }
+
+
+def reduce_system(
+    system: System, cutoff_hz: float = DEFAULT_CUTOFF_HZ, n_modes: int | dict[str, int] | None = None
+) -> System:
     """``system`` with every finite-element beam replaced by its Craig–Bampton reduction.
 
     The boundary of a beam is every node where a connector or a named output point
@@ -163,8 +174,9 @@ def reduce_system(system: System, cutoff_hz: float = DEFAULT_CUTOFF_HZ, n_modes:
         The full model.
     cutoff_hz : float
         Fixed-interface modes kept up to this frequency [Hz].
-    n_modes : int, optional
-        Fixed-interface modes kept per beam (overrides ``cutoff_hz``).
+    n_modes : int or dict, optional
+        Fixed-interface modes kept per beam, or per beam name (overrides ``cutoff_hz``;
+        a sweep keeps the counts of its base design so that every design has the same size).
 
     Returns
     -------
@@ -180,7 +192,8 @@ def reduce_system(system: System, cutoff_hz: float = DEFAULT_CUTOFF_HZ, n_modes:
                 for j in np.flatnonzero(np.abs(rows[0]) > 1e-12):
                     node = j // 2
                     boundary |= {2 * node, 2 * node + 1}
-        t, names = craig_bampton(body, np.array(sorted(boundary)), cutoff_hz, n_modes)
+        count = n_modes.get(body.name) if isinstance(n_modes, dict) else n_modes
+        t, names = craig_bampton(body, np.array(sorted(boundary)), cutoff_hz, count)
         replaced[id(body)] = ReducedBody(body, t, tuple(names))
     if not replaced:
         return system

@@ -167,7 +167,8 @@ class SweepPlan:
         Shape-energy projectors per shape combination (n_shape, n_components, n_dof):
         component ``c`` of a mode ``phi`` holds kinetic energy ``(P_c · phi)²``.
     component_body, component_label : numpy.ndarray
-        Body index of each component, and its label index into ``labels``.
+        Body index of each component, and its label index into ``labels``
+        (n_shape, n_components).
     labels : tuple of str
         Mode labels ("carbody bending", "bars bounce", …).
     bending_label : int
@@ -265,13 +266,17 @@ def _labelling(system):
 
 # Planning ------------------------------------------------------------------------------
 def _builder(vehicle: Vehicle, bars: str, model: ModelChoice, damped: bool):
+    counts = None
+    if model.fidelity == "fe":  # every design keeps the base design's fixed-interface mode counts
+        from .rom import fixed_interface_counts, reduce_system
+
+        counts = fixed_interface_counts(reduce_system(model.build(vehicle, bars, damped)))
+
     def build(values: dict):
         v = update_vehicle(vehicle, values) if values else vehicle
         system = model.build(v, bars, damped)
-        if model.fidelity == "fe":
-            from .rom import reduce_system
-
-            system = reduce_system(system)
+        if counts is not None:
+            system = reduce_system(system, n_modes=counts)
         return system
 
     return build
@@ -339,8 +344,7 @@ def plan_sweep(
         )
     combos = list(itertools.product(*[axes[i].values for i in shape]))
     systems = [build({axes[i].key: float(v) for i, v in zip(shape, combo)}) for combo in combos]
-    parts_list, rows, projs = [], [], []
-    labelling = None
+    parts_list, rows, labellings = [], [], []
     for s in systems:
         sig, parts = _parts(s)
         if sig[0] != sig0[0] or sig[2:] != sig0[2:]:
@@ -350,13 +354,20 @@ def plan_sweep(
         lab = _labelling(s)
         if lab is None:
             raise ParameterError("--fidelity", model.fidelity, "mode labels cannot be computed for this model")
-        projs.append(lab[0])
-        labelling = lab
+        labellings.append(lab)
     kinds = np.array([_KINDS.index(k) for k in sig0[0]])
-    _, comp_body, comp_labels = labelling
-    vocab = tuple(dict.fromkeys(comp_labels))
-    comp_label = np.array([vocab.index(lab) for lab in comp_labels])
+    # Shape components per combination (a FE mesh may have more of them for a longer bar):
+    # padded with zero rows, which hold no energy.
+    vocab = tuple(dict.fromkeys(lab for _, _, labs in labellings for lab in labs))
+    n_comp = max(len(p) for p, _, _ in labellings)
     n_dof = sig0[2]
+    projectors = np.zeros((len(systems), n_comp, n_dof))
+    comp_body = np.zeros((len(systems), n_comp), int)
+    comp_label = np.zeros((len(systems), n_comp), int)
+    for g, (p, bodies, labs) in enumerate(labellings):
+        projectors[g, : len(p)] = p
+        comp_body[g, : len(p)] = bodies
+        comp_label[g, : len(p)] = [vocab.index(lab) for lab in labs]
     default_modes = 12 if model.fidelity == "fe" else n_dof
     n_modes = min(n_dof, n_modes or default_modes)
     plan = SweepPlan(
@@ -368,7 +379,7 @@ def plan_sweep(
         kinds=kinds,
         n_dof=n_dof,
         output_row=np.stack(rows),
-        projectors=np.stack(projs),
+        projectors=projectors,
         component_body=comp_body,
         component_label=comp_label,
         labels=vocab,
@@ -567,11 +578,12 @@ def evaluate_chunk(plan: SweepPlan, task: tuple[int, int, int]) -> dict[str, np.
     phi = np.take_along_axis(phi, order[:, None, :], axis=2)
     # Labels: dominant body by kinetic energy, then its dominant shape.
     energy = (plan.projectors[g] @ phi) ** 2
-    n_bodies = plan.component_body.max() + 1
-    body_energy = np.stack([energy[:, plan.component_body == ib].sum(axis=1) for ib in range(n_bodies)], axis=1)
+    comp_body, comp_label = plan.component_body[g], plan.component_label[g]
+    n_bodies = comp_body.max() + 1
+    body_energy = np.stack([energy[:, comp_body == ib].sum(axis=1) for ib in range(n_bodies)], axis=1)
     dominant = body_energy.argmax(axis=1)  # (B, n_modes)
-    masked = np.where(plan.component_body[None, :, None] == dominant[:, None, :], energy, -1.0)
-    label = plan.component_label[masked.argmax(axis=1)]
+    masked = np.where(comp_body[None, :, None] == dominant[:, None, :], energy, -1.0)
+    label = comp_label[masked.argmax(axis=1)]
     if damped:
         s = np.take_along_axis(s, order, axis=1)
         fd = np.abs(s.imag) / (2 * np.pi)
