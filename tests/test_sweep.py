@@ -252,3 +252,12 @@ def test_fe_sweep_over_bar_length_keeps_one_size(vehicle):
         n = res.natural_frequency_hz.shape[-1]
         np.testing.assert_allclose(res.natural_frequency_hz[i], natural_modes(red).natural_frequency_hz[:n], rtol=1e-8)
         assert res.peak_frequency_hz[i] == pytest.approx(carbody_bending_peak(full).frequency_hz, rel=5e-4)
+
+
+def test_cli_unreachable_scheduler_is_one_line(tmp_path, capsys):
+    pytest.importorskip("distributed")
+    args = ["sweep", "--grid", "fastening.vertical_stiffness=1e6:1e7:2", "--out", str(tmp_path / "s.nc"), "--quiet"]
+    assert main([*args, "--scheduler", "tcp://127.0.0.1:9"]) == 2
+    err = capsys.readouterr().err
+    assert "--scheduler" in err and err.count("\n") == 1
+    assert not (tmp_path / "s.nc").exists()

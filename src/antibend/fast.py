@@ -33,8 +33,11 @@ Without any damping the modes are real and :math:`H(\omega) = \sum_r
 
 A system is real, so the poles come in conjugate pairs with conjugate residues;
 each pair is summed as one real second-order term
-:math:`(\alpha + \beta s)/(s^2 + a_1 s + a_0)`, evaluated in chunks small enough
-to stay in cache.  No Python loop runs over frequency beyond the chunks.
+:math:`(\alpha + \beta s)/(s^2 + a_1 s + a_0)`, as one fused, multi-threaded
+``numexpr`` expression per output when numexpr is installed (the ``fast`` extra),
+in numpy chunks small enough to stay in cache otherwise.  Pairs whose residue is
+rounding (modes the output or input does not see) are left out.  No Python loop
+runs over frequency beyond the chunks.
 
 References
 ----------

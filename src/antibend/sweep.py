@@ -751,7 +751,11 @@ def run_sweep(
             raise ParameterError(
                 "--scheduler", scheduler, "needs dask.distributed: pip install 'antibend[sweep]'"
             ) from None
-        with Client(scheduler) as client:
+        try:
+            client = Client(scheduler, timeout="4s")
+        except (OSError, TimeoutError, ValueError) as err:
+            raise ParameterError("--scheduler", scheduler, f"no dask scheduler answers there ({err})") from None
+        with client:
             shared = client.scatter(plan, broadcast=True)
             futures = {client.submit(evaluate_chunk, shared, t, pure=False): t for t in tasks}
             for fut in as_completed(futures):
