@@ -164,12 +164,14 @@ class PoleResidue:
         multi-threaded expression per output; otherwise in cache-sized numpy chunks.
         """
         omega = np.ascontiguousarray(np.atleast_1d(np.asarray(omega, dtype=float)))
-        out = np.empty((omega.size, self.n_outputs), dtype=complex)
         if not self.undamped and _numexpr() is not None:
             ne = _numexpr()
+            # One contiguous row per output, written in place by numexpr; returned transposed
+            # (a strided copy into a fresh array costs its page faults single-threaded).
+            rows = np.empty((self.n_outputs, omega.size), dtype=complex)
             for o, pieces in enumerate(self._expressions()):
                 exprs = [f"complex({re}, w * ({im}))" for re, im in pieces]
-                col = out[:, 0] if self.n_outputs == 1 else np.empty(omega.size, dtype=complex)
+                col = rows[o]
                 for start in range(0, omega.size, _NUMEXPR_CHUNK):
                     w = omega[start : start + _NUMEXPR_CHUNK]
                     local = {"t": w * w, "w": w}
@@ -177,9 +179,8 @@ class PoleResidue:
                     ne.evaluate(exprs[0], local_dict=local, out=blk)
                     for e in exprs[1:]:
                         blk += ne.evaluate(e, local_dict=local)
-                if self.n_outputs > 1:
-                    out[:, o] = col
-            return out
+            return rows.T
+        out = np.empty((omega.size, self.n_outputs), dtype=complex)
         if self.undamped:
             wn2, gain = self.omega_n**2, self.modal_gain
             for start in range(0, omega.size, chunk):
