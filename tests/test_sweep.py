@@ -261,3 +261,13 @@ def test_cli_unreachable_scheduler_is_one_line(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "--scheduler" in err and err.count("\n") == 1
     assert not (tmp_path / "s.nc").exists()
+
+
+def test_overdamped_modes_as_natural_modes(vehicle):
+    """A suspension damping that overdamps the carbody bounce: two real poles, one mode."""
+    res = sweep(vehicle, ["suspension.vertical_damping=3e4:3e6:4:log"], bars="none")
+    for i, c in enumerate(res.axes[0].values):
+        modes = natural_modes(build_system(update_vehicle(vehicle, {"suspension.vertical_damping": float(c)}), "none"))
+        np.testing.assert_allclose(res.damping_ratio[i], modes.damping_ratio, rtol=1e-8)
+        np.testing.assert_allclose(res.damped_frequency_hz[i], modes.damped_frequency_hz, rtol=1e-8, atol=1e-12)
+    assert np.any(res.damping_ratio > 1)  # the test reaches the overdamped case

@@ -492,7 +492,7 @@ def _modes_of_block(m, c, k, damped):
     phi = phi / np.sqrt(mm)[:, None, :]
     omega = np.sqrt(np.clip(kk / mm, 0.0, None))
     if not damped:
-        return omega, phi, None, None, None
+        return omega, phi, None, None, None, None
     # Damped poles of the balanced modal state matrix, paired with the modes by MAC.
     a = np.zeros((bsz, 2 * n, 2 * n))
     idx = np.arange(n)
@@ -509,7 +509,20 @@ def _modes_of_block(m, c, k, damped):
         cols = np.flatnonzero(keep[b])
         r, cc = linear_sum_assignment(-mac[b][:, cols])
         choice[b, r] = cols[cc]
-    return omega, phi, np.take_along_axis(lam, choice, axis=1), lam, v
+    s = np.take_along_axis(lam, choice, axis=1)
+    # An overdamped mode has two real poles (s1 s2 = w², s1 + s2 = -2 zeta w): as natural_modes
+    # does, pair the assigned one with the best-matching unassigned real pole (rare: a loop).
+    partner = np.full((bsz, n), np.nan)
+    real_assigned = (s.imag == 0) & (omega > 0)
+    for b in np.flatnonzero(real_assigned.any(axis=1)):
+        used = set(choice[b].tolist())
+        spare = [j for j in np.flatnonzero(keep[b] & (lam[b].imag == 0)) if j not in used]
+        for i in np.flatnonzero(real_assigned[b]):
+            if not spare:
+                break
+            j = spare.pop(int(np.argmax(mac[b, i, spare])))
+            partner[b, i] = lam[b, j].real
+    return omega, phi, s, lam, v, partner
 
 
 def evaluate_chunk(plan: SweepPlan, task: tuple[int, int, int]) -> dict[str, np.ndarray]:
@@ -527,6 +540,7 @@ def evaluate_chunk(plan: SweepPlan, task: tuple[int, int, int]) -> dict[str, np.
     omega = np.empty((bsz, n))
     phi = np.zeros((bsz, n, n))
     s = np.empty((bsz, n), complex) if damped else None
+    partner = np.full((bsz, n), np.nan)
     poles, residues = [], []
     col = 0
     sizes = [plan.axes[i].size for i in plan.scaling_axes]
@@ -546,11 +560,11 @@ def evaluate_chunk(plan: SweepPlan, task: tuple[int, int, int]) -> dict[str, np.
             )
             _, rows_u, inverse = np.unique(key, return_index=True, return_inverse=True)
         sub = np.ix_(rows_u, blk, blk)
-        om, ph, sb, lam, v = _modes_of_block(m[sub], c[sub], k[sub], damped)
+        om, ph, sb, lam, v, pb = _modes_of_block(m[sub], c[sub], k[sub], damped)
         if inverse is not None:
             om, ph = om[inverse], ph[inverse]
             if damped:
-                sb, lam, v = sb[inverse], lam[inverse], v[inverse]
+                sb, lam, v, pb = sb[inverse], lam[inverse], v[inverse], pb[inverse]
         sub = np.ix_(np.arange(bsz), blk, blk)
         nb = len(blk)
         cols = slice(col, col + nb)
@@ -558,6 +572,7 @@ def evaluate_chunk(plan: SweepPlan, task: tuple[int, int, int]) -> dict[str, np.
         phi[:, blk[:, None], np.arange(col, col + nb)[None, :]] = ph
         if damped:
             s[:, cols] = sb
+            partner[:, cols] = pb
             out_modal = row[blk] @ ph
             f0 = (b0[:, None, blk] @ ph)[:, 0]
             f1 = (b1[:, None, blk] @ ph)[:, 0]
@@ -590,6 +605,9 @@ def evaluate_chunk(plan: SweepPlan, task: tuple[int, int, int]) -> dict[str, np.
         mag = np.abs(s)
         with np.errstate(invalid="ignore", divide="ignore"):
             zeta = np.where(mag > 1e-9 * np.maximum(1.0, mag.max(axis=1, keepdims=True)), -s.real / mag, np.nan)
+            partner = np.take_along_axis(partner, order, axis=1)
+            over = np.isfinite(partner) & (s.real * partner > 0)
+            zeta = np.where(over, -(s.real + partner) / (2 * np.sqrt(np.abs(s.real * partner))), zeta)
     else:
         fd = omega / (2 * np.pi)
         zeta = np.where(omega > 0, 0.0, np.nan)
