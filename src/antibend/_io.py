@@ -34,6 +34,12 @@ def ensure_writable_dir(path, key: str = "--out") -> Path:
     return path
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def atomic_write(path, data: str | bytes) -> Path:
     """Write ``data`` to ``path`` so that a failure leaves no half-written file."""
     path = Path(path)
@@ -45,6 +51,7 @@ def atomic_write(path, data: str | bytes) -> Path:
     try:
         with os.fdopen(fd, mode, **({} if mode == "wb" else {"encoding": "utf-8", "newline": ""})) as fh:
             fh.write(data)
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the file the usual mode
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

@@ -28,7 +28,6 @@ Indices
 
 from __future__ import annotations
 
-import difflib
 import math
 from dataclasses import dataclass
 
@@ -36,7 +35,7 @@ import numpy as np
 from scipy import signal
 from scipy.integrate import trapezoid
 
-from .parameters import ParameterError
+from .parameters import ParameterError, check_choice
 
 __all__ = [
     "COMFORT_SCALE",
@@ -151,11 +150,7 @@ WEIGHTINGS: dict[str, Weighting] = {
 
 def get_weighting(name: str) -> Weighting:
     """The weighting called ``name``; :class:`ParameterError` with the closest name otherwise."""
-    if name not in WEIGHTINGS:
-        close = difflib.get_close_matches(str(name), list(WEIGHTINGS), n=1, cutoff=0.4)
-        hint = f"; did you mean {close[0]}?" if close else ""
-        raise ParameterError("--weighting", name, f"must be one of {', '.join(WEIGHTINGS)}{hint}")
-    return WEIGHTINGS[name]
+    return WEIGHTINGS[check_choice("--weighting", name, tuple(WEIGHTINGS))]
 
 
 def _check_psd(frequency_hz, psd) -> tuple[np.ndarray, np.ndarray]:

@@ -8,21 +8,14 @@ key left out stays unset.  ``inf`` is written as TOML's ``inf``.
 
 from __future__ import annotations
 
-import difflib
 import tomllib
 from dataclasses import fields, replace
 from pathlib import Path
 from typing import Any
 
-from .parameters import OPTIONAL, ParameterError, Vehicle, parameter_keys, sections
+from .parameters import OPTIONAL, ParameterError, Vehicle, parameter_keys, sections, unknown_key
 
 __all__ = ["apply_overrides", "dump_vehicle", "load_vehicle", "parse_override", "save_vehicle", "update_vehicle"]
-
-
-def _unknown(key: str, candidates) -> ParameterError:
-    close = difflib.get_close_matches(key, list(candidates), n=1, cutoff=0.5)
-    hint = f"did you mean {close[0]}?" if close else f"known keys: {', '.join(sorted(candidates))}"
-    return ParameterError(key, "(unknown key)", f"is not a parameter; {hint}")
 
 
 def update_vehicle(vehicle: Vehicle, values: dict[str, Any]) -> Vehicle:
@@ -37,7 +30,7 @@ def update_vehicle(vehicle: Vehicle, values: dict[str, Any]) -> Vehicle:
     grouped: dict[str, dict[str, Any]] = {}
     for key, value in values.items():
         if key not in keys:
-            raise _unknown(key, keys)
+            raise unknown_key(key, keys)
         section, name = key.split(".", 1)
         grouped.setdefault(section, {})[name] = value
     changes = {s: replace(getattr(vehicle, s), **v) for s, v in grouped.items()}
@@ -51,7 +44,7 @@ def parse_override(text: str) -> tuple[str, Any]:
     key, raw = (part.strip() for part in text.split("=", 1))
     keys = parameter_keys()
     if key not in keys:
-        raise _unknown(key, keys)
+        raise unknown_key(key, keys)
     if raw.lower() in ("none", "unset") and keys[key]["allowed"].endswith(OPTIONAL):
         return key, None
     try:
@@ -85,7 +78,7 @@ def load_vehicle(path, base: Vehicle | None = None) -> Vehicle:
     values = {}
     for section, table in data.items():
         if section not in secs or not isinstance(table, dict):
-            raise _unknown(section, secs)
+            raise unknown_key(section, secs)
         for key, value in table.items():
             values[f"{section}.{key}"] = value
     vehicle = update_vehicle(vehicle, values)

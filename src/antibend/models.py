@@ -25,7 +25,7 @@ from typing import Literal
 from .assembly import System
 from .bodies import Body, FiniteElementBeam, ModalBeam, Point, PrescribedInputs
 from .connectors import Connector, KelvinVoigt, LeverArmBar, RotationalSpring, Spring
-from .parameters import ParameterError, Vehicle
+from .parameters import ParameterError, Vehicle, check_choice
 
 __all__ = [
     "BARS_VARIANTS",
@@ -45,11 +45,6 @@ DEFAULT_ELEMENTS = 40
 
 BarsVariant = Literal["none", "spring", "beam"]
 Fidelity = Literal["paper", "modal", "fe"]
-
-
-def _check_choice(key: str, value, allowed):
-    if value not in allowed:
-        raise ParameterError(key, value, f"must be one of {', '.join(allowed)}")
 
 
 def beam_body(
@@ -93,8 +88,8 @@ class Arrangement:
 
 
 def _check_model(bars, fidelity, modes, elements) -> int:
-    _check_choice("bars", bars, BARS_VARIANTS)
-    _check_choice("fidelity", fidelity, FIDELITIES)
+    check_choice("bars", bars, BARS_VARIANTS)
+    check_choice("fidelity", fidelity, FIDELITIES)
     if not (isinstance(modes, int) and modes >= 1):
         raise ParameterError("modes", modes, "must be a whole number >= 1")
     elements = DEFAULT_ELEMENTS if elements is None else elements

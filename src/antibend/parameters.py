@@ -12,6 +12,7 @@ dynamic response of the carbody–anti-bending bars system* (see
 
 from __future__ import annotations
 
+import difflib
 import math
 from dataclasses import dataclass, field, fields
 from typing import Any
@@ -22,6 +23,8 @@ __all__ = [
     "Carbody",
     "Fastening",
     "ParameterError",
+    "check_choice",
+    "unknown_key",
     "Suspension",
     "Vehicle",
     "parameter_keys",
@@ -47,6 +50,27 @@ class ParameterError(ValueError):
         self.value = value
         self.allowed = allowed
         super().__init__(f"{key} = {value!r}: {allowed}")
+
+
+def _closest(name, candidates, cutoff: float) -> str | None:
+    close = difflib.get_close_matches(str(name), [str(c) for c in candidates], n=1, cutoff=cutoff)
+    return close[0] if close else None
+
+
+def check_choice(key: str, value, choices):
+    """``value`` if it is one of ``choices``; else ParameterError listing them, with the closest."""
+    if value in choices:
+        return value
+    close = _closest(value, choices, 0.4)
+    hint = f"; did you mean {close}?" if close else ""
+    raise ParameterError(key, value, f"must be one of {', '.join(map(str, choices))}{hint}")
+
+
+def unknown_key(key: str, candidates, option: str | None = None) -> ParameterError:
+    """The error for a parameter key not in ``candidates``, suggesting the closest one."""
+    close = _closest(key, candidates, 0.5)
+    hint = f"did you mean {close}?" if close else f"known keys: {', '.join(sorted(candidates))}"
+    return ParameterError(option or key, key if option else "(unknown key)", f"is not a parameter; {hint}")
 
 
 # Range kinds used in field metadata.

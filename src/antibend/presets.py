@@ -64,8 +64,6 @@ PRESETS: dict[str, Callable[[], Vehicle]] = {"apostol-mazilu-dumitriu": referenc
 
 def get_preset(name: str) -> Vehicle:
     """The preset called ``name``; :class:`ParameterError` lists the choices otherwise."""
-    from .parameters import ParameterError
+    from .parameters import check_choice
 
-    if name not in PRESETS:
-        raise ParameterError("preset", name, f"must be one of {', '.join(PRESETS)}")
-    return PRESETS[name]()
+    return PRESETS[check_choice("preset", name, tuple(PRESETS))]()

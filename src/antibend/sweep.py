@@ -28,7 +28,6 @@ Chunks run one after another, or on a dask.distributed cluster
 
 from __future__ import annotations
 
-import difflib
 import itertools
 import math
 import os
@@ -38,7 +37,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .config import update_vehicle
-from .parameters import ParameterError, Vehicle, parameter_keys
+from .parameters import ParameterError, Vehicle, parameter_keys, unknown_key
 from .studies import ModelChoice
 
 __all__ = ["GridAxis", "SweepPlan", "SweepResult", "parse_grid", "plan_sweep", "run_sweep", "sweep"]
@@ -76,9 +75,7 @@ class GridAxis:
 def _check_key(key: str, option: str = "--grid") -> str:
     keys = parameter_keys()
     if key not in keys:
-        close = difflib.get_close_matches(key, list(keys), n=1, cutoff=0.5)
-        hint = f"did you mean {close[0]}?" if close else f"known keys: {', '.join(sorted(keys))}"
-        raise ParameterError(option, key, f"is not a parameter; {hint}")
+        raise unknown_key(key, keys, option)
     return key
 
 

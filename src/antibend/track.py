@@ -31,13 +31,12 @@ of the band and is zero outside it.
 
 from __future__ import annotations
 
-import difflib
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from .parameters import ParameterError
+from .parameters import ParameterError, check_choice
 
 __all__ = ["TRACKS", "TrackProfile", "TrackSpectrum", "get_track", "random_profile"]
 
@@ -148,11 +147,7 @@ TRACKS: dict[str, TrackSpectrum] = {
 
 def get_track(name: str) -> TrackSpectrum:
     """The spectrum called ``name``; :class:`ParameterError` with the closest name otherwise."""
-    if name not in TRACKS:
-        close = difflib.get_close_matches(str(name), list(TRACKS), n=1, cutoff=0.4)
-        hint = f"; did you mean {close[0]}?" if close else ""
-        raise ParameterError("--track", name, f"must be one of {', '.join(TRACKS)}{hint}")
-    return TRACKS[name]
+    return TRACKS[check_choice("--track", name, tuple(TRACKS))]
 
 
 @dataclass(frozen=True)
