@@ -136,24 +136,11 @@ class System:
     # Matrices -------------------------------------------------------------------------
     @cached_property
     def _matrices(self):
-        offset, n_free, n_in = self._layout
-        n = n_free + n_in
-        m, c, k = (np.zeros((n, n)) for _ in range(3))
-        for b in self.bodies:
-            sl = slice(offset[id(b)], offset[id(b)] + b.n_dof)
-            m[sl, sl] += b.mass_matrix()
-            k[sl, sl] += b.stiffness_matrix()
-            c[sl, sl] += b.damping_matrix()
-        for con in self.connectors:
-            r = con.relative_row(self._full_rows)
-            rr = np.outer(r, r)
-            if con.stiffness:
-                k += con.stiffness * rr
-            if con.damping:
-                c += con.damping * rr
-        if not self.damped:
-            c[:] = 0.0
-        return m, c, k
+        n = sum(self._layout[1:])
+        totals = {kind: np.zeros((n, n)) for kind in ("mass", "damping", "stiffness")}
+        for kind, _, value in self.terms():
+            totals[kind] += value
+        return totals["mass"], totals["damping"], totals["stiffness"]
 
     @property
     def mass(self) -> np.ndarray:
