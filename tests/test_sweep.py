@@ -80,6 +80,24 @@ def test_sweep_equals_single_design_runs(vehicle, result):
         assert result.peak_magnitude[idx] == pytest.approx(peak.magnitude, rel=1e-9)
 
 
+@pytest.mark.parametrize(
+    "grid",
+    [
+        ("bars.diameter=0.1:0.3:11", "fastening.vertical_stiffness=1e8:1e11:4:log"),
+        ("carbody.mass=2e4:5e4:4", "fastening.vertical_stiffness=1e8:1e11:3:log"),
+    ],
+)
+def test_mass_scaling_axes_keep_labels_and_peaks(vehicle, grid):
+    """Keys that scale a body's mass change which body holds a mode's energy: labels and the
+    bending peak must follow every design, not the base design's masses."""
+    res = sweep(vehicle, list(grid))
+    for i, a in enumerate(res.axes[0].values):
+        for j, b in enumerate(res.axes[1].values):
+            system = build_system(update_vehicle(vehicle, {res.axes[0].key: a, res.axes[1].key: b}), "beam")
+            assert list(res.label_of((i, j))) == list(natural_modes(system).label)
+            assert res.peak_frequency_hz[i, j] == pytest.approx(carbody_bending_peak(system).frequency_hz, rel=1e-10)
+
+
 def test_table3_designs(vehicle):
     """The 20 designs of the article's Table 3 as one sweep, against carbody_bending_peak."""
     res = sweep(vehicle, ["fastening.vertical_stiffness=1e8:1e11:4:log", "fastening.longitudinal_factor=0.5:5:4"])

@@ -166,6 +166,10 @@ class SweepPlan:
     component_body, component_label : numpy.ndarray
         Body index of each component, and its label index into ``labels``
         (n_shape, n_components).
+    component_mass_part : numpy.ndarray
+        Index of the mass part of each component's body (n_shape, n_components):
+        the projectors are those of the base masses, and a component's energy scales
+        with its body's mass factor (a body's mass matrix only ever scales as a whole).
     labels : tuple of str
         Mode labels ("carbody bending", "bars bounce", …).
     bending_label : int
@@ -187,6 +191,7 @@ class SweepPlan:
     projectors: np.ndarray
     component_body: np.ndarray
     component_label: np.ndarray
+    component_mass_part: np.ndarray
     labels: tuple[str, ...]
     bending_label: int
     n_modes: int
@@ -353,6 +358,8 @@ def plan_sweep(
             raise ParameterError("--fidelity", model.fidelity, "mode labels cannot be computed for this model")
         labellings.append(lab)
     kinds = np.array([_KINDS.index(k) for k in sig0[0]])
+    mass_part = {src: j for j, (kind, src) in enumerate(zip(sig0[0], sig0[1])) if kind == "mass"}
+    body_names = [b.name for b in base.free_bodies]
     # Shape components per combination (a FE mesh may have more of them for a longer bar):
     # padded with zero rows, which hold no energy.
     vocab = tuple(dict.fromkeys(lab for _, _, labs in labellings for lab in labs))
@@ -361,9 +368,11 @@ def plan_sweep(
     projectors = np.zeros((len(systems), n_comp, n_dof))
     comp_body = np.zeros((len(systems), n_comp), int)
     comp_label = np.zeros((len(systems), n_comp), int)
+    comp_mass = np.zeros((len(systems), n_comp), int)
     for g, (p, bodies, labs) in enumerate(labellings):
         projectors[g, : len(p)] = p
         comp_body[g, : len(p)] = bodies
+        comp_mass[g, : len(p)] = [mass_part[body_names[ib]] for ib in bodies]
         comp_label[g, : len(p)] = [vocab.index(lab) for lab in labs]
     default_modes = 12 if model.fidelity == "fe" else n_dof
     n_modes = min(n_dof, n_modes or default_modes)
@@ -379,6 +388,7 @@ def plan_sweep(
         projectors=projectors,
         component_body=comp_body,
         component_label=comp_label,
+        component_mass_part=comp_mass,
         labels=vocab,
         bending_label=vocab.index("carbody bending") if "carbody bending" in vocab else -1,
         n_modes=n_modes,
@@ -416,23 +426,29 @@ def _check_products(plan: SweepPlan, build, n_checks: int) -> None:
 
 
 # Evaluation ----------------------------------------------------------------------------
-def _assemble(plan: SweepPlan, g: int, start: int, stop: int):
-    """Full mass, damping and stiffness matrices (B, N, N) of designs ``start:stop`` of combination ``g``."""
+def _coefficients(plan: SweepPlan, start: int, stop: int) -> np.ndarray:
+    """Factor of every part (B, n_parts) for designs ``start:stop``: products of per-axis factors."""
     sizes = [plan.axes[i].size for i in plan.scaling_axes]
     flat = np.arange(start, stop)
     coef = np.ones((len(flat), len(plan.kinds)))
     if sizes:
         for f, idx in zip(plan.factors, np.unravel_index(flat, sizes)):
             coef *= f[idx]
+    return coef
+
+
+def _assemble(plan: SweepPlan, g: int, coef: np.ndarray):
+    """Full mass, damping and stiffness matrices (B, N, N) of the designs with part factors ``coef``."""
+    n_designs = len(coef)
     parts = plan.parts[g]
     n_full = parts.shape[-1]
     out = []
     for k in range(3):
         sel = plan.kinds == k
         if not np.any(sel):
-            out.append(np.zeros((len(flat), n_full, n_full)))
+            out.append(np.zeros((n_designs, n_full, n_full)))
             continue
-        out.append((coef[:, sel] @ parts[sel].reshape(int(sel.sum()), -1)).reshape(len(flat), n_full, n_full))
+        out.append((coef[:, sel] @ parts[sel].reshape(int(sel.sum()), -1)).reshape(n_designs, n_full, n_full))
     return out
 
 
@@ -525,7 +541,8 @@ def _modes_of_block(m, c, k, damped):
 def evaluate_chunk(plan: SweepPlan, task: tuple[int, int, int]) -> dict[str, np.ndarray]:
     """Modes and peak of the designs of one task (see :meth:`SweepPlan.tasks`)."""
     g, start, stop = task
-    mf, cf, kf = _assemble(plan, g, start, stop)
+    coef = _coefficients(plan, start, stop)
+    mf, cf, kf = _assemble(plan, g, coef)
     n = plan.n_dof
     m, c, k = mf[:, :n, :n], cf[:, :n, :n], kf[:, :n, :n]
     bsz = len(m)
@@ -589,7 +606,7 @@ def evaluate_chunk(plan: SweepPlan, task: tuple[int, int, int]) -> dict[str, np.
     omega = np.take_along_axis(omega, order, axis=1)
     phi = np.take_along_axis(phi, order[:, None, :], axis=2)
     # Labels: dominant body by kinetic energy, then its dominant shape.
-    energy = (plan.projectors[g] @ phi) ** 2
+    energy = (plan.projectors[g] @ phi) ** 2 * coef[:, plan.component_mass_part[g], None]
     comp_body, comp_label = plan.component_body[g], plan.component_label[g]
     n_bodies = comp_body.max() + 1
     body_energy = np.stack([energy[:, comp_body == ib].sum(axis=1) for ib in range(n_bodies)], axis=1)
