@@ -13,6 +13,7 @@ from antibend.config import update_vehicle
 from antibend.models import build_system
 from antibend.parameters import ParameterError
 from antibend.presets import reference_vehicle
+from antibend.results import ModeNotFound
 from antibend.rom import reduce_system
 from antibend.studies import ModelChoice, carbody_bending_peak, with_fastening
 from antibend.sweep import parse_grid, plan_sweep, run_sweep, sweep
@@ -289,3 +290,30 @@ def test_overdamped_modes_as_natural_modes(vehicle):
         np.testing.assert_allclose(res.damping_ratio[i], modes.damping_ratio, rtol=1e-8)
         np.testing.assert_allclose(res.damped_frequency_hz[i], modes.damped_frequency_hz, rtol=1e-8, atol=1e-12)
     assert np.any(res.damping_ratio > 1)  # the test reaches the overdamped case
+
+
+def test_damped_sweep_with_a_free_body_is_a_one_line_error(capsys, tmp_path):
+    code = main(
+        ["sweep", "--grid", "fastening.vertical_stiffness=0:1e7:3", "--out", str(tmp_path / "s.csv"), "--quiet"]
+    )
+    err = capsys.readouterr().err
+    assert code == 2 and "free body" in err and err.count("\n") == 1
+    assert not list(tmp_path.iterdir())
+
+
+def test_heavily_damped_bending_peak_is_not_taken_from_another_mode(vehicle):
+    """With heavy structural damping the bending maximum may vanish; the bounce peak must never stand in."""
+    v = update_vehicle(vehicle, {"carbody.material_damping": 0.0187})
+    res = sweep(v, ["fastening.vertical_stiffness=1e8:1e10:5:log"])
+    for i, kz in enumerate(res.axes[0].values):
+        system = build_system(with_fastening(v, vertical_stiffness=kz), "beam")
+        modes = natural_modes(system)
+        bending = modes.damped_frequency_hz[modes.find("carbody bending")]
+        got = res.peak_frequency_hz[i]
+        assert np.isnan(got) or abs(got - bending) < 0.5 * bending
+        try:
+            ref = carbody_bending_peak(system).frequency_hz
+        except ModeNotFound:
+            ref = np.nan
+        if np.isfinite(got) and np.isfinite(ref):
+            assert got == pytest.approx(ref, rel=1e-10)

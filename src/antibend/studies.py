@@ -32,6 +32,7 @@ __all__ = [
     "WEAK_FASTENINGS",
     "bar_length_study",
     "bending_frequency",
+    "PEAK_WINDOW",
     "carbody_bending_peak",
     "conclusion_data",
     "evaluate_conclusions",
@@ -246,16 +247,37 @@ def fourth_resonance_zoom(vehicle: Vehicle, model: ModelChoice = ModelChoice()) 
     return Figure("fig08", "Fourth resonance of |H_c(l_c/2)|, weak fastenings, no damping", panels), rows
 
 
+#: A peak belongs to a damped mode when it lies within this many |Re s| of the mode's
+#: damped frequency Im s (a half-bandwidth is |Re s|); farther maxima belong to other modes.
+#: An isolated base-excited mode peaks within 0.16 |Re s| of Im s even at zeta = 0.5.
+PEAK_WINDOW = 1.0
+
+
 def carbody_bending_peak(system: System) -> Peak:
     """The peak of the carbody-centre FRF belonging to the carbody bending mode.
 
     The mode is the lowest labelled ``carbody bending``; its peak is the FRF
-    maximum (exact, by root-finding) nearest to its damped frequency.
+    maximum (exact, by root-finding) nearest to its damped frequency, within
+    :data:`PEAK_WINDOW` half-bandwidths of it.
+
+    Raises
+    ------
+    ModeNotFound
+        No mode is labelled ``carbody bending``, or no maximum lies in its window.
     """
     modes = natural_modes(system)
-    target = modes.damped_frequency_hz[modes.find("carbody bending")]
+    i = modes.find("carbody bending")
+    target, zeta = modes.damped_frequency_hz[i], np.nan_to_num(modes.damping_ratio[i])
+    # |Re s| from the damped frequency and the damping ratio: Im s = |s| sqrt(1 - zeta^2).
+    half_bandwidth = target * zeta / np.sqrt(1 - zeta**2) if zeta < 1 else np.inf
     peaks = response_peaks(system, "carbody centre", f_min=0.1, f_max=max(100.0, 2 * target))
-    return min(peaks, key=lambda p: abs(p.frequency_hz - target))
+    near = [p for p in peaks if abs(p.frequency_hz - target) <= PEAK_WINDOW * half_bandwidth + 1e-12 * target]
+    if not near or zeta >= 1:
+        raise ModeNotFound(
+            f"|H_c(l_c/2)| has no maximum within {PEAK_WINDOW:g} half-bandwidths of the carbody bending mode "
+            f"({target:.4g} Hz) for these parameters"
+        )
+    return min(near, key=lambda p: abs(p.frequency_hz - target))
 
 
 def longitudinal_study(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> tuple[Figure, list[dict]]:

@@ -38,7 +38,7 @@ import numpy as np
 
 from .config import update_vehicle
 from .parameters import ParameterError, Vehicle, parameter_keys, unknown_key
-from .studies import ModelChoice
+from .studies import PEAK_WINDOW, ModelChoice
 
 __all__ = ["GridAxis", "SweepPlan", "SweepResult", "parse_grid", "plan_sweep", "run_sweep", "sweep"]
 
@@ -506,6 +506,14 @@ def _modes_of_block(m, c, k, damped):
     omega = np.sqrt(np.clip(kk / mm, 0.0, None))
     if not damped:
         return omega, phi, None, None, None, None
+    if np.any(omega <= 1e-6 * omega.max(axis=1, keepdims=True)):
+        # The balanced state form below has no room for a rigid-body mode.
+        raise ParameterError(
+            "--grid",
+            "a design with a free body",
+            "a damped sweep needs every body held (a zero-frequency mode, e.g. fastening.vertical_stiffness = 0 "
+            "with --bars beam); start the grid above zero or sweep --undamped",
+        )
     # Damped poles of the balanced modal state matrix, paired with the modes by MAC.
     a = np.zeros((bsz, 2 * n, 2 * n))
     idx = np.arange(n)
@@ -638,6 +646,8 @@ def evaluate_chunk(plan: SweepPlan, task: tuple[int, int, int]) -> dict[str, np.
         lam_all, res_all = np.concatenate(poles, axis=1), np.concatenate(residues, axis=1)
         width = np.maximum(np.abs(pole.real), 1e-9)
         peak_w, peak_mag = _newton_peak(lam_all, res_all, np.abs(pole.imag), width)
+        # Only a maximum within the bending pole's window belongs to it (studies.PEAK_WINDOW).
+        has &= np.abs(peak_w - np.abs(pole.imag)) <= PEAK_WINDOW * width
         peak_w = np.where(has, peak_w, np.nan)
         peak_mag = np.where(has, peak_mag, np.nan)
     else:
