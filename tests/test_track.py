@@ -144,3 +144,14 @@ def test_cli_unknown_track_suggests(capsys, tmp_path):
     code = main(["comfort", "--speeds", "100", "--track", "fra7", "--out", str(tmp_path / "o")])
     err = capsys.readouterr().err
     assert code == 2 and err.count("\n") == 1 and "fra1" in err and "did you mean" in err
+
+
+@pytest.mark.parametrize("speed_kmh", [80.0, 120.0, 137.3, 160.0, 200.0])
+def test_profile_holds_every_line_of_its_band(speed_kmh):
+    """The band (V/f_max, V/f_min) holds the lines f_min T … f_max T, edges included, up to Nyquist."""
+    v, fs, duration = speed_kmh / 3.6, 200.0, 60.0
+    p = random_profile(get_track("ore-high"), v * duration, v / fs, (v / 50.0, v / 0.5), seed=3)
+    np.testing.assert_array_equal(p.lines, np.arange(round(0.5 * duration), round(50.0 * duration) + 1))
+    # A band up to fs/2 exactly is allowed (2 dx = shortest wavelength) and stops below Nyquist.
+    p = random_profile(get_track("ore-high"), v * duration, v / fs, (v / (fs / 2), v / 0.5), seed=3)
+    assert p.lines.max() == round(fs / 2 * duration) - 1

@@ -256,7 +256,8 @@ def random_profile(
         if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
             raise ParameterError(key, value, "must be a finite number > 0 [m]")
     lam_min, lam_max = (float(v) for v in band_wavelength_m)
-    if not (2 * spacing <= lam_min < lam_max):
+    # Rounding allowance: a band given as (V/f_max, V/f_min) with f_max = fs/2 is exactly 2 dx.
+    if not (2 * spacing <= lam_min * (1 + 1e-12) and lam_min < lam_max):
         raise ParameterError(
             "band_wavelength_m", band_wavelength_m, f"must satisfy 2 dx = {2 * spacing:g} m <= lambda_min < lambda_max"
         )
@@ -265,14 +266,15 @@ def random_profile(
     rng = np.random.default_rng(seed)
     n = int(math.ceil(length / spacing - 1e-9))
     period = n * spacing
-    k = np.arange(1, n // 2)
+    # Lines by whole index (k cycles per period), edges included up to rounding.
+    k_lo = max(1, math.ceil(period / lam_max * (1 - 1e-12)))
+    k_hi = min(math.floor(period / lam_min * (1 + 1e-12)), (n - 1) // 2)
+    k = np.arange(k_lo, k_hi + 1)
     omega = 2 * np.pi * k / period
-    keep = (omega >= 2 * np.pi / lam_max) & (omega <= 2 * np.pi / lam_min)
-    if not keep.any():
+    if len(k) == 0:
         raise ParameterError(
             "length", length, f"too short for the band: the longest wavelength {lam_max:g} m needs L >= that"
         )
-    k, omega = k[keep], omega[keep]
     d_omega = 2 * np.pi / period
     mean_square = spectrum.spatial_psd(omega) * d_omega
     if amplitudes == "fixed":
