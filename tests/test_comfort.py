@@ -329,3 +329,19 @@ def test_comfort_scales_with_the_track_level(system):
         weighted_rms(f, hi.psd, "wb-iso") / weighted_rms(f, lo.psd, "wb-iso"), math.sqrt(ratio), rtol=1e-12
     )
     np.testing.assert_allclose(sperling_index(f, hi.psd) / sperling_index(f, lo.psd), ratio ** (1 / 6.67), rtol=1e-12)
+
+
+# shared/spec/vehicle.md §4, table of weighting parameters (f1 f2 f3 f4 Q4 f5 Q5 f6 Q6 K), as printed.
+WEIGHTING_TABLE = {
+    "wb-iso": (0.4, 100, 16, 16, 0.55, 2.5, 0.90, 4.0, 0.95, 1.024),
+    "wb-en12299": (0.4, 100, 16, 16, 0.63, 2.5, 0.80, 4.0, 0.80, 1.024),
+    "wd": (0.4, 100, 2, 2, 0.63, None, None, None, None, 1),
+}
+
+
+@pytest.mark.parametrize("name", sorted(WEIGHTING_TABLE))
+def test_weighting_parameters_are_the_published_ones(name):
+    from antibend.comfort import WEIGHTINGS
+
+    w = WEIGHTINGS[name]
+    assert (w.f1, w.f2, w.f3, w.f4, w.q4, w.f5, w.q5, w.f6, w.q6, w.gain) == WEIGHTING_TABLE[name]

@@ -114,6 +114,11 @@ def build_vehicle_system(
     bogie = vehicle.bogie
     (xf, gf), (xr, gr) = _bogie_layout(vehicle)
     spacing = xf - xr
+    if not spacing > 0:
+        sus = vehicle.suspension
+        raise ParameterError(
+            "suspension.position_2", sus.position_2, f"must differ from suspension.position_1 = {sus.position_1:g} m"
+        )
     if not bogie.wheelbase < spacing:
         raise ParameterError(
             "bogie.wheelbase", bogie.wheelbase, f"must be shorter than the bogie spacing ({spacing:g} m)"

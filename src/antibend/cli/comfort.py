@@ -56,10 +56,6 @@ def _progress(total: int, desc: str):
     return tqdm(total=total, desc=desc, file=sys.stderr, disable=None, leave=False, unit="run")
 
 
-def _fmt(value) -> str:
-    return "" if value is None else f"{value:.6g}"
-
-
 @cli.command()
 @parameter_options
 @fidelity_options
@@ -129,14 +125,9 @@ def comfort(vehicle, model, speeds, track, bars_variants, weighting, time_domain
 def _write(study, out_dir: Path) -> None:
     from ..comfort_study import report_markdown
     from ..plotting import save_png
+    from ..report import csv_text
 
-    lines = [",".join(COLUMNS)]
-    for row in study.rows:
-        lines.append(
-            f"{row['speed_kmh']:g},{row['bars']},{row['position']},{_fmt(row['weighted_rms'])},"
-            f"{_fmt(row['sperling_wz'])},{_fmt(row['n_mvz'])}"
-        )
-    atomic_write(out_dir / "comfort.csv", "\n".join(lines) + "\n")
+    atomic_write(out_dir / "comfort.csv", csv_text(COLUMNS, [[row[c] for c in COLUMNS] for row in study.rows]))
     atomic_write(out_dir / "comfort.json", json.dumps(study.settings, indent=2) + "\n")
     save_png(study.psd_figure(), out_dir / "psd_centre.png")
     save_png(study.speed_figure(), out_dir / "comfort_speed.png")
