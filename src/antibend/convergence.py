@@ -122,7 +122,7 @@ def study_cases(vehicle: Vehicle, studies=CONVERGENCE_STUDIES) -> list[Convergen
     studies : sequence of str
         Groups from :data:`CONVERGENCE_STUDIES`.
     """
-    from .parameters import ParameterError
+    from .parameters import check_choice
     from .studies import (
         BAR_LENGTH_FACTORS,
         BAR_LENGTH_FASTENING,
@@ -133,8 +133,7 @@ def study_cases(vehicle: Vehicle, studies=CONVERGENCE_STUDIES) -> list[Convergen
     )
 
     for s in studies:
-        if s not in CONVERGENCE_STUDIES:
-            raise ParameterError("studies", s, f"must be among {', '.join(CONVERGENCE_STUDIES)}")
+        check_choice("studies", s, CONVERGENCE_STUDIES)
     cases: list[ConvergenceCase] = []
     if "reference" in studies:
         cases += [
