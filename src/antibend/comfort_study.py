@@ -96,27 +96,31 @@ class ComfortStudy:
         fig.suptitle(self.title(), fontsize=9)
         return fig
 
+    def axis_label(self, key: str) -> str:
+        """Axis label of a comfort column, naming the weighting variant."""
+        w = self.settings["weighting"]
+        return {"weighted_rms": f"a_w ({w}) [m/s²]", "sperling_wz": "Sperling Wz [-]", "n_mvz": f"N_MVZ ({w}) [-]"}.get(
+            key, key
+        )
+
+    def plot_against_speed(self, ax, position: str, key: str) -> None:
+        """One curve per bars variant: comfort column ``key`` at ``position`` against speed."""
+        for bars in self.variants:
+            values = [self.value(v, bars, position, key) for v in self.speeds]
+            ax.plot(self.speeds, values, marker="o", ms=3, label=_BARS_LABEL[bars])
+
     def speed_figure(self):
         """Weighted rms, Sperling Wz (and N_MVZ) against speed at the three positions."""
         from matplotlib.figure import Figure
 
-        keys = [("weighted_rms", f"a_w ({self.settings['weighting']}) [m/s²]"), ("sperling_wz", "Sperling Wz [-]")]
-        if self.settings["time_domain"]:
-            keys.append(("n_mvz", f"N_MVZ ({self.settings['weighting']}) [-]"))
+        keys = ["weighted_rms", "sperling_wz"] + (["n_mvz"] if self.settings["time_domain"] else [])
         fig = Figure(figsize=(10, 2.8 * len(keys)), layout="constrained")
         axes = fig.subplots(len(keys), 3, squeeze=False, sharex=True)
         for j, position in enumerate(POSITIONS):
-            for i, (key, label) in enumerate(keys):
+            for i, key in enumerate(keys):
                 ax = axes[i, j]
-                for bars in self.variants:
-                    ax.plot(
-                        self.speeds,
-                        [self.value(v, bars, position, key) for v in self.speeds],
-                        marker="o",
-                        ms=3,
-                        label=_BARS_LABEL[bars],
-                    )
-                ax.set_ylabel(label, fontsize=8)
+                self.plot_against_speed(ax, position, key)
+                ax.set_ylabel(self.axis_label(key), fontsize=8)
                 ax.grid(True, alpha=0.3)
                 if i == 0:
                     ax.set_title(position, fontsize=9)
@@ -266,23 +270,11 @@ def comparison_figure(studies: dict[str, ComfortStudy], key: str = "weighted_rms
     for i, (label, study) in enumerate(studies.items()):
         for j, position in enumerate(POSITIONS):
             ax = axes[i, j]
-            for bars in study.variants:
-                ax.plot(
-                    study.speeds,
-                    [study.value(v, bars, position, key) for v in study.speeds],
-                    marker="o",
-                    ms=3,
-                    label=_BARS_LABEL[bars],
-                )
+            study.plot_against_speed(ax, position, key)
             ax.set_title(f"{label}: {position}", fontsize=8)
             ax.grid(True, alpha=0.3)
             if j == 0:
-                names = {
-                    "weighted_rms": f"a_w ({study.settings['weighting']}) [m/s²]",
-                    "sperling_wz": "Sperling Wz [-]",
-                    "n_mvz": f"N_MVZ ({study.settings['weighting']}) [-]",
-                }
-                ax.set_ylabel(names.get(key, key), fontsize=8)
+                ax.set_ylabel(study.axis_label(key), fontsize=8)
             if i == len(studies) - 1:
                 ax.set_xlabel("speed [km/h]")
     axes[0, 0].legend(fontsize=8)
