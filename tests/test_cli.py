@@ -164,7 +164,9 @@ def test_atomic_write_keeps_the_old_file_on_failure(tmp_path):
 def test_study_outside_its_range_is_one_line(capsys, tmp_path):
     """Bars so heavy that the weak-fastening series has no fourth resonance: a clear error, no files."""
     out = tmp_path / "out"
-    code, _, err = run(capsys, "reproduce", "--out", str(out), "--set", "bars.density=1e6", "--set", "bars.diameter=0.5")
+    code, _, err = run(
+        capsys, "reproduce", "--out", str(out), "--set", "bars.density=1e6", "--set", "bars.diameter=0.5"
+    )
     errors = [line for line in err.splitlines() if "error" in line]
     assert code == 2 and len(errors) == 1 and "fourth resonance" in errors[0] and "Traceback" not in err
     assert not any(out.iterdir())

@@ -301,19 +301,31 @@ def test_damped_sweep_with_a_free_body_is_a_one_line_error(capsys, tmp_path):
     assert not list(tmp_path.iterdir())
 
 
-def test_heavily_damped_bending_peak_is_not_taken_from_another_mode(vehicle):
-    """With heavy structural damping the bending maximum may vanish; the bounce peak must never stand in."""
+def test_heavily_damped_bending_peak_is_not_taken_from_another_mode(vehicle, monkeypatch):
+    """With heavy structural damping the bending maximum may vanish; the bounce peak must never stand
+    in, and where Newton from the pole fails the bracketing scan must still find what Brent finds."""
+    import antibend.sweep as sweep_module
+
+    bracketed = []
+    original = sweep_module._bracketed_peak
+
+    def counting(poles, residues, w0, width):
+        bracketed.append(len(w0))
+        return original(poles, residues, w0, width)
+
+    monkeypatch.setattr(sweep_module, "_bracketed_peak", counting)
     v = update_vehicle(vehicle, {"carbody.material_damping": 0.0187})
-    res = sweep(v, ["fastening.vertical_stiffness=1e8:1e10:5:log"])
+    res = sweep(v, ["fastening.vertical_stiffness=1e7:1e10:25:log"])
+    assert sum(bracketed) > 0  # the grid reaches designs where Newton alone fails
+    found = 0
     for i, kz in enumerate(res.axes[0].values):
         system = build_system(with_fastening(v, vertical_stiffness=kz), "beam")
-        modes = natural_modes(system)
-        bending = modes.damped_frequency_hz[modes.find("carbody bending")]
         got = res.peak_frequency_hz[i]
-        assert np.isnan(got) or abs(got - bending) < 0.5 * bending
         try:
             ref = carbody_bending_peak(system).frequency_hz
         except ModeNotFound:
-            ref = np.nan
-        if np.isfinite(got) and np.isfinite(ref):
-            assert got == pytest.approx(ref, rel=1e-10)
+            assert np.isnan(got), kz
+            continue
+        assert got == pytest.approx(ref, rel=1e-10), kz
+        found += 1
+    assert 0 < found < res.axes[0].size  # both outcomes occur on this grid

@@ -47,10 +47,19 @@ def free_free_roots(n_modes: int) -> np.ndarray:
     array([4.730041, 7.853205])
     """
 
+    return _roots(n_modes).copy()
+
+
+@functools.lru_cache(maxsize=64)
+def _roots(n_modes: int) -> np.ndarray:
+    """:func:`free_free_roots`, cached (every model build asks for them), read-only."""
+
     def f(lam):
         return np.cos(lam) - 1 / np.cosh(lam)
 
-    return np.array([brentq(f, n * np.pi, (n + 1) * np.pi, xtol=1e-14, rtol=1e-15) for n in range(1, n_modes + 1)])
+    roots = np.array([brentq(f, n * np.pi, (n + 1) * np.pi, xtol=1e-14, rtol=1e-15) for n in range(1, n_modes + 1)])
+    roots.flags.writeable = False
+    return roots
 
 
 def _coefficients(lam: float):
@@ -121,15 +130,15 @@ def modal_integrals(lam: float, length: float, n_points: int | None = None) -> d
         ``"Y"`` :math:`\int Y dx` and ``"xY"`` :math:`\int (x - L/2) Y dx`
         (both zero for a free–free mode: orthogonality to the rigid modes).
     """
-    n = n_points or int(60 + 4 * lam)
+    return dict(zip(("Y2", "Ypp2", "Y", "xY"), _integrals(float(lam), float(length), n_points or int(60 + 4 * lam))))
+
+
+@functools.lru_cache(maxsize=1024)
+def _integrals(lam: float, length: float, n: int) -> tuple[float, float, float, float]:
+    """:func:`modal_integrals` as a tuple, cached (a sweep rebuilds the same beams many times)."""
     nodes, weights = _gauss_legendre(n)
     x = (nodes + 1) * length / 2
     w = weights * length / 2
     y = mode_shape(lam, length, x)
     ypp = mode_shape(lam, length, x, 2)
-    return {
-        "Y2": float(w @ y**2),
-        "Ypp2": float(w @ ypp**2),
-        "Y": float(w @ y),
-        "xY": float(w @ ((x - length / 2) * y)),
-    }
+    return float(w @ y**2), float(w @ ypp**2), float(w @ y), float(w @ ((x - length / 2) * y))

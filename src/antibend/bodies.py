@@ -25,7 +25,7 @@ Bodies
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -190,6 +190,10 @@ class ModalBeam(Body):
         return ("bounce", "pitch", *(_shape_name(n) for n in range(1, self.n_modes + 1)))
 
     @property
+    def n_dof(self) -> int:
+        return 2 + self.n_modes
+
+    @property
     def modal_masses(self) -> np.ndarray:
         """Modal masses :math:`\\rho\\int Y_n^2 dx` [kg]."""
         return self.mass / self.length * np.array([i["Y2"] for i in self._integrals])
@@ -209,6 +213,8 @@ class ModalBeam(Body):
         return self.material_damping * self.stiffness_matrix()
 
     def _rows(self, x, derivative):
+        if np.ndim(x) == 0:  # a connector's point: the same few points in every build of a sweep
+            return _modal_rows(self.n_modes, float(self.length), float(x), derivative)
         x = np.atleast_1d(np.asarray(x, float))
         rigid = [np.ones_like(x), x - self.length / 2] if derivative == 0 else [np.zeros_like(x), np.ones_like(x)]
         flexible = [mode_shape(lam, self.length, x, derivative) for lam in self.roots]
@@ -226,6 +232,16 @@ class ModalBeam(Body):
             ShapeComponent(self.name, name, bool(i % 2 == 0 if i < 2 else (i - 2) % 2 == 0), float(e))
             for i, (name, e) in enumerate(zip(self.coordinate_names, energy))
         ]
+
+
+@lru_cache(maxsize=4096)
+def _modal_rows(n_modes: int, length: float, x: float, derivative: int) -> np.ndarray:
+    """Row (1, 2 + n_modes) of :meth:`ModalBeam._rows` at one point, cached and read-only."""
+    rigid = [1.0, x - length / 2] if derivative == 0 else [0.0, 1.0]
+    flexible = [float(mode_shape(lam, length, x, derivative)) for lam in free_free_roots(n_modes)]
+    row = np.array([rigid + flexible])
+    row.flags.writeable = False
+    return row
 
 
 def _hermite(xi: np.ndarray, h: float, derivative: int) -> np.ndarray:

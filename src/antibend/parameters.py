@@ -13,6 +13,7 @@ dynamic response of the carbody–anti-bending bars system* (see
 from __future__ import annotations
 
 import difflib
+import functools
 import math
 from dataclasses import dataclass, field, fields
 from typing import Any
@@ -373,6 +374,11 @@ def sections() -> dict[str, type]:
 
 def parameter_keys() -> dict[str, dict[str, Any]]:
     """All parameter keys ``section.field`` with unit, description, range and default."""
+    return {key: dict(entry) for key, entry in _parameter_keys().items()}
+
+
+@functools.lru_cache(maxsize=1)
+def _parameter_keys() -> dict[str, dict[str, Any]]:
     out = {}
     for section, cls in sections().items():
         for f in fields(cls):

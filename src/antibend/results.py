@@ -67,7 +67,9 @@ class Modes:
         for i, lab in enumerate(self.label):
             if lab == label:
                 return i
-        raise ModeNotFound(f"no mode is labelled {label!r} for these parameters; the labels are {', '.join(self.label)}")
+        raise ModeNotFound(
+            f"no mode is labelled {label!r} for these parameters; the labels are {', '.join(self.label)}"
+        )
 
     def records(self) -> list[dict]:
         """One dict per mode with the JSON field names of ``antibend modes --json``."""

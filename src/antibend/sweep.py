@@ -140,6 +140,91 @@ def _ratios(base: np.ndarray, other: np.ndarray) -> np.ndarray | None:
     return rho
 
 
+def _group_parts(kinds: np.ndarray, factors: list[np.ndarray]) -> np.ndarray:
+    """Group index of every part: parts of one kind whose factors agree at every grid value
+    always get the same coefficient, so their sum is one part (e.g. the two fastenings)."""
+    signature = np.concatenate(factors, axis=0) if factors else np.ones((1, len(kinds)))
+    firsts: list[int] = []  # first part of each group
+    group = np.empty(len(kinds), int)
+    for j, kind in enumerate(kinds):
+        # Factors are ratios of computed matrices: equal ones agree to rounding, not to the bit.
+        same = [
+            i
+            for i, f in enumerate(firsts)
+            if kinds[f] == kind and np.allclose(signature[:, j], signature[:, f], rtol=_RTOL, atol=0.0)
+        ]
+        group[j] = same[0] if same else len(firsts)
+        if not same:
+            firsts.append(j)
+    return group
+
+
+@dataclass(frozen=True)
+class Block:
+    """Free coordinates that no design couples to the others, and the parts that make them.
+
+    Attributes
+    ----------
+    coords : numpy.ndarray
+        Indices of the block's free coordinates (nb,).
+    axes : tuple of int
+        Scaling axes (indices into :attr:`SweepPlan.factors`) along which the block changes;
+        along the others it is solved once.
+    parts : tuple of numpy.ndarray
+        Per kind (mass, damping, stiffness), the indices of the parts with entries in the block.
+    matrices : tuple of numpy.ndarray
+        Per kind, those parts' blocks, flattened (n_sel, nb²).
+    forcing : tuple of numpy.ndarray
+        For damping and stiffness, the force per unit symmetric input of each of those parts
+        (n_sel, nb): ``-P[coords, inputs] @ (1, 1)``.
+    output : numpy.ndarray
+        Carbody-centre displacement row over the block (nb,).
+    projector : numpy.ndarray
+        Shape-energy projectors over the block (n_components, nb).
+    """
+
+    coords: np.ndarray
+    axes: tuple[int, ...]
+    parts: tuple[np.ndarray, np.ndarray, np.ndarray]
+    matrices: tuple[np.ndarray, np.ndarray, np.ndarray]
+    forcing: tuple[np.ndarray, np.ndarray]
+    output: np.ndarray
+    projector: np.ndarray
+
+
+def _blocks(parts: np.ndarray, kinds: np.ndarray, factors, n_dof: int, output, projector) -> tuple[Block, ...]:
+    """The blocks of one shape combination: connected components of the coupling graph of the
+    parts' free blocks (every design is a combination of the parts, so what no part couples no
+    design couples); a coupling below 1e-13 of a part's diagonal is rounding (its parts are
+    positive semi-definite: ``|a_ij| <= sqrt(a_ii a_jj)``)."""
+    from scipy.sparse.csgraph import connected_components
+
+    free = np.abs(parts[:, :n_dof, :n_dof])
+    d = np.sqrt(np.einsum("pii->pi", free))
+    coupled = (free > 1e-13 * d[:, :, None] * d[:, None, :]).any(axis=0) | np.eye(n_dof, dtype=bool)
+    n_comp, comp = connected_components(coupled, directed=False)
+    unit = np.ones(parts.shape[-1] - n_dof)
+    out = []
+    for i in range(n_comp):
+        blk = np.flatnonzero(comp == i)
+        inner = parts[:, blk][:, :, blk]
+        inputs = -parts[:, blk, n_dof:] @ unit
+        touching = np.any(inner != 0, axis=(1, 2)) | np.any(inputs != 0, axis=1)
+        sel = [np.flatnonzero(touching & (kinds == k)) for k in range(3)]
+        out.append(
+            Block(
+                coords=blk,
+                axes=tuple(ia for ia, f in enumerate(factors) if np.any(f[:, touching] != f[:1, touching])),
+                parts=tuple(sel),
+                matrices=tuple(inner[j].reshape(len(j), len(blk) ** 2) for j in sel),
+                forcing=(inputs[sel[1]], inputs[sel[2]]),
+                output=output[blk],
+                projector=projector[:, blk],
+            )
+        )
+    return tuple(out)
+
+
 @dataclass(frozen=True)
 class SweepPlan:
     """Everything a chunk of designs needs: parts, factors, outputs (plain arrays, picklable).
@@ -178,6 +263,9 @@ class SweepPlan:
         Modes reported per design (the lowest).
     damped : bool
         Whether damping is kept.
+    blocks : tuple of tuple of Block
+        Per shape combination, the sets of coordinates that no design couples, and the
+        parts each is made of.
     """
 
     axes: tuple[GridAxis, ...]
@@ -196,6 +284,7 @@ class SweepPlan:
     bending_label: int
     n_modes: int
     damped: bool
+    blocks: tuple[tuple[Block, ...], ...] = ()
     description: dict = field(default_factory=dict)
 
     @property
@@ -376,15 +465,24 @@ def plan_sweep(
         comp_label[g, : len(p)] = [vocab.index(lab) for lab in labs]
     default_modes = 12 if model.fidelity == "fe" else n_dof
     n_modes = min(n_dof, n_modes or default_modes)
+    # Parts that always get the same coefficient are summed into one.
+    group = _group_parts(kinds, factors)
+    first = np.array([np.flatnonzero(group == i)[0] for i in range(group.max() + 1)])
+    parts = np.zeros((len(systems), len(first), *parts0.shape[1:]))
+    for g, p in enumerate(parts_list):
+        np.add.at(parts[g], group, p)
+    factors, kinds, comp_mass = [f[:, first] for f in factors], kinds[first], group[comp_mass]
+    output_row = np.stack(rows)
+    blocks = tuple(_blocks(parts[g], kinds, factors, n_dof, output_row[g], projectors[g]) for g in range(len(systems)))
     plan = SweepPlan(
         axes=axes,
         scaling_axes=tuple(scaling),
         shape_axes=tuple(shape),
         factors=tuple(factors),
-        parts=np.stack(parts_list),
+        parts=parts,
         kinds=kinds,
         n_dof=n_dof,
-        output_row=np.stack(rows),
+        output_row=output_row,
         projectors=projectors,
         component_body=comp_body,
         component_label=comp_label,
@@ -393,6 +491,7 @@ def plan_sweep(
         bending_label=vocab.index("carbody bending") if "carbody bending" in vocab else -1,
         n_modes=n_modes,
         damped=damped,
+        blocks=blocks,
         description={"vehicle": vehicle.name, "bars": bars, "model": model.description, "damped": str(damped)},
     )
     _check_products(plan, build, n_checks)
@@ -408,7 +507,9 @@ def _check_products(plan: SweepPlan, build, n_checks: int) -> None:
         picks.add(tuple(int(rng.integers(n)) for n in shape))
     for idx in picks:
         values = {a.key: float(a.values[i]) for a, i in zip(plan.axes, idx)}
-        actual = np.stack([t[2] for t in build(values).terms()])
+        terms = build(values).terms()
+        actual = np.stack([t[2] for t in terms])
+        actual_kinds = np.array([_KINDS.index(t[0]) for t in terms])
         g = int(np.ravel_multi_index([idx[i] for i in plan.shape_axes], [shape[i] for i in plan.shape_axes]))
         coef = np.ones(len(plan.kinds))
         for a, f in zip(plan.scaling_axes, plan.factors):
@@ -416,7 +517,7 @@ def _check_products(plan: SweepPlan, build, n_checks: int) -> None:
         predicted = coef[:, None, None] * plan.parts[g]
         for k in range(3):
             sel = plan.kinds == k
-            got, want = predicted[sel].sum(axis=0), actual[sel].sum(axis=0)
+            got, want = predicted[sel].sum(axis=0), actual[actual_kinds == k].sum(axis=0)
             if np.abs(got - want).max() > 1e-9 * max(np.abs(want).max(), 1e-300):
                 raise ParameterError(
                     "--grid",
@@ -437,75 +538,55 @@ def _coefficients(plan: SweepPlan, start: int, stop: int) -> np.ndarray:
     return coef
 
 
-def _assemble(plan: SweepPlan, g: int, coef: np.ndarray):
-    """Full mass, damping and stiffness matrices (B, N, N) of the designs with part factors ``coef``."""
-    n_designs = len(coef)
-    parts = plan.parts[g]
-    n_full = parts.shape[-1]
-    out = []
-    for k in range(3):
-        sel = plan.kinds == k
-        if not np.any(sel):
-            out.append(np.zeros((n_designs, n_full, n_full)))
-            continue
-        out.append((coef[:, sel] @ parts[sel].reshape(int(sel.sum()), -1)).reshape(n_designs, n_full, n_full))
-    return out
+def _distinct(block: Block, multi, sizes, n: int):
+    """Designs of a chunk that differ in ``block`` (first of each) and the map back, or None."""
+    if len(block.axes) == len(sizes):
+        return np.arange(n), None
+    if block.axes:
+        key = np.ravel_multi_index([multi[ia] for ia in block.axes], [sizes[ia] for ia in block.axes])
+    else:
+        key = np.zeros(n, np.int64)
+    _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
+    return first, inverse
 
 
-def _newton_peak(poles, residues, w0, width, iterations=40):
-    """Stationary point of |H|² nearest ``w0`` for each design (vectorised Newton, steps ≤ ``width``)."""
-    w = w0.copy()
-    for _ in range(iterations):
-        d = 1.0 / (1j * w[:, None] - poles)
-        h = np.einsum("bk,bk->b", d, residues)
-        dh = np.einsum("bk,bk->b", -1j * d**2, residues)
-        d2h = np.einsum("bk,bk->b", -2 * d**3, residues)
-        g = np.real(np.conj(h) * dh)
-        gp = np.abs(dh) ** 2 + np.real(np.conj(h) * d2h)
-        step = np.where(gp < 0, -g / np.where(gp < 0, gp, -1.0), np.sign(g) * width)
-        step = np.clip(step, -width, width)
-        w = w + step
-        if np.all(np.abs(step) <= 1e-14 * np.abs(w)):
-            break
-    d = 1.0 / (1j * w[:, None] - poles)
-    h = np.einsum("bk,bk->b", d, residues)
-    dh = np.einsum("bk,bk->b", -1j * d**2, residues)
-    d2h = np.einsum("bk,bk->b", -2 * d**3, residues)
-    g = np.real(np.conj(h) * dh)
-    gp = np.abs(dh) ** 2 + np.real(np.conj(h) * d2h)
-    ok = (gp < 0) & (np.abs(g) <= 1e-8 * np.abs(gp) * np.abs(w))
-    return np.where(ok, w, np.nan), np.where(ok, np.abs(h), np.nan)
+def _solve_block(block: Block, cu: np.ndarray, damped: bool) -> dict[str, np.ndarray]:
+    """Undamped modes, damped poles and carbody-centre residues of one block, for part factors ``cu``.
 
-
-def _blocks(m, c, k) -> list[np.ndarray]:
-    """Sets of coordinates that no matrix of any design couples (e.g. the symmetric and
-    antisymmetric motions of a symmetric design), by the connected components of the
-    coupling graph; couplings below 1e-13 of the diagonal are rounding."""
-    from scipy.sparse.csgraph import connected_components
-
-    coupled = np.zeros(m.shape[1:], bool)
-    for a in (m, c, k):  # symmetric positive semi-definite: |a_ij| <= sqrt(a_ii a_jj)
-        d = np.sqrt(np.maximum(np.einsum("bii->bi", np.abs(a)), 1e-300))
-        coupled |= (np.abs(a) / (d[:, :, None] * d[:, None, :])).max(axis=0) > 1e-13
-    n_comp, comp = connected_components(coupled, directed=False)
-    return [np.flatnonzero(comp == i) for i in range(n_comp)]
-
-
-def _modes_of_block(m, c, k, damped):
-    """Undamped modes and paired damped poles of one block (see :func:`evaluate_chunk`)."""
+    Undamped modes: ``M = L Lᵀ``, ``eigh`` of ``K̃ = L⁻¹ K L⁻ᵀ`` (eigenvectors ``y``, shapes
+    ``φ = L⁻ᵀ y``) and Rayleigh quotients ``φᵀKφ / φᵀMφ``, as :mod:`antibend.fast`; a mass that no
+    design of the chunk changes is factorised once and the parts are transformed instead of the
+    designs.  Damped poles: ``eig`` of the balanced modal state matrix, paired with the modes by
+    MAC.  Returns per design: ``omega`` (B, nb), ``energy`` (B, n_components, nb), and when
+    damped ``s`` (B, nb, the pole of each mode), ``partner`` (the second real pole of an
+    overdamped mode, else NaN) and, if the block carries the output, ``poles`` and
+    ``residues`` (B, 2 nb).
+    """
     from scipy.optimize import linear_sum_assignment
 
-    bsz, n = m.shape[:2]
-    # Undamped modes: M = L Lᵀ, eigh of L⁻¹ K L⁻ᵀ, Rayleigh quotients (as antibend.fast).
-    linv = np.linalg.inv(np.linalg.cholesky(m))
-    _, y = np.linalg.eigh(linv @ k @ linv.transpose(0, 2, 1))
-    phi = linv.transpose(0, 2, 1) @ y
-    mm = (phi * (m @ phi)).sum(axis=1)
-    kk = (phi * (k @ phi)).sum(axis=1)
-    phi = phi / np.sqrt(mm)[:, None, :]
-    omega = np.sqrt(np.clip(kk / mm, 0.0, None))
+    n = len(block.coords)
+    (sel_m, sel_c, sel_k), (mat_m, mat_c, mat_k) = block.parts, block.matrices
+    cm = cu[:, sel_m]
+    shared = bool(np.all(cm == cm[:1]))
+    m = ((cm[:1] if shared else cm) @ mat_m).reshape(-1, n, n)
+    t = np.linalg.inv(np.linalg.cholesky(m)).transpose(0, 2, 1)  # L⁻ᵀ: M⁻¹ = T Tᵀ
+
+    def normalised(sel, mats):
+        """``Tᵀ A T`` (B, n, n) of the parts ``sel`` combined."""
+        if shared:
+            parts = t[0].T @ mats.reshape(-1, n, n) @ t[0]
+            return (cu[:, sel] @ parts.reshape(len(sel), n * n)).reshape(-1, n, n)
+        return t.transpose(0, 2, 1) @ (cu[:, sel] @ mats).reshape(-1, n, n) @ t
+
+    _, y = np.linalg.eigh(normalised(sel_k, mat_k))
+    # Rayleigh quotients in the physical coordinates: the low modes of a stiff design to ~1e-11,
+    # where eigh's eigenvalues carry ~eps·ω_max²/ω² (4e-9 at 100 GN/m).
+    phi = t @ y
+    kk = (phi * ((cu[:, sel_k] @ mat_k).reshape(-1, n, n) @ phi)).sum(axis=1)
+    omega = np.sqrt(np.clip(kk / (phi * (m @ phi)).sum(axis=1), 0.0, None))
+    out = {"omega": omega, "energy": ((block.projector @ t) @ y) ** 2}
     if not damped:
-        return omega, phi, None, None, None, None
+        return out
     if np.any(omega <= 1e-6 * omega.max(axis=1, keepdims=True)):
         # The balanced state form below has no room for a rigid-body mode.
         raise ParameterError(
@@ -514,14 +595,20 @@ def _modes_of_block(m, c, k, damped):
             "a damped sweep needs every body held (a zero-frequency mode, e.g. fastening.vertical_stiffness = 0 "
             "with --bars beam); start the grid above zero or sweep --undamped",
         )
-    # Damped poles of the balanced modal state matrix, paired with the modes by MAC.
-    a = np.zeros((bsz, 2 * n, 2 * n))
+    ct = y.transpose(0, 2, 1) @ normalised(sel_c, mat_c) @ y
+    a = np.zeros((len(y), 2 * n, 2 * n))
     idx = np.arange(n)
     a[:, idx, n + idx] = omega
     a[:, n + idx, idx] = -omega
-    a[:, n:, n:] = -(phi.transpose(0, 2, 1) @ c @ phi)
+    a[:, n:, n:] = -ct
     lam, v = np.linalg.eig(a)
-    eta2 = np.abs(v[:, :n, :] / omega[:, :, None]) ** 2
+    # LAPACK lists a complex pair as (upper, lower) neighbours, the lower the exact conjugate: when
+    # every pole of the chunk is in such a pair, the upper ones carry everything.
+    paired = bool(np.all(lam[:, 1::2] == lam[:, ::2].conj()) and np.all(lam[:, ::2].imag > 0))
+    if paired:
+        lam, v = lam[:, ::2], v[:, :, ::2]
+    x = v[:, :n, :] / omega[:, :, None]  # modal displacements of each pole
+    eta2 = x.real**2 + x.imag**2
     keep = lam.imag >= -1e-12 * np.maximum(1.0, np.abs(lam))
     mac = np.where(keep[:, None, :], eta2 / eta2.sum(axis=1, keepdims=True), -1.0)
     choice = mac.argmax(axis=2)  # (B, n)
@@ -533,7 +620,7 @@ def _modes_of_block(m, c, k, damped):
     s = np.take_along_axis(lam, choice, axis=1)
     # An overdamped mode has two real poles (s1 s2 = w², s1 + s2 = -2 zeta w): as natural_modes
     # does, pair the assigned one with the best-matching unassigned real pole (rare: a loop).
-    partner = np.full((bsz, n), np.nan)
+    partner = np.full(s.shape, np.nan)
     real_assigned = (s.imag == 0) & (omega > 0)
     for b in np.flatnonzero(real_assigned.any(axis=1)):
         used = set(choice[b].tolist())
@@ -543,84 +630,138 @@ def _modes_of_block(m, c, k, damped):
                 break
             j = spare.pop(int(np.argmax(mac[b, i, spare])))
             partner[b, i] = lam[b, j].real
-    return omega, phi, s, lam, v, partner
+    out.update(s=s, partner=partner)
+    out_modal = (block.output @ t)[:, None, :] @ y
+    f0 = ((cu[:, sel_k] @ block.forcing[1])[:, None, :] @ t) @ y
+    f1 = ((cu[:, sel_c] @ block.forcing[0])[:, None, :] @ t) @ y
+    if np.any(out_modal) and (np.any(f0) or np.any(f1)):
+        # Residues of the carbody-centre displacement per unit symmetric input, from the
+        # symmetric pencil s²I + sC̃ + Ω² (no inverse of V):
+        #   R_k = (c·x_k)(x_k·(f0 + λ_k f1)) / (x_kᵀ(2λ_k I + C̃)x_k).
+        ctx = (ct @ x.real) + 1j * (ct @ x.imag)
+        norm = 2 * lam * np.einsum("bij,bij->bj", x, x) + np.einsum("bij,bij->bj", x, ctx)
+        residues = (out_modal @ x)[:, 0] * ((f0 @ x)[:, 0] + lam * (f1 @ x)[:, 0]) / norm
+        if paired:
+            lam, residues = (
+                np.concatenate([lam, lam.conj()], axis=1),
+                np.concatenate([residues, residues.conj()], axis=1),
+            )
+        out.update(poles=lam, residues=residues)
+    return out
+
+
+def _response(poles, residues, w):
+    """``H``, ``dH/dω`` and ``d²H/dω²`` of the pole–residue form at ``w`` (one per design)."""
+    d = 1.0 / (1j * w[:, None] - poles)
+    t1 = d * residues
+    t2 = t1 * d
+    one = np.ones(poles.shape[1])  # sums as products: much faster than .sum over a short axis
+    return t1 @ one, -1j * (t2 @ one), -2 * ((t2 * d) @ one)
+
+
+def _slope(poles, residues, w):
+    """``d|H|²/dω / 2`` and its derivative at ``w``, and ``|H|``."""
+    h, dh, d2h = _response(poles, residues, w)
+    return np.real(np.conj(h) * dh), np.abs(dh) ** 2 + np.real(np.conj(h) * d2h), np.abs(h)
+
+
+def _newton_peak(poles, residues, w0, width, iterations=8):
+    """Stationary point of |H|² reached from ``w0`` (vectorised Newton, steps ≤ ``width``); NaN
+    where it has not converged to a maximum within ``iterations``."""
+    w = w0.copy()
+    active = np.arange(len(w))  # designs still moving
+    for _ in range(iterations):
+        g, gp, _ = _slope(poles[active], residues[active], w[active])
+        step = np.where(gp < 0, -g / np.where(gp < 0, gp, -1.0), np.sign(g) * width[active])
+        step = np.clip(step, -width[active], width[active])
+        w[active] += step
+        active = active[np.abs(step) > 1e-14 * np.abs(w[active])]
+        if not len(active):
+            break
+    g, gp, mag = _slope(poles, residues, w)
+    ok = (gp < 0) & (np.abs(g) <= 1e-8 * np.abs(gp) * np.abs(w))
+    return np.where(ok, w, np.nan), np.where(ok, mag, np.nan)
+
+
+#: Points per window of the bracketing scan (as dense as the single-design grid of
+#: :func:`antibend.analysis.response_peaks`: 10 per half-bandwidth).
+_SCAN_POINTS = 21
+
+
+def _bracketed_peak(poles, residues, w0, width):
+    """The maximum of |H| nearest ``w0`` within ``w0 ± width``: a scan of the slope's sign
+    brackets each maximum, then Newton steps kept inside the bracket (else bisection)."""
+    grid = w0[:, None] + width[:, None] * np.linspace(-1.0, 1.0, _SCAN_POINTS)
+    b, p = grid.shape
+    g = _slope(np.repeat(poles, p, axis=0), np.repeat(residues, p, axis=0), grid.ravel())[0].reshape(b, p)
+    falls = (g[:, :-1] > 0) & (g[:, 1:] <= 0)
+    middle = 0.5 * (grid[:, :-1] + grid[:, 1:])
+    distance = np.where(falls, np.abs(middle - w0[:, None]), np.inf)
+    i = distance.argmin(axis=1)
+    found = np.isfinite(distance[np.arange(b), i])
+    lo, hi = grid[np.arange(b), i], grid[np.arange(b), i + 1]
+    w = 0.5 * (lo + hi)
+    for _ in range(100):
+        gw, gp, _ = _slope(poles, residues, w)
+        lo, hi = np.where(gw > 0, w, lo), np.where(gw > 0, hi, w)
+        newton = w - gw / np.where(gp < 0, gp, -1.0)
+        w = np.where((gp < 0) & (newton > lo) & (newton < hi), newton, 0.5 * (lo + hi))
+        if np.all(hi - lo <= 1e-13 * hi):
+            break
+    mag = _slope(poles, residues, w)[2]
+    return np.where(found, w, np.nan), np.where(found, mag, np.nan)
+
+
+def _bending_peak(poles, residues, w0, width):
+    """The carbody bending peak of :func:`antibend.studies.carbody_bending_peak`, per design: a
+    maximum of |H| within ``PEAK_WINDOW`` × ``width`` of ``w0``; NaN where there is none.
+
+    Newton from the damped pole finds it in a few steps; where it does not (heavy damping,
+    a maximum outside the window) a bracketing scan of the window decides.
+    """
+    w, mag = _newton_peak(poles, residues, w0, width)
+    window = PEAK_WINDOW * width
+    retry = ~(np.abs(w - w0) <= window)  # also NaN
+    if np.any(retry):
+        w[retry], mag[retry] = _bracketed_peak(poles[retry], residues[retry], w0[retry], window[retry])
+    return w, mag
 
 
 def evaluate_chunk(plan: SweepPlan, task: tuple[int, int, int]) -> dict[str, np.ndarray]:
     """Modes and peak of the designs of one task (see :meth:`SweepPlan.tasks`)."""
     g, start, stop = task
     coef = _coefficients(plan, start, stop)
-    mf, cf, kf = _assemble(plan, g, coef)
-    n = plan.n_dof
-    m, c, k = mf[:, :n, :n], cf[:, :n, :n], kf[:, :n, :n]
-    bsz = len(m)
-    damped = plan.damped and bool(np.any(c))
-    u = np.array([1.0, 1.0])
-    b0 = -kf[:, :n, n:] @ u
-    b1 = -cf[:, :n, n:] @ u
-    row = plan.output_row[g]
-    omega = np.empty((bsz, n))
-    phi = np.zeros((bsz, n, n))
-    s = np.empty((bsz, n), complex) if damped else None
-    partner = np.full((bsz, n), np.nan)
-    poles, residues = [], []
-    col = 0
+    bsz = len(coef)
+    damping_parts = np.flatnonzero((plan.kinds == 1) & np.any(plan.parts[g] != 0, axis=(1, 2)))
+    damped = plan.damped and bool(np.any(coef[:, damping_parts]))
     sizes = [plan.axes[i].size for i in plan.scaling_axes]
     multi = np.unravel_index(np.arange(start, stop), sizes) if sizes else ()
-    parts = plan.parts[g]
-    for blk in _blocks(m, c, k):
-        # A block that no part scaled by some axis touches is the same along that axis:
-        # solve it once per combination of the axes that do scale it.
-        touching = np.any(parts[:, blk, :] != 0, axis=(1, 2)) | np.any(parts[:, :, blk] != 0, axis=(1, 2))
-        scaling = [ia for ia, f in enumerate(plan.factors) if np.any(f[:, touching] != 1.0)]
-        rows_u, inverse = np.arange(bsz), None
-        if len(scaling) < len(sizes):
-            key = (
-                np.ravel_multi_index([multi[ia] for ia in scaling], [sizes[ia] for ia in scaling])
-                if scaling
-                else np.zeros(bsz, np.int64)
-            )
-            _, rows_u, inverse = np.unique(key, return_index=True, return_inverse=True)
-        sub = np.ix_(rows_u, blk, blk)
-        om, ph, sb, lam, v, pb = _modes_of_block(m[sub], c[sub], k[sub], damped)
-        if inverse is not None:
-            om, ph = om[inverse], ph[inverse]
-            if damped:
-                sb, lam, v, pb = sb[inverse], lam[inverse], v[inverse], pb[inverse]
-        sub = np.ix_(np.arange(bsz), blk, blk)
-        nb = len(blk)
-        cols = slice(col, col + nb)
-        omega[:, cols] = om
-        phi[:, blk[:, None], np.arange(col, col + nb)[None, :]] = ph
-        if damped:
-            s[:, cols] = sb
-            partner[:, cols] = pb
-            out_modal = row[blk] @ ph
-            f0 = (b0[:, None, blk] @ ph)[:, 0]
-            f1 = (b1[:, None, blk] @ ph)[:, 0]
-            if np.any(out_modal) and (np.any(f0) or np.any(f1)):
-                # Residues of the carbody-centre displacement per unit symmetric input, from the
-                # symmetric pencil s²I + sC̃ + Ω² (no inverse of V):
-                #   R_k = (c·x_k)(x_k·(f0 + λ_k f1)) / (x_kᵀ(2λ_k I + C̃)x_k),  x_k = η part of v_k.
-                x = v[:, :nb, :] / om[:, :, None]
-                ct = ph.transpose(0, 2, 1) @ c[sub] @ ph
-                norm = 2 * lam * (x * x).sum(axis=1) + (x * (ct @ x)).sum(axis=1)
-                cx = (out_modal[:, None, :] @ x)[:, 0]
-                forced = (f0[:, None, :] @ x)[:, 0] + lam * (f1[:, None, :] @ x)[:, 0]
-                residues.append(cx * forced / norm)
-                poles.append(lam)
-        col += nb
+    solved = []
+    for block in plan.blocks[g]:
+        # A block that some axis does not change is solved once along that axis.
+        rows, inverse = _distinct(block, multi, sizes, bsz)
+        res = _solve_block(block, coef[rows], damped)
+        solved.append(res if inverse is None else {name: arr[inverse] for name, arr in res.items()})
+
+    def joined(name, axis=1):
+        return np.concatenate([r[name] for r in solved if name in r], axis=axis)
+
+    poles = [r["poles"] for r in solved if "poles" in r]
+    residues = [r["residues"] for r in solved if "residues" in r]
+    omega, energy = joined("omega"), joined("energy", axis=2)
+    if damped:
+        s, partner = joined("s"), joined("partner")
     order = np.argsort(omega, axis=1, kind="stable")
     omega = np.take_along_axis(omega, order, axis=1)
-    phi = np.take_along_axis(phi, order[:, None, :], axis=2)
-    # Labels: dominant body by kinetic energy, then its dominant shape.
-    energy = (plan.projectors[g] @ phi) ** 2 * coef[:, plan.component_mass_part[g], None]
+    # Labels: dominant body by kinetic energy, then its dominant shape; a component's energy
+    # scales with its body's mass factor (the projectors are those of the base masses).
+    energy *= coef[:, plan.component_mass_part[g], None]
     comp_body, comp_label = plan.component_body[g], plan.component_label[g]
     n_bodies = comp_body.max() + 1
     body_energy = np.stack([energy[:, comp_body == ib].sum(axis=1) for ib in range(n_bodies)], axis=1)
     dominant = body_energy.argmax(axis=1)  # (B, n_modes)
     masked = np.where(comp_body[None, :, None] == dominant[:, None, :], energy, -1.0)
-    label = comp_label[masked.argmax(axis=1)]
+    label = np.take_along_axis(comp_label[masked.argmax(axis=1)], order, axis=1)
     if damped:
         s = np.take_along_axis(s, order, axis=1)
         fd = np.abs(s.imag) / (2 * np.pi)
@@ -643,13 +784,11 @@ def evaluate_chunk(plan: SweepPlan, task: tuple[int, int, int]) -> dict[str, np.
         peak_mag = np.where(has, np.inf, np.nan)
     elif poles:
         pole = s[rows_b, r_b]
-        lam_all, res_all = np.concatenate(poles, axis=1), np.concatenate(residues, axis=1)
         width = np.maximum(np.abs(pole.real), 1e-9)
-        peak_w, peak_mag = _newton_peak(lam_all, res_all, np.abs(pole.imag), width)
-        # Only a maximum within the bending pole's window belongs to it (studies.PEAK_WINDOW).
-        has &= np.abs(peak_w - np.abs(pole.imag)) <= PEAK_WINDOW * width
-        peak_w = np.where(has, peak_w, np.nan)
-        peak_mag = np.where(has, peak_mag, np.nan)
+        peak_w = np.full(bsz, np.nan)
+        peak_mag = np.full(bsz, np.nan)
+        lam_all, res_all = np.concatenate(poles, axis=1)[has], np.concatenate(residues, axis=1)[has]
+        peak_w[has], peak_mag[has] = _bending_peak(lam_all, res_all, np.abs(pole.imag[has]), width[has])
     else:
         peak_w = peak_mag = np.full(bsz, np.nan)
     nm = plan.n_modes
@@ -783,7 +922,10 @@ def run_sweep(
             for task in tasks:
                 store(task, evaluate_chunk(plan, task))
         else:
-            with ThreadPoolExecutor(workers) as pool:
+            from threadpoolctl import threadpool_limits
+
+            # The chunks are the parallelism: BLAS threads inside each would only oversubscribe.
+            with threadpool_limits(1), ThreadPoolExecutor(workers) as pool:
                 for task, res in zip(tasks, pool.map(lambda t: evaluate_chunk(plan, t), tasks)):
                     store(task, res)
     else:
