@@ -20,6 +20,7 @@ from antibend.comfort import (
     sperling_weighting,
     weighted_rms,
 )
+from antibend.parameters import ParameterError
 from antibend.random_response import random_response, response_frequencies, wheelset_transfer
 from antibend.timedomain import simulate
 from antibend.track import TRACKS
@@ -113,6 +114,21 @@ def test_mean_comfort_of_known_signals():
     ]
 
 
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"sample_rate_hz": 0.0}, "sample_rate_hz"),
+        ({"sample_rate_hz": None}, "sample_rate_hz"),
+        ({"sample_rate_hz": 200.0, "block_s": float("nan")}, "block_s"),
+        ({"sample_rate_hz": 200.0, "weighted_acceleration": np.ones((3, 2000))}, "weighted_acceleration"),
+    ],
+)
+def test_mean_comfort_bad_input_names_the_parameter(kwargs, name):
+    kwargs = {"weighted_acceleration": np.ones(4000), **kwargs}
+    with pytest.raises(ParameterError, match=name):
+        mean_comfort_vertical(**kwargs)
+
+
 # --- time domain against frequency domain -------------------------------------------------
 
 SPEED = 160 / 3.6
@@ -170,6 +186,15 @@ def test_time_domain_rms_within_the_scatter_of_the_run(system):
         ms_td = np.mean(td**2, axis=0)
         assert np.all(np.abs(ms_td - ms_fd) <= 4 * sigma + bias), (ms_td / ms_fd - 1, sigma / ms_fd)
         assert np.all(sigma / ms_fd < 0.2)  # the bound is informative, not vacuous
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [({"sample_rate_hz": None}, "sample_rate_hz"), ({"band_hz": (1.0,)}, "band_hz"), ({"band_hz": 5.0}, "band_hz")],
+)
+def test_simulate_bad_input_names_the_parameter(system, kwargs, name):
+    with pytest.raises(ParameterError, match=name):
+        simulate(system, TRACKS["ore-high"], SPEED, 10.0, **kwargs)
 
 
 # --- the command -------------------------------------------------------------------------
@@ -253,6 +278,7 @@ def test_bars_with_zero_stiffness_give_the_comfort_without_bars(capsys, tmp_path
         (["--speeds", "80:200:x"], "--speeds"),
         (["--speeds", "200:80:3"], "START <= STOP"),
         (["--speeds", "0,100"], "> 0 km/h"),
+        (["--speeds", "80:200:5000"], "from 1 to 1000"),
         (["--track", "ore-hi"], "did you mean ore-high"),
         (["--weighting", "wb-isoo"], "did you mean wb-iso"),
         (["--time-domain", "--duration", "0"], "--duration"),

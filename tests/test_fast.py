@@ -18,11 +18,16 @@ F_BAND = np.geomspace(0.1, 100.0, 1500)
 
 
 def _compare(system, excitation=(1.0, 1.0), names=None):
-    """Largest relative difference, modal vs direct, over the §7 band.
+    """Largest modal-vs-direct difference over the §7 band, in units of the allowed error.
 
-    Frequencies within 5 % of a natural frequency are left out (there both forms are
-    limited by the conditioning of the pole), and so are points where |H| is below
-    1 % of its largest value in the band (near a zero, a relative difference only
+    The allowed relative error at ``ω`` is 1e-10, or where it is larger the forward-error
+    bound of a backward-stable solve, ``n κ(A(ω)) eps`` (``A = K + iωC - ω²M`` of ``n``
+    coordinates; Higham, *Accuracy and Stability of Numerical Algorithms*, 2nd ed., SIAM,
+    2002, §7.1): no double-precision answer is guaranteed closer than that.  With a 100 GN/m
+    fastening κ reaches ~5e7 near the low modes; measured against a 40-digit solve of the
+    same matrices the direct solve is then off by up to 5e-10 and the modal sum by 3e-10.
+    Frequencies within 5 % of a natural frequency are left out, and so are points where |H|
+    is below 1 % of its largest value in the band (near a zero, a relative difference only
     measures where the zero sits).
     """
     if names is None:
@@ -36,8 +41,15 @@ def _compare(system, excitation=(1.0, 1.0), names=None):
     u = np.asarray(excitation, dtype=complex)
     direct = _transfer(system, w, rows, u)
     modal, _ = modal_transfer(system, w, rows, u)
+    a = (
+        system.stiffness[None]
+        + 1j * w[:, None, None] * system.damping[None]
+        - w[:, None, None] ** 2 * system.mass[None]
+    )
+    allowed = np.maximum(1e-10, system.n_dof * np.linalg.cond(a) * np.finfo(float).eps)[:, None]
     big = np.abs(direct) >= 1e-2 * np.abs(direct).max(axis=0)
-    return float((np.abs(modal - direct) / np.abs(direct))[big].max())
+    rel = (np.abs(modal - direct) / np.abs(direct))[big]
+    return float((rel / np.broadcast_to(allowed, big.shape)[big]).max()), float(rel.max())
 
 
 def _cases():
@@ -50,21 +62,15 @@ def _cases():
             yield "beam", factor, kz
 
 
-# The tolerance: 1e-10 where the stiffness spread of the model is moderate.  With a
-# 100 GN/m fastening (the stiffest of Fig. 9/Table 3), and in the FE model whose top
-# modes are far above the band, the low poles are computed with a relative error of
-# ~eps·ω_max/ω_min by any eigen-solver; measured against a 40-digit solve the modal
-# sum there is within ~6e-10 and the direct solve itself within ~2e-10.
-def _tolerance(fidelity, kz):
-    return 1e-10 if fidelity == "paper" and kz <= 1e10 else 1e-9
-
-
 @pytest.mark.parametrize("damped", [True, False], ids=["damped", "undamped"])
 @pytest.mark.parametrize(("bars", "factor", "kz"), list(_cases()))
 def test_modal_equals_direct_paper(bars, factor, kz, damped):
     v = with_fastening(reference_vehicle(), vertical_stiffness=kz, longitudinal_factor=factor)
     system = build_system(v, bars, "paper", damped=damped)
-    assert _compare(system) < _tolerance("paper", kz)
+    ratio, worst = _compare(system)
+    assert ratio < 1.0
+    if kz <= 1e10:  # moderate stiffness spread: 1e-10 everywhere in the band
+        assert worst < 1e-10
 
 
 @pytest.mark.parametrize("damped", [True, False], ids=["damped", "undamped"])
@@ -75,14 +81,14 @@ def test_modal_equals_direct_paper(bars, factor, kz, damped):
 def test_modal_equals_direct_fe(bars, factor, kz, damped):
     v = with_fastening(reference_vehicle(), vertical_stiffness=kz, longitudinal_factor=factor)
     system = build_system(v, bars, "fe", elements=12, damped=damped)
-    assert _compare(system) < _tolerance("fe", kz)
+    assert _compare(system)[0] < 1.0
 
 
 def test_antisymmetric_and_general_excitation():
     system = build_system(reference_vehicle(), "beam", "modal", modes=3)
     off_centre = [system.body("carbody").at(3.0), system.body("bars").at(1.0)]  # the centres do not pitch
-    assert _compare(system, (1.0, -1.0), off_centre) < _tolerance("modal", 1e10)
-    assert _compare(system, (0.3 + 0.2j, -1.1), off_centre) < _tolerance("modal", 1e10)
+    assert _compare(system, (1.0, -1.0), off_centre)[0] < 1.0
+    assert _compare(system, (0.3 + 0.2j, -1.1), off_centre)[0] < 1.0
 
 
 def test_frequency_response_methods_agree():

@@ -56,6 +56,25 @@ def test_stiffness_axes_scale_and_length_axis_changes_shape(vehicle):
     assert [plan.axes[i].key for i in plan.shape_axes] == ["bars.length"]
 
 
+def test_blocks_follow_the_symmetry_of_the_design(vehicle):
+    """Symmetric bars: the symmetric (4) and antisymmetric (2) motions are solved apart; bars
+    off centre couple them, and the one block still gives the single-design modes."""
+    grid = [parse_grid("fastening.vertical_stiffness=1e8:1e10:3:log")]
+    plan = plan_sweep(vehicle, grid)
+    assert sorted(len(b.coords) for b in plan.blocks[0]) == [2, 4]
+    assert len(plan.kinds) < len(build_system(vehicle, "beam").terms())  # the two fastenings are one part
+    shifted = update_vehicle(vehicle, {"bars.centre_position": 11.0})
+    assert [len(b.coords) for b in plan_sweep(shifted, grid).blocks[0]] == [6]
+    res = sweep(shifted, grid)
+    for i, kz in enumerate(res.axes[0].values):
+        system = build_system(with_fastening(shifted, vertical_stiffness=kz), "beam")
+        modes = natural_modes(system)
+        np.testing.assert_allclose(res.natural_frequency_hz[i], modes.natural_frequency_hz, rtol=1e-9)
+        np.testing.assert_allclose(res.damping_ratio[i], modes.damping_ratio, rtol=1e-8)
+        assert list(res.label_of(i)) == list(modes.label)
+        assert res.peak_frequency_hz[i] == pytest.approx(carbody_bending_peak(system).frequency_hz, rel=1e-10)
+
+
 def test_parts_sum_to_the_matrices(vehicle):
     s = build_system(vehicle, "beam", "modal", modes=2)
     n = s.n_dof

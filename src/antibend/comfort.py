@@ -243,7 +243,12 @@ def mean_comfort_vertical(
     block_rms : numpy.ndarray
         The block rms values [m/s²].
     """
+    for name, value in (("sample_rate_hz", sample_rate_hz), ("block_s", block_s)):
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            raise ParameterError(name, value, "must be a finite number > 0")
     a = np.asarray(weighted_acceleration, dtype=float)
+    if a.ndim != 1 or not np.all(np.isfinite(a)):
+        raise ParameterError("weighted_acceleration", f"shape {a.shape}", "must be one finite time series")
     per_block = int(round(block_s * sample_rate_hz))
     n_blocks = len(a) // per_block if per_block > 0 else 0
     if n_blocks < 1:

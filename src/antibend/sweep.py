@@ -13,16 +13,20 @@ by building the one-parameter variations with the ordinary model builder:
 * *shape* axes (few values) are built once per combination of their values.
 
 The plan checks the product rule on sample designs against the builder before
-it is used.  Each chunk of designs is then assembled as one matrix product
-(coefficients × parts), and solved by stacked eigen-decompositions
-(:func:`numpy.linalg.eigh` for the undamped modes, :func:`numpy.linalg.eig` of
-the balanced modal state matrix for the damped poles, as in
-:mod:`antibend.fast`).  The carbody-centre peak of the carbody bending mode is
-the root of :math:`d|H|^2/d\omega` by a vectorised Newton iteration on the
-pole–residue form, started from that mode's damped pole — the quantity of
-:func:`antibend.studies.carbody_bending_peak`.
+it is used, sums the parts that always share a coefficient, and splits the
+coordinates into the blocks that no part couples (the symmetric and
+antisymmetric motions of a symmetric design).  Each chunk of designs is then
+assembled block by block as one matrix product (coefficients × parts), and
+solved by stacked eigen-decompositions (:func:`numpy.linalg.eigh` for the
+undamped modes, :func:`numpy.linalg.eig` of the balanced modal state matrix for
+the damped poles, as in :mod:`antibend.fast`); a block that an axis does not
+change is solved once along it.  The carbody-centre peak of the carbody bending
+mode is the root of :math:`d|H|^2/d\omega` by a vectorised Newton iteration on
+the pole–residue form, started from that mode's damped pole, with a bracketing
+scan of the pole's window where Newton does not land on a maximum in it — the
+quantity of :func:`antibend.studies.carbody_bending_peak`.
 
-Chunks run one after another, or on a dask.distributed cluster
+Chunks run on one thread per core, or on a dask.distributed cluster
 (``scheduler=ADDRESS``).
 """
 

@@ -235,8 +235,10 @@ def simulate(
     _check_speed(speed_m_per_s)
     if not (isinstance(duration_s, (int, float)) and math.isfinite(duration_s) and duration_s > 0):
         raise ParameterError("--duration", duration_s, "must be a finite number of seconds > 0")
-    if not (math.isfinite(sample_rate_hz) and sample_rate_hz > 0):
+    if not (isinstance(sample_rate_hz, (int, float)) and math.isfinite(sample_rate_hz) and sample_rate_hz > 0):
         raise ParameterError("sample_rate_hz", sample_rate_hz, "must be a finite number > 0 [Hz]")
+    if np.shape(band_hz) != (2,):
+        raise ParameterError("band_hz", band_hz, "must be two frequencies (f_min, f_max) [Hz]")
     f_lo, f_hi = band_hz
     if not (0 < f_lo < f_hi <= sample_rate_hz / 2):
         raise ParameterError("band_hz", band_hz, f"must satisfy 0 < f_min < f_max <= {sample_rate_hz / 2:g} Hz")

@@ -20,6 +20,8 @@ __all__ = ["comfort", "parse_speeds"]
 #: Columns of ``comfort.csv``.
 COLUMNS = ("speed_kmh", "bars", "position", "weighted_rms", "sperling_wz", "n_mvz")
 _FORMAT = "LIST (e.g. 80,120,160) or START:STOP:N (e.g. 80:200:13), in km/h"
+#: Most speeds of one study (each is a full random-response run per bars variant).
+MAX_SPEEDS = 1000
 
 
 def parse_speeds(text: str) -> list[float]:
@@ -36,11 +38,13 @@ def parse_speeds(text: str) -> list[float]:
     except ValueError:
         raise ParameterError("--speeds", text, f"must be {_FORMAT}") from None
     if len(parts) == 3:
-        if n < 1:
-            raise ParameterError("--speeds", text, f"N must be a whole number >= 1; {_FORMAT}")
+        if not 1 <= n <= MAX_SPEEDS:
+            raise ParameterError("--speeds", text, f"N must be a whole number from 1 to {MAX_SPEEDS}; {_FORMAT}")
         if not start <= stop or (n == 1 and start != stop):
             raise ParameterError("--speeds", text, f"needs START <= STOP (START = STOP for N = 1); {_FORMAT}")
         speeds = list(np.linspace(start, stop, n))
+    if len(speeds) > MAX_SPEEDS:
+        raise ParameterError("--speeds", f"{len(speeds)} speeds", f"at most {MAX_SPEEDS}")
     if not speeds or not all(math.isfinite(v) and v > 0 for v in speeds):
         raise ParameterError("--speeds", text, f"every speed must be a finite number > 0 km/h; {_FORMAT}")
     if len(set(speeds)) != len(speeds):
