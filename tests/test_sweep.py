@@ -75,6 +75,23 @@ def test_blocks_follow_the_symmetry_of_the_design(vehicle):
         assert res.peak_frequency_hz[i] == pytest.approx(carbody_bending_peak(system).frequency_hz, rel=1e-10)
 
 
+@pytest.mark.parametrize("fidelity", ["paper", "modal", "fe", "rom"])
+def test_shape_projectors_give_the_shape_energies(vehicle, fidelity):
+    """The sweep labels modes by ``(P φ)²``: each body's projector must give its shape components' energies."""
+    if fidelity == "rom":
+        system = reduce_system(build_system(vehicle, "beam", "fe"))
+    else:
+        system = build_system(vehicle, "beam", fidelity, **({"modes": 3} if fidelity == "modal" else {}))
+    rng = np.random.default_rng(7)
+    for body in system.free_bodies:
+        for _ in range(3):
+            phi = rng.standard_normal(body.n_dof)
+            energies = [c.kinetic_energy for c in body.shape_components(phi)]
+            np.testing.assert_allclose(
+                (body.shape_projector() @ phi) ** 2, energies, rtol=1e-10, atol=1e-12 * max(energies)
+            )
+
+
 def test_parts_sum_to_the_matrices(vehicle):
     s = build_system(vehicle, "beam", "modal", modes=2)
     n = s.n_dof

@@ -226,6 +226,10 @@ class ModalBeam(Body):
     def rotation_rows(self, x):
         return self._rows(x, 1)
 
+    def shape_projector(self) -> np.ndarray:
+        """Rows ``p_c`` (n_components, n_dof): component ``c`` of ``phi`` holds kinetic energy ``(p_c · phi)²``."""
+        return np.diag(np.sqrt(np.diag(self.mass_matrix())))
+
     def shape_components(self, phi):
         energy = np.diag(self.mass_matrix()) * np.abs(phi) ** 2
         return [
@@ -381,6 +385,10 @@ class FiniteElementBeam(Body):
         norms = np.sqrt(np.einsum("ij,ik,kj->j", basis, m, basis))
         names = ("bounce", "pitch", *(_shape_name(n) for n in range(1, flexible.shape[1] + 1)))
         return basis / norms, names
+
+    def shape_projector(self) -> np.ndarray:
+        """Rows ``p_c`` (n_components, n_dof): component ``c`` of ``phi`` holds kinetic energy ``(p_c · phi)²``."""
+        return self._shape_basis[0].T @ self._mass
 
     def shape_components(self, phi):
         basis, names = self._shape_basis

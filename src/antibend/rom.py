@@ -138,10 +138,8 @@ class ReducedBody(Body):
 
     def shape_projector(self) -> np.ndarray | None:
         """Rows ``p_c`` with component ``c``'s kinetic energy ``(p_c · phi)²`` (FE beams: M-orthonormal shapes)."""
-        basis = getattr(self.full, "_shape_basis", None)
-        if basis is None:
-            return None
-        return basis[0].T @ self.full.mass_matrix() @ self.transform
+        full = getattr(self.full, "shape_projector", None)
+        return None if full is None else full() @ self.transform
 
 
 def _points_on(system: System, body: Body) -> list[Point]:
