@@ -371,3 +371,21 @@ def test_weighting_parameters_are_the_published_ones(name):
 
     w = WEIGHTINGS[name]
     assert (w.f1, w.f2, w.f3, w.f4, w.q4, w.f5, w.q5, w.f6, w.q6, w.gain) == WEIGHTING_TABLE[name]
+
+
+def test_comfort_study_integrates_over_its_band(vehicle):
+    """The frequency grid is built on the band (its edges included), not trimmed from the default one."""
+    from antibend.comfort_study import comfort_study
+    from antibend.studies import ModelChoice
+
+    args = (vehicle, ModelChoice(), TRACKS["ore-low"], [120.0], ["beam"], WEIGHTINGS["wb-en12299"])
+    narrow = comfort_study(*args, band_hz=(0.5, 40.0))
+    f = narrow.responses[("beam", 120.0)].frequency_hz
+    assert f[0] == 0.5 and f[-1] == 40.0
+    wide = comfort_study(*args)
+    # Wb passes little above 40 Hz: the narrower band loses a small part of the weighted rms.
+    a_narrow = [r["weighted_rms"] for r in narrow.rows]
+    a_wide = [r["weighted_rms"] for r in wide.rows]
+    assert np.all(np.array(a_narrow) <= np.array(a_wide)) and np.allclose(a_narrow, a_wide, rtol=0.05)
+    with pytest.raises(ParameterError, match="band"):
+        comfort_study(*args, band_hz=(40.0, 0.5))

@@ -17,7 +17,7 @@ import numpy as np
 from .analysis import natural_modes
 from .comfort import Weighting, comfort_scale, sperling_index, weighted_rms
 from .parameters import Vehicle
-from .random_response import DEFAULT_BAND_HZ, RandomResponse, random_response, wheelset_transfer
+from .random_response import DEFAULT_BAND_HZ, RandomResponse, random_response, response_frequencies, wheelset_transfer
 from .track import TrackSpectrum
 from .vehicle import POSITIONS, build_vehicle_system
 
@@ -181,11 +181,9 @@ def comfort_study(
             bending[bars] = float(modes.damped_frequency_hz[modes.find("carbody bending")])
         except KeyError:  # no mode dominated by the carbody's bending (an extreme parameter set)
             pass
-        transfer = wheelset_transfer(system)
-        keep = (transfer.frequency_hz >= band_hz[0]) & (transfer.frequency_hz <= band_hz[1])
+        transfer = wheelset_transfer(system, response_frequencies(system, band_hz))
         for v in speeds_kmh:
             r = random_response(transfer, track, v / 3.6)
-            r = RandomResponse(r.frequency_hz[keep], r.psd[keep], r.outputs, r.speed_m_per_s, r.track, r.metadata)
             responses[(bars, v)] = r
             names = [POSITIONS[p] for p in POSITIONS]
             cols = [r.outputs.index(n) for n in names]
