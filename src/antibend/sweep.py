@@ -709,8 +709,10 @@ def _bracketed_peak(poles, residues, w0, width):
         gw, gp, _ = _slope(poles, residues, w)
         lo, hi = np.where(gw > 0, w, lo), np.where(gw > 0, hi, w)
         newton = w - gw / np.where(gp < 0, gp, -1.0)
-        w = np.where((gp < 0) & (newton > lo) & (newton < hi), newton, 0.5 * (lo + hi))
-        if np.all(hi - lo <= 1e-13 * hi):
+        w_new = np.where((gp < 0) & (newton > lo) & (newton < hi), newton, 0.5 * (lo + hi))
+        settled = (np.abs(w_new - w) <= 1e-14 * w) | (hi - lo <= 1e-13 * hi) | ~found
+        w = w_new
+        if np.all(settled):
             break
     mag = _slope(poles, residues, w)[2]
     return np.where(found, w, np.nan), np.where(found, mag, np.nan)
