@@ -257,7 +257,7 @@ def bench_sweep(quick, fe):
         plan = plan_sweep(vehicle, [parse_grid(g) for g in grids], model=model)
         return run_sweep(plan)
 
-    t, mem, res = measure(ours)
+    t, mem, res = measure(ours, repeat=2)  # best of two, as (a) and (b) take the best of theirs
     n = n_side**2
     kz = np.geomspace(1e4, 1e11, 7)
     n_loop = 5 if fe else 200
@@ -274,7 +274,7 @@ def bench_sweep(quick, fe):
         t / n,
         "subset, scaled per design",
     )
-    print(f"  target: ≤ {60 if fe else 10} s (got {t:.1f} s for {n} designs)")
+    print(f"  target: ≤ {60 if fe else 10} s (got {t:.1f} s for {n} designs, best of 2 runs)")
 
 
 def machine():
