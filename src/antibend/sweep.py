@@ -242,7 +242,8 @@ class SweepPlan:
     factors : tuple of numpy.ndarray
         For each scaling axis, the part factors (n_values, n_parts).
     parts : numpy.ndarray
-        Part matrices for each combination of shape values (n_shape, n_parts, N, N).
+        Part matrices for each combination of shape values (n_shape, n_parts, N, N); the
+        builder's parts that always share a coefficient are summed into one.
     kinds : numpy.ndarray
         Index into ``("mass", "damping", "stiffness")`` of each part.
     n_dof : int
@@ -256,7 +257,7 @@ class SweepPlan:
         Body index of each component, and its label index into ``labels``
         (n_shape, n_components).
     component_mass_part : numpy.ndarray
-        Index of the mass part of each component's body (n_shape, n_components):
+        Index of the part holding each component's body mass (n_shape, n_components):
         the projectors are those of the base masses, and a component's energy scales
         with its body's mass factor (a body's mass matrix only ever scales as a whole).
     labels : tuple of str
