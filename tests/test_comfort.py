@@ -188,6 +188,23 @@ def test_time_domain_rms_within_the_scatter_of_the_run(system):
         assert np.all(sigma / ms_fd < 0.2)  # the bound is informative, not vacuous
 
 
+def test_n_mvz_is_en12299_whatever_the_weighting(system):
+    """N_MVZ is defined with EN 12299's Wb: choosing the ISO Wb for a_w leaves it unchanged."""
+    runs = {
+        w: simulate(system, TRACKS["ore-high"], SPEED, 20.0, seed=3, sample_rate_hz=RATE, band_hz=BAND, weighting=w)
+        for w in ("wb-en12299", "wb-iso")
+    }
+    en, iso = runs["wb-en12299"], runs["wb-iso"]
+    np.testing.assert_array_equal(en.weighted, en.comfort_weighted)
+    # The two runs discretise state spaces of different sizes: their rounding differs at ~1e-7 of
+    # the signal (the unweighted accelerations too), the block percentiles far less.
+    scale = np.abs(en.weighted).max()
+    np.testing.assert_allclose(iso.comfort_weighted, en.weighted, rtol=0, atol=1e-6 * scale)
+    np.testing.assert_allclose(iso.acceleration, en.acceleration, rtol=0, atol=1e-6 * np.abs(en.acceleration).max())
+    np.testing.assert_allclose(iso.n_mvz(), en.n_mvz(), rtol=1e-8)
+    assert np.all(np.abs(iso.weighted_rms() / en.weighted_rms() - 1) > 1e-4)  # a_w does follow the choice
+
+
 @pytest.mark.parametrize(
     "kwargs, name",
     [({"sample_rate_hz": None}, "sample_rate_hz"), ({"band_hz": (1.0,)}, "band_hz"), ({"band_hz": 5.0}, "band_hz")],

@@ -97,11 +97,13 @@ class ComfortStudy:
         return fig
 
     def axis_label(self, key: str) -> str:
-        """Axis label of a comfort column, naming the weighting variant."""
+        """Axis label of a comfort column, naming its weighting."""
         w = self.settings["weighting"]
-        return {"weighted_rms": f"a_w ({w}) [m/s²]", "sperling_wz": "Sperling Wz [-]", "n_mvz": f"N_MVZ ({w}) [-]"}.get(
-            key, key
-        )
+        return {
+            "weighted_rms": f"a_w ({w}) [m/s²]",
+            "sperling_wz": "Sperling Wz [-]",
+            "n_mvz": "N_MVZ (EN 12299 Wb) [-]",
+        }.get(key, key)
 
     def plot_against_speed(self, ax, position: str, key: str) -> None:
         """One curve per bars variant: comfort column ``key`` at ``position`` against speed."""
@@ -161,7 +163,7 @@ def comfort_study(
     variants : sequence of str
         Bars variants.
     weighting : Weighting
-        Vertical weighting for ``weighted_rms`` and ``N_MVZ``.
+        Vertical weighting for ``weighted_rms`` (``N_MVZ`` is always EN 12299's ``Wb``).
     time_domain : bool
         Also run :func:`antibend.timedomain.simulate` for ``N_MVZ``.
     duration_s, seed, sample_rate_hz
@@ -347,7 +349,8 @@ def report_markdown(study: ComfortStudy) -> str:
     if s["time_domain"]:
         lines.append(
             f"* time domain: {s['duration_s']:g} s per run at {s['sample_rate_hz']:g} Hz, seed {s['seed']}, "
-            "exact (first-order-hold) discretisation, periodic steady state, 5-s blocks, 95th percentile"
+            "exact (first-order-hold) discretisation, periodic steady state; N_MVZ with EN 12299's Wb, "
+            "5-s blocks, 95th percentile"
         )
         v_lo, v_hi = min(s["speeds_kmh"]) / 3.6, max(s["speeds_kmh"]) / 3.6
         f_lo, f_hi = s["band_hz"]

@@ -16,8 +16,9 @@ without input derivatives through the state :math:`x = [q,\ v]`,
 
 and the acceleration of an output row ``r`` is :math:`r\dot v + r M^{-1}C_u\dot u`;
 the last term vanishes for points on bodies not damped directly to an input
-(the carbody and the bars), which is checked.  The comfort weighting is put in
-series with each output (its state space from
+(the carbody and the bars), which is checked.  The comfort weighting (and EN
+12299's ``Wb`` for ``N_MVZ``, if another is chosen) is put in series with each
+output (its state space from
 :meth:`antibend.comfort.Weighting.state_space`) and the whole is discretised
 exactly with a first-order hold of the input (:func:`scipy.signal.cont2discrete`,
 ``method="foh"``: the wheelset displacements vary linearly between samples).
@@ -47,7 +48,10 @@ from .parameters import ParameterError
 from .random_response import default_outputs
 from .track import TrackProfile, TrackSpectrum, _check_speed, random_profile
 
-__all__ = ["TimeDomainResult", "acceleration_state_space", "simulate", "weighted_state_space"]
+__all__ = ["N_MVZ_WEIGHTING", "TimeDomainResult", "acceleration_state_space", "simulate", "weighted_state_space"]
+
+#: The weighting that defines N_MVZ (EN 12299).
+N_MVZ_WEIGHTING = "wb-en12299"
 
 #: Time steps held in memory at once by the recursion.
 _CHUNK_STEPS = 4096
@@ -82,25 +86,33 @@ def acceleration_state_space(system: System, outputs) -> tuple[np.ndarray, ...]:
     return a, b, c_out, d_out
 
 
-def weighted_state_space(system: System, outputs, weighting: Weighting) -> tuple[np.ndarray, ...]:
-    """Continuous ``(A, B, C, D)`` with outputs ``[a_1 … a_m, W a_1 … W a_m]`` (accelerations, then weighted)."""
+def weighted_state_space(system: System, outputs, weighting) -> tuple[np.ndarray, ...]:
+    """Continuous ``(A, B, C, D)`` with outputs ``[a_1 … a_m, W a_1 … W a_m, …]``: the accelerations,
+    then the accelerations weighted by each of ``weighting`` (one :class:`Weighting` or a sequence)."""
+    weightings = [weighting] if isinstance(weighting, Weighting) else list(weighting)
     a, b, c, d = acceleration_state_space(system, outputs)
-    aw, bw, cw, dw = weighting.state_space()
-    m, nx, nw = c.shape[0], a.shape[0], aw.shape[0]
-    big_a = np.zeros((nx + m * nw, nx + m * nw))
-    big_b = np.zeros((nx + m * nw, b.shape[1]))
-    big_c = np.zeros((2 * m, nx + m * nw))
-    big_d = np.zeros((2 * m, b.shape[1]))
+    m, nx = c.shape[0], a.shape[0]
+    filters = [w.state_space() for w in weightings]
+    n_total = nx + m * sum(f[0].shape[0] for f in filters)
+    big_a = np.zeros((n_total, n_total))
+    big_b = np.zeros((n_total, b.shape[1]))
+    big_c = np.zeros(((1 + len(filters)) * m, n_total))
+    big_d = np.zeros(((1 + len(filters)) * m, b.shape[1]))
     big_a[:nx, :nx], big_b[:nx] = a, b
     big_c[:m, :nx], big_d[:m] = c, d
-    for i in range(m):
-        sl = slice(nx + i * nw, nx + (i + 1) * nw)
-        big_a[sl, sl] = aw
-        big_a[sl, :nx] = bw @ c[i : i + 1]
-        big_b[sl] = bw @ d[i : i + 1]
-        big_c[m + i, sl] = cw[0]
-        big_c[m + i, :nx] = dw[0, 0] * c[i]
-        big_d[m + i] = dw[0, 0] * d[i]
+    start = nx
+    for k, (aw, bw, cw, dw) in enumerate(filters):
+        nw = aw.shape[0]
+        for i in range(m):
+            sl = slice(start, start + nw)
+            row = (1 + k) * m + i
+            big_a[sl, sl] = aw
+            big_a[sl, :nx] = bw @ c[i : i + 1]
+            big_b[sl] = bw @ d[i : i + 1]
+            big_c[row, sl] = cw[0]
+            big_c[row, :nx] = dw[0, 0] * c[i]
+            big_d[row] = dw[0, 0] * d[i]
+            start += nw
     return big_a, big_b, big_c, big_d
 
 
@@ -143,6 +155,9 @@ class TimeDomainResult:
         Vertical acceleration, (n_samples, n_outputs) [m/s²].
     weighted : numpy.ndarray
         The same, frequency-weighted by ``weighting`` [m/s²].
+    comfort_weighted : numpy.ndarray
+        The same, weighted by EN 12299's ``Wb`` (``wb-en12299``), which defines
+        ``N_MVZ`` whatever ``weighting`` is [m/s²].
     outputs : tuple of str
         Output names.
     speed_m_per_s : float
@@ -160,6 +175,7 @@ class TimeDomainResult:
     time_s: np.ndarray
     acceleration: np.ndarray
     weighted: np.ndarray
+    comfort_weighted: np.ndarray
     outputs: tuple[str, ...]
     speed_m_per_s: float
     track: str
@@ -177,10 +193,10 @@ class TimeDomainResult:
         return np.sqrt(np.mean(self.weighted**2, axis=0))
 
     def n_mvz(self, block_s: float = 5.0) -> np.ndarray:
-        """``N_MVZ = 6 a_ZP95`` per output (5-s blocks, 95th percentile) [-]."""
+        """``N_MVZ = 6 a_ZP95`` per output (EN 12299 ``Wb``, 5-s blocks, 95th percentile) [-]."""
         return np.array(
             [
-                mean_comfort_vertical(self.weighted[:, i], self.sample_rate_hz, block_s)[0]
+                mean_comfort_vertical(self.comfort_weighted[:, i], self.sample_rate_hz, block_s)[0]
                 for i in range(len(self.outputs))
             ]
         )
@@ -220,7 +236,8 @@ def simulate(
         Frequency band of the profile at this speed [Hz]: the wavelengths
         ``V / f_max`` to ``V / f_min`` are kept.
     weighting : Weighting or str
-        Comfort weighting applied in series (default ``wb-en12299``).
+        Comfort weighting applied in series (default ``wb-en12299``); ``N_MVZ``
+        always uses ``wb-en12299``, which EN 12299 defines it with.
     outputs : sequence of str, optional
         Output points (default: carbody centre, above front and rear bogie, bars middle).
     amplitudes : {"fixed", "rayleigh"}
@@ -253,7 +270,9 @@ def simulate(
     profile = random_profile(track, v * duration_s, v * dt, (v / f_hi, v / f_lo), seed, amplitudes)
     delays = np.asarray(system.metadata["wheelset_delays"], float)
     u = np.column_stack([profile.elevation(lag=d) for d in delays])
-    ad, bd, cd, dd, _ = signal.cont2discrete(weighted_state_space(system, outputs, weighting), dt, method="foh")
+    # EN 12299's Wb rides along for N_MVZ when another weighting is asked for.
+    weightings = [weighting] + ([] if weighting.name == N_MVZ_WEIGHTING else [get_weighting(N_MVZ_WEIGHTING)])
+    ad, bd, cd, dd, _ = signal.cont2discrete(weighted_state_space(system, outputs, weightings), dt, method="foh")
     n_steps = u.shape[0]
     # Periodic steady state: x0 = Ad^N x0 + x_N, with x_N the state after one period from rest.
     # lstsq: a body decoupled from the inputs (e.g. bars on zero-stiffness fastenings) has free
@@ -265,7 +284,8 @@ def simulate(
     return TimeDomainResult(
         np.arange(n_steps) * dt,
         y[:, :m],
-        y[:, m:],
+        y[:, m : 2 * m],
+        y[:, -m:],
         outputs,
         v,
         track.name,
