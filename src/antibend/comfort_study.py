@@ -255,7 +255,7 @@ def comfort_study(
             "speed_kmh": "km/h",
             "weighted_rms": "m/s^2, frequency domain",
             "sperling_wz": "-, spectral form 0.5-30 Hz",
-            "n_mvz": "-, time domain (empty without --time-domain)",
+            "n_mvz": "-, time domain, EN 12299 Wb (empty without --time-domain)",
         },
     }
     return ComfortStudy(rows, responses, settings, bending, middle)
