@@ -196,11 +196,11 @@ def test_n_mvz_is_en12299_whatever_the_weighting(system):
     }
     en, iso = runs["wb-en12299"], runs["wb-iso"]
     np.testing.assert_array_equal(en.weighted, en.comfort_weighted)
-    # The two runs discretise state spaces of different sizes: their rounding differs at ~1e-7 of
-    # the signal (the unweighted accelerations too), the block percentiles far less.
+    # The two runs discretise state spaces of different sizes, so they agree to rounding: ~1e-9
+    # of the signal, once the periodic steady state is solved equilibrated (~1e-7 without).
     scale = np.abs(en.weighted).max()
-    np.testing.assert_allclose(iso.comfort_weighted, en.weighted, rtol=0, atol=1e-6 * scale)
-    np.testing.assert_allclose(iso.acceleration, en.acceleration, rtol=0, atol=1e-6 * np.abs(en.acceleration).max())
+    np.testing.assert_allclose(iso.comfort_weighted, en.weighted, rtol=0, atol=1e-8 * scale)
+    np.testing.assert_allclose(iso.acceleration, en.acceleration, rtol=0, atol=1e-8 * np.abs(en.acceleration).max())
     np.testing.assert_allclose(iso.n_mvz(), en.n_mvz(), rtol=1e-8)
     assert np.all(np.abs(iso.weighted_rms() / en.weighted_rms() - 1) > 1e-4)  # a_w does follow the choice
 

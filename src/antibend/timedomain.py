@@ -277,8 +277,14 @@ def simulate(
     # Periodic steady state: x0 = Ad^N x0 + x_N, with x_N the state after one period from rest.
     # lstsq: a body decoupled from the inputs (e.g. bars on zero-stiffness fastenings) has free
     # rigid modes (eigenvalue 1 of Ad) that stay at rest; the minimum-norm solution keeps them there.
+    # The states span many scales (displacements, velocities, filter states): the system is
+    # equilibrated first (its condition number falls from ~1e8), which makes the run periodic to
+    # ~1e-10 of the accelerations instead of ~1e-7.
     x_end = _final_state(ad, bd, u)
-    x0 = scipy.linalg.lstsq(np.eye(ad.shape[0]) - np.linalg.matrix_power(ad, n_steps), x_end)[0]
+    p = np.eye(ad.shape[0]) - np.linalg.matrix_power(ad, n_steps)
+    rows = 1.0 / np.sqrt(np.maximum(np.abs(p).max(axis=1), np.finfo(float).tiny))
+    cols = 1.0 / np.sqrt(np.maximum(np.abs(p).max(axis=0), np.finfo(float).tiny))
+    x0 = cols * scipy.linalg.lstsq(rows[:, None] * p * cols[None, :], rows * x_end)[0]
     y, _ = _recursion(ad, bd, cd, dd, u, x0, progress)
     m = len(outputs)
     return TimeDomainResult(
