@@ -248,17 +248,12 @@ class SweepPlan:
         Index into ``("mass", "damping", "stiffness")`` of each part.
     n_dof : int
         Free coordinates (the rest of ``N`` are inputs).
-    output_row : numpy.ndarray
-        Carbody-centre displacement row per shape combination (n_shape, n_dof).
-    projectors : numpy.ndarray
-        Shape-energy projectors per shape combination (n_shape, n_components, n_dof):
-        component ``c`` of a mode ``phi`` holds kinetic energy ``(P_c · phi)²``.
     component_body, component_label : numpy.ndarray
         Body index of each component, and its label index into ``labels``
         (n_shape, n_components).
     component_mass_part : numpy.ndarray
         Index of the part holding each component's body mass (n_shape, n_components):
-        the projectors are those of the base masses, and a component's energy scales
+        the blocks' projectors are those of the base masses, and a component's energy scales
         with its body's mass factor (a body's mass matrix only ever scales as a whole).
     labels : tuple of str
         Mode labels ("carbody bending", "bars bounce", …).
@@ -280,8 +275,6 @@ class SweepPlan:
     parts: np.ndarray
     kinds: np.ndarray
     n_dof: int
-    output_row: np.ndarray
-    projectors: np.ndarray
     component_body: np.ndarray
     component_label: np.ndarray
     component_mass_part: np.ndarray
@@ -487,8 +480,6 @@ def plan_sweep(
         parts=parts,
         kinds=kinds,
         n_dof=n_dof,
-        output_row=output_row,
-        projectors=projectors,
         component_body=comp_body,
         component_label=comp_label,
         component_mass_part=comp_mass,
