@@ -35,7 +35,7 @@ import numpy as np
 from scipy import signal
 from scipy.integrate import trapezoid
 
-from .parameters import ParameterError, check_choice
+from .parameters import ParameterError, check_choice, check_positive
 
 __all__ = [
     "COMFORT_SCALE",
@@ -243,9 +243,10 @@ def mean_comfort_vertical(
     block_rms : numpy.ndarray
         The block rms values [m/s²].
     """
-    for name, value in (("sample_rate_hz", sample_rate_hz), ("block_s", block_s)):
-        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-            raise ParameterError(name, value, "must be a finite number > 0")
+    sample_rate_hz, block_s = (
+        check_positive("sample_rate_hz", sample_rate_hz, "Hz"),
+        check_positive("block_s", block_s, "s"),
+    )
     a = np.asarray(weighted_acceleration, dtype=float)
     if a.ndim != 1 or not np.all(np.isfinite(a)):
         raise ParameterError("weighted_acceleration", f"shape {a.shape}", "must be one finite time series")

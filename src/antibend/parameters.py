@@ -15,6 +15,7 @@ from __future__ import annotations
 import difflib
 import functools
 import math
+import numbers
 from dataclasses import dataclass, field, fields
 from typing import Any
 
@@ -25,6 +26,7 @@ __all__ = [
     "Fastening",
     "ParameterError",
     "check_choice",
+    "check_positive",
     "unknown_key",
     "Suspension",
     "Vehicle",
@@ -65,6 +67,13 @@ def check_choice(key: str, value, choices):
     close = _closest(value, choices, 0.4)
     hint = f"; did you mean {close}?" if close else ""
     raise ParameterError(key, value, f"must be one of {', '.join(map(str, choices))}{hint}")
+
+
+def check_positive(key: str, value, unit: str = "") -> float:
+    """``value`` as a float if it is a finite number > 0; else ParameterError naming ``key`` (and ``unit``)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not (math.isfinite(value) and value > 0):
+        raise ParameterError(key, value, "must be a finite number > 0" + (f" [{unit}]" if unit else ""))
+    return float(value)
 
 
 def unknown_key(key: str, candidates, option: str | None = None) -> ParameterError:

@@ -35,7 +35,6 @@ interpolates the samples linearly).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -44,7 +43,7 @@ from scipy import signal
 
 from .assembly import System
 from .comfort import Weighting, get_weighting, mean_comfort_vertical
-from .parameters import ParameterError
+from .parameters import ParameterError, check_positive
 from .random_response import default_outputs
 from .track import TrackProfile, TrackSpectrum, _check_speed, random_profile
 
@@ -250,10 +249,8 @@ def simulate(
     TimeDomainResult
     """
     _check_speed(speed_m_per_s)
-    if not (isinstance(duration_s, (int, float)) and math.isfinite(duration_s) and duration_s > 0):
-        raise ParameterError("--duration", duration_s, "must be a finite number of seconds > 0")
-    if not (isinstance(sample_rate_hz, (int, float)) and math.isfinite(sample_rate_hz) and sample_rate_hz > 0):
-        raise ParameterError("sample_rate_hz", sample_rate_hz, "must be a finite number > 0 [Hz]")
+    check_positive("--duration", duration_s, "s")
+    check_positive("sample_rate_hz", sample_rate_hz, "Hz")
     if np.shape(band_hz) != (2,):
         raise ParameterError("band_hz", band_hz, "must be two frequencies (f_min, f_max) [Hz]")
     f_lo, f_hi = band_hz

@@ -36,7 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .parameters import ParameterError, check_choice
+from .parameters import ParameterError, check_choice, check_positive
 
 __all__ = ["TRACKS", "TrackProfile", "TrackSpectrum", "get_track", "random_profile"]
 
@@ -120,8 +120,7 @@ class TrackSpectrum:
 
 
 def _check_speed(speed: float) -> None:
-    if not (isinstance(speed, (int, float, np.floating)) and math.isfinite(speed) and speed > 0):
-        raise ParameterError("speed", speed, "must be a finite number > 0 [m/s]")
+    check_positive("speed", speed, "m/s")
 
 
 _ORE_CUTOFF, _ORE_LOWER = 0.8246, 0.0206
@@ -253,8 +252,7 @@ def random_profile(
     TrackProfile
     """
     for key, value in (("length", length), ("spacing", spacing)):
-        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-            raise ParameterError(key, value, "must be a finite number > 0 [m]")
+        check_positive(key, value, "m")
     lam_min, lam_max = (float(v) for v in band_wavelength_m)
     # Rounding allowance: a band given as (V/f_max, V/f_min) with f_max = fs/2 is exactly 2 dx.
     if not (2 * spacing <= lam_min * (1 + 1e-12) and lam_min < lam_max):
