@@ -44,11 +44,13 @@ import tracemalloc
 
 import numpy as np
 
-from antibend.analysis import _resolve_points, frequency_response, natural_modes
-from antibend.models import build_system
-from antibend.presets import reference_vehicle
-from antibend.studies import LONGITUDINAL_FACTORS, STIFF_FASTENINGS, carbody_bending_peak, with_fastening
-from antibend.sweep import GridAxis, parse_grid, plan_sweep, run_sweep
+from antibend.analysis.frf import _resolve_points, frequency_response
+from antibend.analysis.modes import natural_modes
+from antibend.analysis.peaks import carbody_bending_peak
+from antibend.analysis.sweep import GridAxis, parse_grid, plan_sweep, run_sweep
+from antibend.model.arrangements import build_system
+from antibend.parameters.presets import reference_vehicle
+from antibend.studies.article import LONGITUDINAL_FACTORS, STIFF_FASTENINGS, with_fastening
 
 
 def measure(func, repeat=1):
@@ -249,7 +251,7 @@ def bench_sweep(quick, fe):
         n_side = 200 if quick else 1000
         model_args = {}
     grids = [f"fastening.vertical_stiffness=1e4:1e11:{n_side}:log", f"fastening.longitudinal_factor=0.5:5:{n_side}"]
-    from antibend.studies import ModelChoice
+    from antibend.model.arrangements import ModelChoice
 
     model = ModelChoice("fe") if fe else ModelChoice()
 

@@ -6,10 +6,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from antibend import build_system, frequency_response, natural_modes, response_peaks
-from antibend.assembly import System
-from antibend.bodies import PrescribedInputs, RigidBody
-from antibend.config import update_vehicle
-from antibend.connectors import KelvinVoigt
+from antibend.model.bodies import PrescribedInputs, RigidBody
+from antibend.model.connectors import KelvinVoigt
+from antibend.model.system import System
+from antibend.parameters.config import update_vehicle
 
 
 def oscillator(mass, stiffness, damping):
@@ -92,7 +92,7 @@ def test_modes_labels_and_symmetry(vehicle):
 
 
 def test_missing_mode_label_is_a_clear_error(vehicle):
-    from antibend.results import ModeNotFound
+    from antibend.analysis.results import ModeNotFound
 
     modes = natural_modes(build_system(vehicle, "none"))
     with pytest.raises(ModeNotFound, match="no mode is labelled 'bars bounce'.*carbody bending"):

@@ -8,9 +8,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from antibend import build_system, frequency_response, natural_modes
-from antibend.beam import free_free_roots, mode_shape
-from antibend.config import update_vehicle
+from antibend.model.beam import free_free_roots, mode_shape
 from antibend.parameters import Vehicle
+from antibend.parameters.config import update_vehicle
 
 
 def _spec_constants(v):

@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from antibend.beam import free_free_roots, modal_integrals, mode_shape
+from antibend.model.beam import free_free_roots, modal_integrals, mode_shape
 
 
 def test_roots_match_published_values():

@@ -6,8 +6,8 @@ import os
 
 import pytest
 
-from antibend._io import atomic_write
 from antibend.cli import main
+from antibend.output.files import atomic_write
 
 
 def run(capsys, *argv):

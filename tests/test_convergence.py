@@ -10,14 +10,14 @@ import pytest
 from threadpoolctl import threadpool_limits
 
 from antibend.cli import main
-from antibend.convergence import (
+from antibend.parameters.presets import reference_vehicle
+from antibend.studies.convergence import (
     CONVERGENCE_STUDIES,
     case_summary,
     convergence_study,
     observed_order,
     study_cases,
 )
-from antibend.presets import reference_vehicle
 
 
 @pytest.fixture(autouse=True, scope="module")
@@ -84,8 +84,8 @@ def test_cli_convergence_bad_output_is_one_line(tmp_path, capsys):
 def test_odd_mode_counts_suffice_only_for_symmetric_cases():
     from dataclasses import replace
 
-    from antibend.convergence import MODES_ASYMMETRIC, ConvergenceCase, mode_frequencies
-    from antibend.models import build_system
+    from antibend.model.arrangements import build_system
+    from antibend.studies.convergence import MODES_ASYMMETRIC, ConvergenceCase, mode_frequencies
 
     v = reference_vehicle()
     f = [mode_frequencies(build_system(v, "beam", "modal", modes=n))["carbody bending"] for n in (1, 2)]
@@ -102,7 +102,7 @@ def test_convergence_module_is_numeric_core():
     import sys
 
     code = (
-        "import sys, antibend.convergence\n"
+        "import sys, antibend.studies.convergence\n"
         "print(','.join(m for m in ('matplotlib', 'click', 'pandas', 'tomli_w') if m in sys.modules))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()

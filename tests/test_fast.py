@@ -7,12 +7,14 @@ import math
 import numpy as np
 import pytest
 
-from antibend.analysis import _resolve_points, _transfer, frequency_response, natural_modes, response_peaks
-from antibend.fast import modal_transfer, pole_residue
-from antibend.models import build_system
+from antibend.analysis.frf import _resolve_points, _transfer, frequency_response
+from antibend.analysis.modal import modal_transfer, pole_residue
+from antibend.analysis.modes import natural_modes
+from antibend.analysis.peaks import response_peaks
+from antibend.model.arrangements import build_system
 from antibend.parameters import ParameterError
-from antibend.presets import reference_vehicle
-from antibend.studies import LONGITUDINAL_FACTORS, STIFF_FASTENINGS, WEAK_FASTENINGS, with_fastening
+from antibend.parameters.presets import reference_vehicle
+from antibend.studies.article import LONGITUDINAL_FACTORS, STIFF_FASTENINGS, WEAK_FASTENINGS, with_fastening
 
 F_BAND = np.geomspace(0.1, 100.0, 1500)
 
@@ -134,7 +136,7 @@ def test_peaks_unchanged_by_modal_bracketing():
 
 def test_numpy_and_numexpr_sums_agree(monkeypatch):
     """The fused (numexpr) and the chunked numpy evaluation of the same pole–residue form."""
-    import antibend.fast as fast
+    import antibend.analysis.modal as fast
 
     system = build_system(with_fastening(reference_vehicle(), longitudinal_factor=2.0), "beam", "modal", modes=2)
     pts, _ = _resolve_points(system, ["carbody centre", "bars middle"])

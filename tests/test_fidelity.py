@@ -11,15 +11,16 @@ import pytest
 import scipy.linalg
 from threadpoolctl import threadpool_limits
 
-from antibend.analysis import frequency_response, natural_modes
-from antibend.assembly import System
-from antibend.beam import free_free_roots
-from antibend.bodies import FiniteElementBeam
+from antibend.analysis.frf import frequency_response
+from antibend.analysis.modes import natural_modes
 from antibend.cli import main
-from antibend.connectors import RotationalSpring, Spring
-from antibend.convergence import mode_frequencies, observed_order, study_cases
-from antibend.models import DEFAULT_ELEMENTS, build_system
-from antibend.presets import reference_vehicle
+from antibend.model.arrangements import DEFAULT_ELEMENTS, build_system
+from antibend.model.beam import free_free_roots
+from antibend.model.bodies import FiniteElementBeam
+from antibend.model.connectors import RotationalSpring, Spring
+from antibend.model.system import System
+from antibend.parameters.presets import reference_vehicle
+from antibend.studies.convergence import mode_frequencies, observed_order, study_cases
 
 
 @pytest.fixture(autouse=True, scope="module")
@@ -222,7 +223,7 @@ def test_cli_modes_fe_spring_json(capsys):
 
 def _synthetic(none=8.0, spring=14.0, weak_share=0.05, kinf=(12.0, 13.0, 13.5, 13.6), soft_keep=0.3, lengths=(11, 12)):
     """Conclusion data of an imaginary model whose behaviour is set by the arguments."""
-    from antibend.studies import LONGITUDINAL_FACTORS, STIFF_FASTENINGS, WEAK_FASTENINGS
+    from antibend.studies.article import LONGITUDINAL_FACTORS, STIFF_FASTENINGS, WEAK_FASTENINGS
 
     t3 = []
     for k, f_inf in zip(STIFF_FASTENINGS, kinf):
@@ -251,7 +252,7 @@ def _synthetic(none=8.0, spring=14.0, weak_share=0.05, kinf=(12.0, 13.0, 13.5, 1
 
 
 def test_conclusion_verdicts_follow_the_numbers():
-    from antibend.studies import evaluate_conclusions
+    from antibend.studies.article import evaluate_conclusions
 
     good = {c["letter"]: c["models"]["m"]["verdict"] for c in evaluate_conclusions({"m": _synthetic()})}
     assert good == dict.fromkeys("abcdef", "holds")
@@ -273,8 +274,8 @@ def test_reproduce_report_judges_every_conclusion_in_both_models(tmp_path):
     """
     import csv
 
-    from antibend.report import reproduce
-    from antibend.studies import ModelChoice
+    from antibend.model.arrangements import ModelChoice
+    from antibend.output.report import reproduce
 
     reproduce(reference_vehicle(), tmp_path, converged=ModelChoice("fe", elements=8))
     report = (tmp_path / "report.md").read_text()
@@ -324,7 +325,8 @@ def test_default_mesh_converges_carbody_bending_to_0_01_percent_in_every_study()
 
 def test_fe_fourth_resonance_zero_is_a_zero_not_the_pole():
     """The FE eigenvalue is exact only to rounding; the zero found next to it must be a true zero."""
-    from antibend.studies import ModelChoice, fourth_resonance_zoom, with_fastening
+    from antibend.model.arrangements import ModelChoice
+    from antibend.studies.article import fourth_resonance_zoom, with_fastening
 
     v = reference_vehicle()
     _, rows = fourth_resonance_zoom(v, ModelChoice("fe"))
@@ -349,7 +351,7 @@ def test_bars_bending_labels_follow_the_free_free_modes(fidelity):
     1 % covers the fastening's perturbation ((0.7 Hz bounce / 28 Hz)^2 ~ 1e-3) and, for FE, the
     bars' 8-element mesh at the default element size (h^4 error 0.2 % for mode 3).
     """
-    from antibend.studies import with_fastening
+    from antibend.studies.article import with_fastening
 
     v = with_fastening(reference_vehicle(), vertical_stiffness=1e4, longitudinal_factor=math.inf)
     br = v.bars

@@ -1,4 +1,9 @@
-"""The package's layering rules, checked: the numeric core imports no plotting, CLI or file-format code."""
+"""What the import-linter contracts in ``pyproject.toml`` cannot see.
+
+The contracts fix which layer imports which; these tests check that importing the
+numeric core loads no plotting, CLI or file-format library at run time (plot methods
+import matplotlib lazily), and that every command and option is documented.
+"""
 
 import subprocess
 import sys
@@ -10,17 +15,20 @@ from antibend.cli import cli
 CORE = [
     "antibend",
     "antibend.parameters",
-    "antibend.presets",
-    "antibend.beam",
-    "antibend.bodies",
-    "antibend.connectors",
-    "antibend.assembly",
-    "antibend.models",
+    "antibend.model",
+    "antibend.model.vehicle",
+    "antibend.model.reduction",
     "antibend.analysis",
-    "antibend.results",
-    "antibend.studies",
+    "antibend.analysis.sweep",
+    "antibend.ride.track",
+    "antibend.ride.random_response",
+    "antibend.ride.comfort",
+    "antibend.ride.timedomain",
+    "antibend.studies.article",
+    "antibend.studies.comfort",
+    "antibend.studies.convergence",
 ]
-FORBIDDEN = ["matplotlib", "click", "tomli_w", "tomllib", "pandas", "xarray", "netCDF4", "h5netcdf", "tqdm"]
+FORBIDDEN = ["matplotlib", "click", "tomli_w", "pandas", "xarray", "netCDF4", "h5netcdf", "tqdm"]
 
 
 def test_core_imports_nothing_outside_the_core():

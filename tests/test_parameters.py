@@ -7,8 +7,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from antibend.config import apply_overrides, dump_vehicle, load_vehicle, save_vehicle, update_vehicle
+from antibend.output.files import save_vehicle
 from antibend.parameters import ParameterError, Vehicle, parameter_keys, sections
+from antibend.parameters.config import apply_overrides, dump_vehicle, load_vehicle, update_vehicle
 
 
 def test_required_keys_exist():
@@ -127,3 +128,14 @@ def test_bad_toml_files(tmp_path):
     text.write_text('[carbody]\nmass = "heavy"\n')
     with pytest.raises(ParameterError, match="carbody.mass"):
         load_vehicle(text)
+
+
+def test_a_missing_extra_is_one_line_naming_the_extra(monkeypatch):
+    import sys
+
+    from antibend.parameters import MissingExtra, require
+
+    monkeypatch.setitem(sys.modules, "distributed", None)  # an import of it now fails as if not installed
+    with pytest.raises(MissingExtra) as err:
+        require("distributed", "--scheduler", "sweep")
+    assert str(err.value) == "--scheduler needs the optional package distributed: pip install 'antibend[sweep]'"

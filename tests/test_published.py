@@ -5,9 +5,9 @@ import math
 import pytest
 
 from antibend import build_system, natural_modes
-from antibend.config import update_vehicle
-from antibend.published import PUBLISHED_FREQUENCIES
-from antibend.studies import fourth_resonance_zoom, natural_frequency_checks
+from antibend.parameters.config import update_vehicle
+from antibend.studies.article import fourth_resonance_zoom, natural_frequency_checks
+from antibend.studies.published import PUBLISHED_FREQUENCIES
 
 # Apostol, Mazilu & Dumitriu, text of Figs. 6–7 (undamped natural frequencies, Hz):
 # no bars 1.328 / 8.058; spring model 1.334 / 14.05; beams k_z = 1 MN/m bars 6.597 / 31.91;

@@ -7,16 +7,17 @@ import math
 import numpy as np
 import pytest
 
-from antibend.analysis import natural_modes
+from antibend.analysis.modes import natural_modes
+from antibend.analysis.peaks import carbody_bending_peak
+from antibend.analysis.results import ModeNotFound
+from antibend.analysis.sweep import parse_grid, plan_sweep, run_sweep, sweep
 from antibend.cli import main
-from antibend.config import update_vehicle
-from antibend.models import build_system
+from antibend.model.arrangements import ModelChoice, build_system
+from antibend.model.reduction import reduce_system
 from antibend.parameters import ParameterError
-from antibend.presets import reference_vehicle
-from antibend.results import ModeNotFound
-from antibend.rom import reduce_system
-from antibend.studies import ModelChoice, carbody_bending_peak, with_fastening
-from antibend.sweep import parse_grid, plan_sweep, run_sweep, sweep
+from antibend.parameters.config import update_vehicle
+from antibend.parameters.presets import reference_vehicle
+from antibend.studies.article import with_fastening
 
 GRID = [
     "fastening.vertical_stiffness=1e4:1e11:6:log",
@@ -183,7 +184,7 @@ def test_reduced_fe_keeps_the_carbody_bending_frequency(vehicle, kz, factor, bar
 
 def test_reduced_fe_is_exact_in_statics(vehicle):
     """Constraint modes make the reduction exact at 0 Hz (H = 1 under a symmetric bogie motion)."""
-    from antibend.analysis import frequency_response
+    from antibend.analysis.frf import frequency_response
 
     reduced = reduce_system(build_system(vehicle, "beam", "fe"))
     h = frequency_response(reduced, [0.0], ["carbody centre", "bars middle"]).values[0]
@@ -297,7 +298,7 @@ def test_cli_names_a_missing_extra(tmp_path, capsys, monkeypatch):
 
 def test_fe_sweep_over_bar_length_keeps_one_size(vehicle):
     """A longer bar has more FE nodes; the reduced model keeps the base design's mode counts."""
-    from antibend.rom import fixed_interface_counts
+    from antibend.model.reduction import fixed_interface_counts
 
     res = sweep(vehicle, ["bars.length=5:8.5:3"], model=ModelChoice("fe", elements=12))
     counts = fixed_interface_counts(reduce_system(build_system(vehicle, "beam", "fe", elements=12)))
@@ -340,7 +341,7 @@ def test_damped_sweep_with_a_free_body_is_a_one_line_error(capsys, tmp_path):
 def test_heavily_damped_bending_peak_is_not_taken_from_another_mode(vehicle, monkeypatch):
     """With heavy structural damping the bending maximum may vanish; the bounce peak must never stand
     in, and where Newton from the pole fails the bracketing scan must still find what Brent finds."""
-    import antibend.sweep as sweep_module
+    import antibend.analysis.sweep.solve as sweep_module
 
     bracketed = []
     original = sweep_module._bracketed_peak

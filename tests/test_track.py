@@ -8,7 +8,7 @@ from scipy import integrate, signal
 
 from antibend.cli import main
 from antibend.parameters import ParameterError
-from antibend.track import TRACKS, get_track, random_profile
+from antibend.ride.track import TRACKS, get_track, random_profile
 
 TEN_METRES = 2 * math.pi / 10  # rad/m
 

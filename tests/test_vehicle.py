@@ -9,14 +9,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq
 
-from antibend.analysis import frequency_response, natural_modes
-from antibend.config import apply_overrides, update_vehicle
-from antibend.models import build_system
+from antibend.analysis.frf import frequency_response
+from antibend.analysis.modes import natural_modes
+from antibend.model.arrangements import build_system
+from antibend.model.vehicle import POSITIONS, build_vehicle_system, wheelset_delays
 from antibend.parameters import ParameterError
-from antibend.presets import manchester_benchmark_bogie
-from antibend.random_response import default_outputs, wheelset_transfer
-from antibend.timedomain import acceleration_state_space
-from antibend.vehicle import POSITIONS, build_vehicle_system, wheelset_delays
+from antibend.parameters.config import apply_overrides, update_vehicle
+from antibend.parameters.presets import manchester_benchmark_bogie
+from antibend.ride.random_response import default_outputs, wheelset_transfer
+from antibend.ride.timedomain import acceleration_state_space
 
 VARIANTS = [("none", "paper"), ("spring", "modal"), ("beam", "paper"), ("beam", "fe")]
 
@@ -217,7 +218,8 @@ def test_wheelbase_filter_for_any_bogie(vehicle, mass, inertia, wheelbase, stiff
 
 
 def test_bogie_table_in_toml(vehicle, tmp_path):
-    from antibend.config import load_vehicle, save_vehicle
+    from antibend.output.files import save_vehicle
+    from antibend.parameters.config import load_vehicle
 
     path = tmp_path / "v.toml"
     path.write_text("[bogie]\nmass = 3000.0\naxle_box_stiffness = 1.0e6\n")

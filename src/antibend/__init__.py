@@ -1,10 +1,11 @@
 """antibend: vertical dynamics of railway carbodies with anti-bending bars.
 
-Layers: parameters (:mod:`~antibend.parameters`, :mod:`~antibend.presets`) →
-bodies and connectors (:mod:`~antibend.bodies`, :mod:`~antibend.connectors`) →
-one assembly (:mod:`~antibend.assembly`, arranged by :mod:`~antibend.models`) →
-analyses (:mod:`~antibend.analysis`) → results (:mod:`~antibend.results`) →
-studies, plots, reports and the CLI.
+The package's folders are its layers, each importing only those below it
+(enforced by an import-linter contract in ``pyproject.toml``):
+
+:mod:`~antibend.parameters` → :mod:`~antibend.model` → :mod:`~antibend.analysis`
+→ :mod:`~antibend.ride` → :mod:`~antibend.studies` → :mod:`~antibend.output`
+→ :mod:`~antibend.cli`.  See ``docs/architecture.md``.
 
 Examples
 --------
@@ -14,11 +15,21 @@ Examples
 8.058
 """
 
-from .analysis import frequency_response, natural_modes, response_peaks
-from .assembly import System
-from .models import build_system
-from .parameters import Bars, Carbody, Fastening, ParameterError, Suspension, Vehicle
-from .presets import PRESETS, reference_vehicle
+from antibend.analysis.frf import frequency_response
+from antibend.analysis.modes import natural_modes
+from antibend.analysis.peaks import response_peaks
+from antibend.model.arrangements import build_system
+from antibend.model.system import System
+from antibend.parameters import (
+    PRESETS,
+    Bars,
+    Carbody,
+    Fastening,
+    ParameterError,
+    Suspension,
+    Vehicle,
+    reference_vehicle,
+)
 
 __all__ = [
     "PRESETS",

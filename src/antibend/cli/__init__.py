@@ -10,8 +10,9 @@ import sys
 
 import click
 
-from ..parameters import ParameterError
-from ..results import ModeNotFound
+from antibend.analysis.results import ModeNotFound
+from antibend.parameters import ParameterError
+
 from . import comfort, convergence, core, sweep  # noqa: F401  (register the commands of each module)
 from .common import cli
 

@@ -10,9 +10,10 @@ from pathlib import Path
 import click
 import numpy as np
 
-from .._io import atomic_write, ensure_writable_dir
-from ..models import BARS_VARIANTS
-from ..parameters import ParameterError
+from antibend.model.arrangements import BARS_VARIANTS
+from antibend.output.files import atomic_write, ensure_writable_dir
+from antibend.parameters import ParameterError
+
 from .common import cli, fidelity_options, parameter_options
 
 __all__ = ["comfort", "parse_speeds"]
@@ -86,8 +87,8 @@ def _progress(total: int, desc: str):
 @click.option("--out", "out", type=click.Path(file_okay=False), required=True, help="Output folder.")
 def comfort(vehicle, model, speeds, track, bars_variants, weighting, time_domain, duration, seed, out):
     """Ride comfort of the full vehicle on a random track against speed: CSV, plots and report.md."""
-    from ..comfort import get_weighting
-    from ..track import get_track
+    from antibend.ride.comfort import get_weighting
+    from antibend.ride.track import get_track
 
     speeds_kmh = parse_speeds(speeds)
     spectrum = get_track(track)
@@ -101,7 +102,7 @@ def comfort(vehicle, model, speeds, track, bars_variants, weighting, time_domain
     variants = tuple(dict.fromkeys(bars_variants)) or BARS_VARIANTS
     out_dir = ensure_writable_dir(out)
 
-    from ..comfort_study import comfort_study
+    from antibend.studies.comfort import comfort_study
 
     bar = _progress(len(variants) * len(speeds_kmh) * (2 if time_domain else 1), "comfort")
     try:
@@ -127,9 +128,9 @@ def comfort(vehicle, model, speeds, track, bars_variants, weighting, time_domain
 
 
 def _write(study, out_dir: Path) -> None:
-    from ..comfort_study import report_markdown
-    from ..plotting import save_png
-    from ..report import csv_text
+    from antibend.output.comfort import report_markdown
+    from antibend.output.plots import save_png
+    from antibend.output.tables import csv_text
 
     atomic_write(out_dir / "comfort.csv", csv_text(COLUMNS, [[row[c] for c in COLUMNS] for row in study.rows]))
     atomic_write(out_dir / "comfort.json", json.dumps(study.settings, indent=2) + "\n")

@@ -6,11 +6,10 @@ import functools
 
 import click
 
-from ..config import apply_overrides, load_vehicle
-from ..models import BARS_VARIANTS, FIDELITIES
-from ..parameters import ParameterError, Vehicle
-from ..presets import PRESETS, get_preset
-from ..studies import ModelChoice
+from antibend.model.arrangements import BARS_VARIANTS, FIDELITIES, ModelChoice
+from antibend.parameters import ParameterError, Vehicle
+from antibend.parameters.config import apply_overrides, load_vehicle
+from antibend.parameters.presets import PRESETS, get_preset
 
 __all__ = ["bars_option", "cli", "fidelity_options", "parameter_options"]
 

@@ -8,7 +8,8 @@ from pathlib import Path
 
 import click
 
-from .._io import atomic_write, ensure_writable_dir
+from antibend.output.files import atomic_write, ensure_writable_dir
+
 from .common import cli, parameter_options
 
 __all__ = ["convergence", "convergence_figure", "convergence_markdown"]
@@ -81,7 +82,7 @@ def convergence_markdown(vehicle, result, summary, elapsed: float) -> str:
     """The Markdown summary of a convergence run."""
     import numpy as np
 
-    from ..models import DEFAULT_ELEMENTS
+    from antibend.model.arrangements import DEFAULT_ELEMENTS
 
     default = np.array([s["default_error"] for s in summary], float)
     fe_orders = np.array([s["fe_order"] for s in summary], float)
@@ -149,7 +150,7 @@ def _bars_lines(result) -> list[str]:
     """Default-mesh errors of the bars' modes (their mesh has the carbody's element size)."""
     import numpy as np
 
-    from ..models import DEFAULT_ELEMENTS
+    from antibend.model.arrangements import DEFAULT_ELEMENTS
 
     out = []
     for mode in ("bars bounce", "bars bending"):
@@ -181,9 +182,9 @@ def _bars_lines(result) -> list[str]:
 )
 def convergence(vehicle, out, studies):
     """Carbody bending and bars' frequencies against mode count and element size."""
-    from ..convergence import CONVERGENCE_STUDIES, case_summary, convergence_study, study_cases
-    from ..plotting import save_png
-    from ..report import csv_text
+    from antibend.output.plots import save_png
+    from antibend.output.tables import csv_text
+    from antibend.studies.convergence import CONVERGENCE_STUDIES, case_summary, convergence_study, study_cases
 
     folder = Path(ensure_writable_dir(out))
     start = time.perf_counter()

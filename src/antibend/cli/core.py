@@ -10,10 +10,12 @@ from dataclasses import replace
 import click
 import numpy as np
 
-from .._io import atomic_write, ensure_writable_dir, ensure_writable_file
-from ..analysis import frequency_response, natural_modes
-from ..bodies import Point
-from ..parameters import ParameterError, parameter_keys
+from antibend.analysis.frf import frequency_response
+from antibend.analysis.modes import natural_modes
+from antibend.model.bodies import Point
+from antibend.output.files import atomic_write, ensure_writable_dir, ensure_writable_file
+from antibend.parameters import ParameterError, parameter_keys
+
 from .common import bars_option, cli, fidelity_options, parameter_options
 
 __all__ = ["frf", "modes", "params", "reproduce"]
@@ -127,7 +129,7 @@ def frf(vehicle, bars, model, points, f_min, f_max, n_points, spacing, excitatio
     if png:
         from matplotlib.figure import Figure
 
-        from ..plotting import save_png
+        from antibend.output.plots import save_png
 
         fig = Figure(figsize=(7, 4), layout="constrained")
         ax = fig.subplots()
@@ -146,7 +148,7 @@ def frf(vehicle, bars, model, points, f_min, f_max, n_points, spacing, excitatio
 )
 def reproduce(vehicle, model, out):
     """Run every study of the article and write figures, tables and report.md."""
-    from ..report import reproduce as run
+    from antibend.output.report import reproduce as run
 
     ensure_writable_dir(out)
     start = time.perf_counter()
@@ -160,7 +162,7 @@ def reproduce(vehicle, model, out):
 def params(vehicle, save):
     """List every parameter key with its unit and value (or save them as TOML)."""
     if save:
-        from ..config import save_vehicle
+        from antibend.output.files import save_vehicle
 
         ensure_writable_file(save, "--save")
         save_vehicle(vehicle, save)

@@ -8,8 +8,9 @@ from pathlib import Path
 
 import click
 
-from .._io import atomic_write
-from ..parameters import ParameterError
+from antibend.output.files import atomic_write
+from antibend.parameters import ParameterError, require
+
 from .common import bars_option, cli, fidelity_options, parameter_options
 
 __all__ = ["sweep"]
@@ -17,19 +18,9 @@ __all__ = ["sweep"]
 _FORMATS = (".nc", ".csv")
 
 
-def _require(module: str, extra: str = "sweep"):
-    try:
-        return __import__(module)
-    except ImportError:
-        raise ParameterError(
-            "antibend sweep", module, f"needs the optional package {module}: pip install 'antibend[{extra}]'"
-        ) from None
-
-
 def dataset_bytes(ds, path: Path) -> bytes | str:
     """``ds`` encoded for ``path``: netCDF (scipy engine, netCDF3) for ``.nc``, CSV for ``.csv``."""
     if path.suffix == ".nc":
-        _require("scipy")
         return bytes(ds.to_netcdf(path=None, engine="scipy"))
     frame = ds.to_dataframe().reset_index()
     return frame.to_csv(index=False)
@@ -63,7 +54,7 @@ def sweep(vehicle, bars, model, grids, out, undamped, n_modes, chunk, scheduler,
         antibend sweep --grid fastening.vertical_stiffness=1e6:1e11:1000:log
         --grid fastening.longitudinal_factor=0.5:5:1000 --out sweep.nc
     """
-    from ..sweep import parse_grid, plan_sweep, run_sweep
+    from antibend.analysis.sweep import parse_grid, plan_sweep, run_sweep
 
     path = Path(out)
     if path.suffix not in _FORMATS:
@@ -74,9 +65,8 @@ def sweep(vehicle, bars, model, grids, out, undamped, n_modes, chunk, scheduler,
         raise ParameterError("--chunk", chunk, "must be a whole number >= 1")
     if n_modes is not None and n_modes < 1:
         raise ParameterError("--n-modes", n_modes, "must be a whole number >= 1")
-    _require("xarray")
     if scheduler is not None:
-        _require("distributed")
+        require("distributed", "--scheduler", "sweep")
     axes = [parse_grid(g) for g in grids]
     t0 = time.perf_counter()
     plan = plan_sweep(vehicle, axes, bars, model, damped=not undamped, n_modes=n_modes)

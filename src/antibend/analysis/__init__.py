@@ -1,0 +1,33 @@
+"""Analyses of an assembled :class:`~antibend.model.System`.
+
+* :mod:`~antibend.analysis.modes` — undamped modes with their damped poles;
+* :mod:`~antibend.analysis.frf` — frequency responses at points;
+* :mod:`~antibend.analysis.modal` — the pole–residue form (modal superposition);
+* :mod:`~antibend.analysis.peaks` — exact maxima of ``|H|`` and the carbody bending peak;
+* :mod:`~antibend.analysis.sweep` — batched design sweeps;
+* :mod:`~antibend.analysis.results` — the result objects.
+"""
+
+from antibend.analysis.frf import FRF_METHODS, excitation_vector, frequency_response
+from antibend.analysis.modal import PoleResidue, modal_transfer, pole_residue
+from antibend.analysis.modes import natural_modes, state_space_poles
+from antibend.analysis.peaks import PEAK_WINDOW, carbody_bending_peak, response_peaks
+from antibend.analysis.results import FrequencyResponse, ModeNotFound, Modes, Peak
+
+__all__ = [
+    "FRF_METHODS",
+    "PEAK_WINDOW",
+    "FrequencyResponse",
+    "ModeNotFound",
+    "Modes",
+    "Peak",
+    "PoleResidue",
+    "carbody_bending_peak",
+    "excitation_vector",
+    "frequency_response",
+    "modal_transfer",
+    "natural_modes",
+    "pole_residue",
+    "response_peaks",
+    "state_space_poles",
+]

@@ -1,0 +1,115 @@
+r"""Exact maxima of ``|H|``: every peak in a band, and the carbody bending peak.
+
+The maxima are roots of the analytic derivative :math:`d|H|^2/d\omega`, found
+by Brent's method between grid points that bracket them, never read off a grid.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.optimize import brentq
+
+from antibend.analysis.frf import _resolve_points, _response_and_slope, _transfer_by, excitation_vector
+from antibend.analysis.modes import natural_modes
+from antibend.analysis.results import ModeNotFound, Peak
+
+from ..model.system import System
+from ..parameters import ParameterError
+
+__all__ = ["PEAK_WINDOW", "carbody_bending_peak", "response_peaks"]
+
+
+def response_peaks(
+    system: System,
+    point="carbody centre",
+    excitation="symmetric",
+    f_min: float = 0.1,
+    f_max: float = 100.0,
+    quantity: str = "displacement",
+) -> list[Peak]:
+    """Every local maximum of ``|H|`` at ``point`` between ``f_min`` and ``f_max``.
+
+    A grid that is dense around every damped pole brackets each maximum; the
+    maximum itself is the root of :math:`d|H|^2/d\\omega = 2\\,\\mathrm{Re}(\\bar H\\,
+    dH/d\\omega)` (Brent's method, to ~1e-12 relative), with the derivative from the
+    same factorisation as ``H``.  In an undamped system every resonance is a pole:
+    the peaks are then the natural frequencies, with infinite magnitude.
+
+    Returns
+    -------
+    list of Peak
+        Ascending in frequency.
+    """
+    if not (np.isfinite(f_min) and np.isfinite(f_max) and 0 <= f_min < f_max):
+        raise ParameterError("frequency range", (f_min, f_max), "must satisfy 0 <= f_min < f_max, finite")
+    u, _ = excitation_vector(system, excitation)
+    (pt,), (name,) = _resolve_points(system, [point])
+    row = system.output_rows([pt])[0]
+    modes = natural_modes(system)
+    if not np.any(system.damping):
+        # H(w) = sum_i r_i / (w_i^2 - w^2): a pole is a peak unless its residue vanishes.
+        residue = (row @ modes.shapes) * (modes.shapes.T @ (system.input_stiffness @ u))
+        seen = np.abs(residue) > 1e-12 * np.abs(residue).max()
+        fn = modes.natural_frequency_hz
+        keep = seen & (fn > 0) & (fn >= f_min) & (fn <= f_max)
+        return [Peak(float(f), float("inf"), name) for f in fn[keep]]
+    grid = [np.geomspace(max(f_min, 1e-3), f_max, 2000), [f_min, f_max]]
+    for fd, z in zip(modes.damped_frequency_hz, np.nan_to_num(modes.damping_ratio)):
+        if fd > 0:
+            width = max(abs(z), 1e-9) * fd
+            grid.append(fd + width * np.linspace(-8, 8, 81))
+    f = np.unique(np.concatenate(grid))
+    f = f[(f >= f_min) & (f <= f_max)]
+    # Points closer than rounding would let noise pass for a local maximum.
+    f = f[np.r_[True, np.diff(f) > 1e-9 * f[1:]]]
+    omega = 2 * np.pi * f
+    mag = np.abs(_transfer_by(system, omega, row[None], u, "auto")[:, 0])
+    if quantity == "acceleration":
+        mag = mag * omega**2
+
+    def slope(w):
+        h, dh = _response_and_slope(system, w, row, u, quantity)
+        return float(np.real(np.conj(h) * dh))
+
+    peaks = []
+    for i in np.flatnonzero((mag[1:-1] > mag[:-2]) & (mag[1:-1] >= mag[2:])) + 1:
+        lo, hi = omega[i - 1], omega[i + 1]
+        if not slope(lo) > 0 > slope(hi):
+            continue  # no stationary point between the neighbours: a ripple of rounding, not a peak
+        w = brentq(slope, lo, hi, xtol=1e-13 * hi, rtol=1e-14)
+        h, _ = _response_and_slope(system, w, row, u, quantity)
+        peaks.append(Peak(float(w / (2 * np.pi)), float(abs(h)), name))
+    return peaks
+
+
+#: A peak belongs to a damped mode when it lies within this many |Re s| of the mode's
+#: damped frequency Im s (a half-bandwidth is |Re s|); farther maxima belong to other modes.
+#: An isolated base-excited mode peaks within 0.16 |Re s| of Im s even at zeta = 0.5.
+PEAK_WINDOW = 1.0
+
+
+def carbody_bending_peak(system: System) -> Peak:
+    """The peak of the carbody-centre FRF belonging to the carbody bending mode.
+
+    The mode is the lowest labelled ``carbody bending``; its peak is the FRF
+    maximum (exact, by root-finding) nearest to its damped frequency, within
+    :data:`PEAK_WINDOW` half-bandwidths of it.
+
+    Raises
+    ------
+    ModeNotFound
+        No mode is labelled ``carbody bending``, or no maximum lies in its window.
+    """
+    modes = natural_modes(system)
+    i = modes.find("carbody bending")
+    target, zeta = modes.damped_frequency_hz[i], np.nan_to_num(modes.damping_ratio[i])
+    # |Re s| from the damped frequency and the damping ratio: Im s = |s| sqrt(1 - zeta^2).
+    half_bandwidth = target * zeta / np.sqrt(1 - zeta**2) if zeta < 1 else np.inf
+    peaks = response_peaks(system, "carbody centre", f_min=0.1, f_max=max(100.0, 2 * target))
+    near = [p for p in peaks if abs(p.frequency_hz - target) <= PEAK_WINDOW * half_bandwidth + 1e-12 * target]
+    if not near or zeta >= 1:
+        raise ModeNotFound(
+            f"|H_c(l_c/2)| has no maximum within {PEAK_WINDOW:g} half-bandwidths of the carbody bending mode "
+            f"({target:.4g} Hz) for these parameters"
+        )
+    return min(near, key=lambda p: abs(p.frequency_hz - target))

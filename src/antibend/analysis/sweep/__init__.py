@@ -1,0 +1,13 @@
+"""Batched design sweeps: modes and the carbody bending peak of every design of a grid.
+
+* :mod:`~antibend.analysis.sweep.grid` — the grid axes;
+* :mod:`~antibend.analysis.sweep.plan` — parts, factors and blocks, planned once (the method);
+* :mod:`~antibend.analysis.sweep.solve` — one chunk of designs: assembly, eigensolves, peaks;
+* :mod:`~antibend.analysis.sweep.run` — chunks on threads or a cluster, the labelled result.
+"""
+
+from antibend.analysis.sweep.grid import GridAxis, parse_grid
+from antibend.analysis.sweep.plan import SweepPlan, plan_sweep
+from antibend.analysis.sweep.run import SweepResult, run_sweep, sweep
+
+__all__ = ["GridAxis", "SweepPlan", "SweepResult", "parse_grid", "plan_sweep", "run_sweep", "sweep"]

@@ -1,0 +1,76 @@
+"""Grid axes of a sweep: ``KEY=START:STOP:N[:log]`` or ``KEY=V1,V2,...``."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from antibend.parameters import ParameterError, parameter_keys, unknown_key
+
+__all__ = ["GridAxis", "parse_grid"]
+
+
+@dataclass(frozen=True)
+class GridAxis:
+    """One axis of a sweep grid.
+
+    Attributes
+    ----------
+    key : str
+        Parameter key ``section.field`` (a dimension name of the result).
+    values : numpy.ndarray
+        The values along the axis [SI unit of the key].
+    """
+
+    key: str
+    values: np.ndarray
+
+    @property
+    def size(self) -> int:
+        return len(self.values)
+
+
+def _check_key(key: str, option: str = "--grid") -> str:
+    keys = parameter_keys()
+    if key not in keys:
+        raise unknown_key(key, keys, option)
+    return key
+
+
+def parse_grid(text: str) -> GridAxis:
+    """Parse ``KEY=START:STOP:N[:log]`` into a :class:`GridAxis`.
+
+    ``N`` equally spaced values from ``START`` to ``STOP`` (both included),
+    geometrically spaced with ``:log``; ``N = 1`` gives ``START`` alone.
+    """
+    form = "must be KEY=START:STOP:N or KEY=START:STOP:N:log, e.g. fastening.vertical_stiffness=1e6:1e11:50:log"
+    if "=" not in text:
+        raise ParameterError("--grid", text, form)
+    key, spec = (p.strip() for p in text.split("=", 1))
+    _check_key(key)
+    parts = [p.strip() for p in spec.split(":")]
+    if len(parts) not in (3, 4) or (len(parts) == 4 and parts[3].lower() != "log"):
+        raise ParameterError("--grid", text, form)
+    try:
+        start, stop = float(parts[0]), float(parts[1])
+    except ValueError:
+        raise ParameterError("--grid", text, "START and STOP must be numbers") from None
+    if not (math.isfinite(start) and math.isfinite(stop)):
+        raise ParameterError("--grid", text, "START and STOP must be finite numbers")
+    try:
+        n = int(parts[2])
+    except ValueError:
+        raise ParameterError("--grid", text, "N must be a whole number >= 1") from None
+    if n < 1:
+        raise ParameterError("--grid", text, "N must be a whole number >= 1")
+    if len(parts) == 4:
+        if start <= 0 or stop <= 0:
+            raise ParameterError("--grid", text, "a log grid needs START > 0 and STOP > 0")
+        values = np.geomspace(start, stop, n)
+    else:
+        values = np.linspace(start, stop, n)
+    if n == 1:
+        values = np.array([start])
+    return GridAxis(key, values)

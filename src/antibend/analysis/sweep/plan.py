@@ -1,0 +1,457 @@
+r"""Parameter sweeps: modes and the carbody bending peak of every design of a grid, batched.
+
+A design's matrices are sums of parts (:meth:`antibend.model.system.System.terms`):
+each body's blocks and each connector's :math:`k\,r r^T`.  Changing one
+parameter either scales parts (a stiffness, a mass, a damping: the part's
+matrix is the same up to a factor) or changes their shape (a length, a
+position: new rows).  :func:`plan_sweep` finds out which, for every grid axis,
+by building the one-parameter variations with the ordinary model builder:
+
+* *scaling* axes give, per value, one factor per part; the factors of several
+  axes multiply (every part's coefficient is a product of per-parameter terms:
+  ``2 k_theta = 2 k_z (b/d)^2 d^2 / 12``, ``k_e = (E A / l) K/(K + 2)``, …);
+* *shape* axes (few values) are built once per combination of their values.
+
+The plan checks the product rule on sample designs against the builder before
+it is used, sums the parts that always share a coefficient, and splits the
+coordinates into the blocks that no part couples (the symmetric and
+antisymmetric motions of a symmetric design).  Each chunk of designs is then
+assembled block by block as one matrix product (coefficients × parts), and
+solved by stacked eigen-decompositions (:func:`numpy.linalg.eigh` for the
+undamped modes, :func:`numpy.linalg.eig` of the balanced modal state matrix for
+the damped poles, as in :mod:`antibend.analysis.modal`); a block that an axis does not
+change is solved once along it.  The carbody-centre peak of the carbody bending
+mode is the root of :math:`d|H|^2/d\omega` by a vectorised Newton iteration on
+the pole–residue form, started from that mode's damped pole, with a bracketing
+scan of the pole's window where Newton does not land on a maximum in it — the
+quantity of :func:`antibend.analysis.peaks.carbody_bending_peak`.
+
+Chunks run on one thread per core, or on a dask.distributed cluster
+(``scheduler=ADDRESS``).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from antibend.analysis.sweep.grid import GridAxis
+from antibend.model.arrangements import ModelChoice
+from antibend.parameters import ParameterError, Vehicle
+from antibend.parameters.config import update_vehicle
+
+__all__ = ["DEFAULT_CHUNK", "Block", "SweepPlan", "plan_sweep"]
+
+#: Designs per chunk of the batched solve (bounds memory to ~ a few hundred MB).
+DEFAULT_CHUNK = 20_000
+#: State-matrix entries per chunk at most (caps the chunk of large models: FE).
+_STATE_ENTRIES = 2_000_000
+#: Relative tolerance of the proportionality and product-rule checks.
+_RTOL = 1e-11
+#: Most combinations of shape-changing values built one by one.
+MAX_SHAPE_COMBINATIONS = 100_000
+
+
+# Parts --------------------------------------------------------------------------------
+_KINDS = ("mass", "damping", "stiffness")
+
+
+def _parts(system) -> tuple[tuple, np.ndarray]:
+    """Signature (kinds, sources, n_dof, n_inputs) and the stacked part matrices of ``system``."""
+    terms = system.terms()
+    sig = (tuple(t[0] for t in terms), tuple(t[1] for t in terms), system.n_dof, system.n_inputs)
+    return sig, np.stack([t[2] for t in terms])
+
+
+def _ratios(base: np.ndarray, other: np.ndarray) -> np.ndarray | None:
+    """Per-part factor ``other_j = rho_j base_j``; None if some part is not a multiple of its base."""
+    b = base.reshape(len(base), -1)
+    o = other.reshape(len(other), -1)
+    nb = np.einsum("ij,ij->i", b, b)
+    rho = np.where(nb > 0, np.einsum("ij,ij->i", o, b) / np.where(nb > 0, nb, 1.0), 0.0)
+    resid = np.abs(o - rho[:, None] * b).max(axis=1)
+    scale = np.maximum(np.abs(o).max(axis=1), np.abs(b).max(axis=1))
+    if np.any(resid > _RTOL * scale):
+        return None
+    return rho
+
+
+def _group_parts(kinds: np.ndarray, factors: list[np.ndarray]) -> np.ndarray:
+    """Group index of every part: parts of one kind whose factors agree at every grid value
+    always get the same coefficient, so their sum is one part (e.g. the two fastenings)."""
+    signature = np.concatenate(factors, axis=0) if factors else np.ones((1, len(kinds)))
+    firsts: list[int] = []  # first part of each group
+    group = np.empty(len(kinds), int)
+    for j, kind in enumerate(kinds):
+        # Factors are ratios of computed matrices: equal ones agree to rounding, not to the bit.
+        same = [
+            i
+            for i, f in enumerate(firsts)
+            if kinds[f] == kind and np.allclose(signature[:, j], signature[:, f], rtol=_RTOL, atol=0.0)
+        ]
+        group[j] = same[0] if same else len(firsts)
+        if not same:
+            firsts.append(j)
+    return group
+
+
+@dataclass(frozen=True)
+class Block:
+    """Free coordinates that no design couples to the others, and the parts that make them.
+
+    Attributes
+    ----------
+    coords : numpy.ndarray
+        Indices of the block's free coordinates (nb,).
+    axes : tuple of int
+        Scaling axes (indices into :attr:`SweepPlan.factors`) along which the block changes;
+        along the others it is solved once.
+    parts : tuple of numpy.ndarray
+        Per kind (mass, damping, stiffness), the indices of the parts with entries in the block.
+    matrices : tuple of numpy.ndarray
+        Per kind, those parts' blocks, flattened (n_sel, nb²).
+    forcing : tuple of numpy.ndarray
+        For damping and stiffness, the force per unit symmetric input of each of those parts
+        (n_sel, nb): ``-P[coords, inputs] @ (1, 1)``.
+    output : numpy.ndarray
+        Carbody-centre displacement row over the block (nb,).
+    projector : numpy.ndarray
+        Shape-energy projectors over the block (n_components, nb).
+    """
+
+    coords: np.ndarray
+    axes: tuple[int, ...]
+    parts: tuple[np.ndarray, np.ndarray, np.ndarray]
+    matrices: tuple[np.ndarray, np.ndarray, np.ndarray]
+    forcing: tuple[np.ndarray, np.ndarray]
+    output: np.ndarray
+    projector: np.ndarray
+
+
+def _blocks(parts: np.ndarray, kinds: np.ndarray, factors, n_dof: int, output, projector) -> tuple[Block, ...]:
+    """The blocks of one shape combination: connected components of the coupling graph of the
+    parts' free blocks (every design is a combination of the parts, so what no part couples no
+    design couples); a coupling below 1e-13 of a part's diagonal is rounding (its parts are
+    positive semi-definite: ``|a_ij| <= sqrt(a_ii a_jj)``)."""
+    from scipy.sparse.csgraph import connected_components
+
+    free = np.abs(parts[:, :n_dof, :n_dof])
+    d = np.sqrt(np.einsum("pii->pi", free))
+    coupled = (free > 1e-13 * d[:, :, None] * d[:, None, :]).any(axis=0) | np.eye(n_dof, dtype=bool)
+    n_comp, comp = connected_components(coupled, directed=False)
+    unit = np.ones(parts.shape[-1] - n_dof)
+    out = []
+    for i in range(n_comp):
+        blk = np.flatnonzero(comp == i)
+        inner = parts[:, blk][:, :, blk]
+        inputs = -parts[:, blk, n_dof:] @ unit
+        touching = np.any(inner != 0, axis=(1, 2)) | np.any(inputs != 0, axis=1)
+        sel = [np.flatnonzero(touching & (kinds == k)) for k in range(3)]
+        out.append(
+            Block(
+                coords=blk,
+                axes=tuple(ia for ia, f in enumerate(factors) if np.any(f[:, touching] != f[:1, touching])),
+                parts=tuple(sel),
+                matrices=tuple(inner[j].reshape(len(j), len(blk) ** 2) for j in sel),
+                forcing=(inputs[sel[1]], inputs[sel[2]]),
+                output=output[blk],
+                projector=projector[:, blk],
+            )
+        )
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class SweepPlan:
+    """Everything a chunk of designs needs: parts, factors, outputs (plain arrays, picklable).
+
+    Attributes
+    ----------
+    axes : tuple of GridAxis
+        The grid, in the order of the result's dimensions.
+    scaling_axes, shape_axes : tuple of int
+        Indices into ``axes`` of the axes that scale parts and of those that change them.
+    factors : tuple of numpy.ndarray
+        For each scaling axis, the part factors (n_values, n_parts).
+    parts : numpy.ndarray
+        Part matrices for each combination of shape values (n_shape, n_parts, N, N); the
+        builder's parts that always share a coefficient are summed into one.
+    kinds : numpy.ndarray
+        Index into ``("mass", "damping", "stiffness")`` of each part.
+    n_dof : int
+        Free coordinates (the rest of ``N`` are inputs).
+    component_body, component_label : numpy.ndarray
+        Body index of each component, and its label index into ``labels``
+        (n_shape, n_components).
+    component_mass_part : numpy.ndarray
+        Index of the part holding each component's body mass (n_shape, n_components):
+        the blocks' projectors are those of the base masses, and a component's energy scales
+        with its body's mass factor (a body's mass matrix only ever scales as a whole).
+    labels : tuple of str
+        Mode labels ("carbody bending", "bars bounce", …).
+    bending_label : int
+        Index of ``"carbody bending"`` in ``labels`` (-1 if absent).
+    n_modes : int
+        Modes reported per design (the lowest).
+    damped : bool
+        Whether damping is kept.
+    blocks : tuple of tuple of Block
+        Per shape combination, the sets of coordinates that no design couples, and the
+        parts each is made of.
+    """
+
+    axes: tuple[GridAxis, ...]
+    scaling_axes: tuple[int, ...]
+    shape_axes: tuple[int, ...]
+    factors: tuple[np.ndarray, ...]
+    parts: np.ndarray
+    kinds: np.ndarray
+    n_dof: int
+    component_body: np.ndarray
+    component_label: np.ndarray
+    component_mass_part: np.ndarray
+    labels: tuple[str, ...]
+    bending_label: int
+    n_modes: int
+    damped: bool
+    blocks: tuple[tuple[Block, ...], ...] = ()
+    description: dict = field(default_factory=dict)
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return tuple(a.size for a in self.axes)
+
+    @property
+    def n_scaling_designs(self) -> int:
+        return int(np.prod([self.axes[i].size for i in self.scaling_axes], dtype=np.int64))
+
+    @property
+    def n_designs(self) -> int:
+        return int(np.prod(self.shape, dtype=np.int64))
+
+    def tasks(self, chunk: int = DEFAULT_CHUNK) -> list[tuple[int, int, int]]:
+        """Chunks ``(shape combination, first, last + 1)`` over the scaling designs."""
+        n = self.n_scaling_designs
+        return [(g, a, min(a + chunk, n)) for g in range(len(self.parts)) for a in range(0, n, chunk)]
+
+
+# Mode labels without a Python loop over designs ------------------------------------
+def _body_projector(body) -> np.ndarray | None:
+    """Rows ``p_c`` with ``shape_components(phi)[c].kinetic_energy == (p_c · phi)²``, by polarisation.
+
+    Bodies may provide ``shape_projector()`` directly; otherwise the quadratic
+    forms are recovered from ``shape_components`` at unit vectors and their sums,
+    and checked at a random vector.  None if the body's energies are not of that form.
+    """
+    if hasattr(body, "shape_projector"):
+        return body.shape_projector()
+    n = body.n_dof
+    eye = np.eye(n)
+
+    def energies(v):
+        return np.array([c.kinetic_energy for c in body.shape_components(v)])
+
+    diag = np.array([energies(eye[i]) for i in range(n)]).T  # (n_comp, n): p_ci²
+    pairs: dict[int, np.ndarray] = {}
+    p = np.zeros_like(diag)
+    for c in range(len(diag)):
+        i0 = int(np.argmax(diag[c]))
+        if diag[c, i0] <= 0:
+            continue
+        if i0 not in pairs:  # energies at e_i0 + e_i, all components at once
+            pairs[i0] = np.array([energies(eye[i0] + eye[i]) for i in range(n)]).T
+        p0 = math.sqrt(diag[c, i0])
+        p[c] = (pairs[i0][c] - diag[c, i0] - diag[c]) / (2 * p0)
+        p[c, i0] = p0
+    v = np.random.default_rng(0).standard_normal(n)
+    if not np.allclose((p @ v) ** 2, energies(v), rtol=1e-8, atol=1e-12 * max(energies(v).max(), 1e-300)):
+        return None
+    return p
+
+
+def _labelling(system):
+    """Projectors over the free coordinates, and the body and label of each component."""
+    rows, bodies, labels = [], [], []
+    for ib, body in enumerate(system.free_bodies):
+        p = _body_projector(body)
+        comps = body.shape_components(np.zeros(body.n_dof))
+        if p is None:
+            return None
+        full = np.zeros((len(p), system.n_dof))
+        full[:, system.slice(body)] = p
+        rows.append(full)
+        bodies += [ib] * len(p)
+        labels += [f"{body.name} {c.shape}" for c in comps]
+    return np.concatenate(rows), np.array(bodies), labels
+
+
+# Planning ------------------------------------------------------------------------------
+def _builder(vehicle: Vehicle, bars: str, model: ModelChoice, damped: bool):
+    counts = None
+    if model.fidelity == "fe":  # every design keeps the base design's fixed-interface mode counts
+        from antibend.model.reduction import fixed_interface_counts, reduce_system
+
+        counts = fixed_interface_counts(reduce_system(model.build(vehicle, bars, damped)))
+
+    def build(values: dict):
+        v = update_vehicle(vehicle, values) if values else vehicle
+        system = model.build(v, bars, damped)
+        if counts is not None:
+            system = reduce_system(system, n_modes=counts)
+        return system
+
+    return build
+
+
+def plan_sweep(
+    vehicle: Vehicle,
+    axes,
+    bars: str = "beam",
+    model: ModelChoice = ModelChoice(),
+    *,
+    damped: bool = True,
+    n_modes: int | None = None,
+    n_checks: int = 4,
+) -> SweepPlan:
+    """Work out how the grid's parameters enter the matrices (see the module docstring).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Base design (values of every key not on the grid).
+    axes : sequence of GridAxis
+        The grid.
+    bars, model : str, ModelChoice
+        Bars variant and beam model (``fe`` sweeps use the reduced-order model of
+        :mod:`antibend.model.reduction`).
+    damped : bool
+        Keep damping.
+    n_modes : int, optional
+        Lowest modes to report (default: all of ``paper``/``modal``, 12 for ``fe``).
+    n_checks : int
+        Sample designs on which the product rule is checked against the builder.
+    """
+    axes = tuple(axes)
+    keys = [a.key for a in axes]
+    if not axes:
+        raise ParameterError("--grid", "(none)", "give at least one KEY=START:STOP:N")
+    if len(set(keys)) != len(keys):
+        dup = next(k for k in keys if keys.count(k) > 1)
+        raise ParameterError("--grid", dup, "each key may appear on one axis only")
+    build = _builder(vehicle, bars, model, damped)
+    base = build({})
+    sig0, parts0 = _parts(base)
+
+    scaling, shape, factors = [], [], []
+    for ia, axis in enumerate(axes):
+        rhos = []
+        for value in axis.values:
+            sig, parts = _parts(build({axis.key: float(value)}))
+            rho = _ratios(parts0, parts) if sig == sig0 else None
+            if rho is None:
+                break
+            rhos.append(rho)
+        if len(rhos) == axis.size:
+            scaling.append(ia)
+            factors.append(np.array(rhos))
+        else:
+            shape.append(ia)
+    n_shape = int(np.prod([axes[i].size for i in shape], dtype=np.int64))
+    if n_shape > MAX_SHAPE_COMBINATIONS:
+        raise ParameterError(
+            "--grid",
+            " × ".join(axes[i].key for i in shape),
+            f"these keys change the model's geometry: at most {MAX_SHAPE_COMBINATIONS} combinations of them",
+        )
+    combos = list(itertools.product(*[axes[i].values for i in shape]))
+    systems = [build({axes[i].key: float(v) for i, v in zip(shape, combo)}) for combo in combos]
+    parts_list, rows, labellings = [], [], []
+    for s in systems:
+        sig, parts = _parts(s)
+        if sig[0] != sig0[0] or sig[2:] != sig0[2:]:
+            raise ParameterError("--grid", ", ".join(axes[i].key for i in shape), "changes the model's size")
+        parts_list.append(parts)
+        rows.append(s.output_rows([s.metadata["points"]["carbody centre"]])[0])
+        lab = _labelling(s)
+        if lab is None:
+            raise ParameterError("--fidelity", model.fidelity, "mode labels cannot be computed for this model")
+        labellings.append(lab)
+    kinds = np.array([_KINDS.index(k) for k in sig0[0]])
+    mass_part = {src: j for j, (kind, src) in enumerate(zip(sig0[0], sig0[1])) if kind == "mass"}
+    body_names = [b.name for b in base.free_bodies]
+    # Shape components per combination (a FE mesh may have more of them for a longer bar):
+    # padded with zero rows, which hold no energy.
+    vocab = tuple(dict.fromkeys(lab for _, _, labs in labellings for lab in labs))
+    n_comp = max(len(p) for p, _, _ in labellings)
+    n_dof = sig0[2]
+    projectors = np.zeros((len(systems), n_comp, n_dof))
+    comp_body = np.zeros((len(systems), n_comp), int)
+    comp_label = np.zeros((len(systems), n_comp), int)
+    comp_mass = np.zeros((len(systems), n_comp), int)
+    for g, (p, bodies, labs) in enumerate(labellings):
+        projectors[g, : len(p)] = p
+        comp_body[g, : len(p)] = bodies
+        comp_mass[g, : len(p)] = [mass_part[body_names[ib]] for ib in bodies]
+        comp_label[g, : len(p)] = [vocab.index(lab) for lab in labs]
+    default_modes = 12 if model.fidelity == "fe" else n_dof
+    n_modes = min(n_dof, n_modes or default_modes)
+    # Parts that always get the same coefficient are summed into one.
+    group = _group_parts(kinds, factors)
+    first = np.array([np.flatnonzero(group == i)[0] for i in range(group.max() + 1)])
+    parts = np.zeros((len(systems), len(first), *parts0.shape[1:]))
+    for g, p in enumerate(parts_list):
+        np.add.at(parts[g], group, p)
+    factors, kinds, comp_mass = [f[:, first] for f in factors], kinds[first], group[comp_mass]
+    output_row = np.stack(rows)
+    blocks = tuple(_blocks(parts[g], kinds, factors, n_dof, output_row[g], projectors[g]) for g in range(len(systems)))
+    plan = SweepPlan(
+        axes=axes,
+        scaling_axes=tuple(scaling),
+        shape_axes=tuple(shape),
+        factors=tuple(factors),
+        parts=parts,
+        kinds=kinds,
+        n_dof=n_dof,
+        component_body=comp_body,
+        component_label=comp_label,
+        component_mass_part=comp_mass,
+        labels=vocab,
+        bending_label=vocab.index("carbody bending") if "carbody bending" in vocab else -1,
+        n_modes=n_modes,
+        damped=damped,
+        blocks=blocks,
+        description={"vehicle": vehicle.name, "bars": bars, "model": model.description, "damped": str(damped)},
+    )
+    _check_products(plan, build, n_checks)
+    return plan
+
+
+def _check_products(plan: SweepPlan, build, n_checks: int) -> None:
+    """The product rule at the grid's corners and random designs, against the builder."""
+    rng = np.random.default_rng(12345)
+    shape = plan.shape
+    picks = {tuple(0 for _ in shape), tuple(n - 1 for n in shape)}
+    while len(picks) < min(n_checks, plan.n_designs):
+        picks.add(tuple(int(rng.integers(n)) for n in shape))
+    for idx in picks:
+        values = {a.key: float(a.values[i]) for a, i in zip(plan.axes, idx)}
+        terms = build(values).terms()
+        actual = np.stack([t[2] for t in terms])
+        actual_kinds = np.array([_KINDS.index(t[0]) for t in terms])
+        g = int(np.ravel_multi_index([idx[i] for i in plan.shape_axes], [shape[i] for i in plan.shape_axes]))
+        coef = np.ones(len(plan.kinds))
+        for a, f in zip(plan.scaling_axes, plan.factors):
+            coef *= f[idx[a]]
+        predicted = coef[:, None, None] * plan.parts[g]
+        for k in range(3):
+            sel = plan.kinds == k
+            got, want = predicted[sel].sum(axis=0), actual[actual_kinds == k].sum(axis=0)
+            if np.abs(got - want).max() > 1e-9 * max(np.abs(want).max(), 1e-300):
+                raise ParameterError(
+                    "--grid",
+                    ", ".join(plan.axes[i].key for i in plan.scaling_axes),
+                    "these keys do not combine as products of per-key factors; sweep them one at a time",
+                )

@@ -1,0 +1,264 @@
+"""Arrangements of bodies and connectors: the carbody – anti-bending bars models.
+
+:func:`build_system` turns a :class:`~antibend.parameters.Vehicle` into a
+:class:`~antibend.model.system.System` for one bars variant and one fidelity:
+
+``bars``
+    ``"none"`` — carbody on its suspension; ``"spring"`` — the bars as massless
+    axial springs acting at lever arm ``h`` (the group's earlier model);
+    ``"beam"`` — the bars as free–free beams on elastic fastenings (the article).
+``fidelity``
+    ``"paper"`` — one bending mode per beam (the article); ``"modal"`` —
+    ``modes`` bending modes per beam; ``"fe"`` — cubic Hermite finite elements,
+    ``elements`` on the carbody and the same element size on the bars.
+
+The two bars move identically, so they are one body with twice the mass and
+bending stiffness of one bar, and every fastening connector carries both bars
+(``2 k_z``, ``2 k_theta``, ``2 k_e``), as in ``shared/spec/model.md`` §5.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+from antibend.model.bodies import Body, FiniteElementBeam, ModalBeam, Point, PrescribedInputs
+from antibend.model.connectors import Connector, KelvinVoigt, LeverArmBar, RotationalSpring, Spring
+from antibend.model.system import System
+from antibend.parameters import ParameterError, Vehicle, check_choice
+
+__all__ = [
+    "BARS_VARIANTS",
+    "DEFAULT_ELEMENTS",
+    "FIDELITIES",
+    "Arrangement",
+    "ModelChoice",
+    "beam_body",
+    "build_system",
+    "carbody_and_bars",
+]
+
+BARS_VARIANTS = ("none", "spring", "beam")
+FIDELITIES = ("paper", "modal", "fe")
+#: Carbody elements of the default ``fe`` mesh; the carbody bending frequency is
+#: converged to better than 0.01 % with it (tests/test_fidelity.py).
+DEFAULT_ELEMENTS = 40
+
+BarsVariant = Literal["none", "spring", "beam"]
+Fidelity = Literal["paper", "modal", "fe"]
+
+
+def beam_body(
+    name: str,
+    *,
+    length: float,
+    mass: float,
+    bending_stiffness: float,
+    material_damping: float,
+    fidelity: Fidelity,
+    modes: int,
+    element_size: float,
+    nodes_at: tuple[float, ...],
+) -> Body:
+    """A free–free beam body at the requested fidelity."""
+    if fidelity == "fe":
+        return FiniteElementBeam(name, length, mass, bending_stiffness, material_damping, element_size, tuple(nodes_at))
+    return ModalBeam(name, length, mass, bending_stiffness, material_damping, 1 if fidelity == "paper" else modes)
+
+
+@dataclass(frozen=True)
+class Arrangement:
+    """Bodies and connectors of part of a model, before it is assembled.
+
+    Attributes
+    ----------
+    bodies : tuple of Body
+        The free bodies of the part.
+    connectors : tuple of Connector
+        Its connectors (some may attach to bodies outside the part).
+    points : dict
+        Named points of interest on its bodies.
+    label : str
+        Description of the variant and fidelity (for reports).
+    """
+
+    bodies: tuple[Body, ...]
+    connectors: tuple[Connector, ...]
+    points: dict[str, Point]
+    label: str
+
+
+def _check_model(bars, fidelity, modes, elements) -> int:
+    check_choice("bars", bars, BARS_VARIANTS)
+    check_choice("fidelity", fidelity, FIDELITIES)
+    if not (isinstance(modes, int) and modes >= 1):
+        raise ParameterError("modes", modes, "must be a whole number >= 1")
+    elements = DEFAULT_ELEMENTS if elements is None else elements
+    if not (isinstance(elements, int) and elements >= 2):
+        raise ParameterError("elements", elements, "must be a whole number >= 2")
+    return elements
+
+
+def carbody_and_bars(
+    vehicle: Vehicle,
+    bars: BarsVariant,
+    fidelity: Fidelity,
+    supports: tuple[Point, Point],
+    *,
+    modes: int = 1,
+    elements: int | None = None,
+) -> Arrangement:
+    """The carbody, its bars and its secondary suspension, hung on two given points.
+
+    This is the one arrangement of the carbody – bars system shared by
+    :func:`build_system` (suspension on prescribed bogie displacements) and
+    :func:`antibend.model.vehicle.build_vehicle_system` (suspension on bogie bodies).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    bars : {"none", "spring", "beam"}
+        Bars variant.
+    fidelity : {"paper", "modal", "fe"}
+        Beam model.
+    supports : tuple of Point
+        The points under suspension groups 1 (at ``suspension.position_1``) and 2;
+        they may be prescribed inputs or points of other bodies.
+    modes, elements : int
+        As in :func:`build_system`.
+
+    Returns
+    -------
+    Arrangement
+        Bodies ``carbody`` (and ``bars``), connectors ``suspension 1``,
+        ``suspension 2`` and the bars' connectors, points ``carbody centre``
+        (and ``bars middle``).
+    """
+    elements = _check_model(bars, fidelity, modes, elements)
+    cb, sus, br = vehicle.carbody, vehicle.suspension, vehicle.bars
+    l1, l2 = vehicle.support_positions
+    element_size = cb.length / elements
+    common = dict(fidelity=fidelity, modes=modes, element_size=element_size)
+    carbody = beam_body(
+        "carbody",
+        length=cb.length,
+        mass=cb.mass,
+        bending_stiffness=cb.bending_stiffness,
+        material_damping=cb.material_damping,
+        nodes_at=(sus.position_1, sus.position_2, cb.length / 2) + ((l1, l2) if bars != "none" else ()),
+        **common,
+    )
+    bodies: list[Body] = [carbody]
+    connectors: list[Connector] = [
+        KelvinVoigt(
+            carbody.at(sus.position_1), supports[0], sus.vertical_stiffness, sus.vertical_damping, "suspension 1"
+        ),
+        KelvinVoigt(
+            carbody.at(sus.position_2), supports[1], sus.vertical_stiffness, sus.vertical_damping, "suspension 2"
+        ),
+    ]
+    points = {"carbody centre": carbody.at(cb.length / 2)}
+    if bars != "none":
+        connectors.append(
+            LeverArmBar(
+                carbody.at(l1), carbody.at(l2), br.lever_arm, 2 * vehicle.effective_axial_stiffness, "bars axial"
+            )
+        )
+    if bars == "beam":
+        bar = beam_body(
+            "bars",
+            length=br.length,
+            mass=2 * br.mass,
+            bending_stiffness=2 * br.youngs_modulus * br.second_moment,
+            material_damping=br.material_damping,
+            nodes_at=(br.length / 2,),
+            **common,
+        )
+        bodies.append(bar)
+        kz, kt = vehicle.fastening.vertical_stiffness, vehicle.rotational_stiffness
+        connectors += [
+            Spring(carbody.at(l1), bar.at(br.length), 2 * kz, "fastening 1 vertical"),
+            Spring(carbody.at(l2), bar.at(0.0), 2 * kz, "fastening 2 vertical"),
+            RotationalSpring(carbody.at(l1), bar.at(br.length), 2 * kt, "fastening 1 rotational"),
+            RotationalSpring(carbody.at(l2), bar.at(0.0), 2 * kt, "fastening 2 rotational"),
+        ]
+        points["bars middle"] = bar.at(br.length / 2)
+    label = f"bars={bars}, fidelity={fidelity}" + (f", modes={modes}" if fidelity == "modal" else "")
+    label += f", elements={elements}" if fidelity == "fe" else ""
+    return Arrangement(tuple(bodies), tuple(connectors), points, label)
+
+
+def build_system(
+    vehicle: Vehicle,
+    bars: BarsVariant = "beam",
+    fidelity: Fidelity = "paper",
+    *,
+    modes: int = 1,
+    elements: int | None = None,
+    damped: bool = True,
+) -> System:
+    """Assemble the carbody – bars system of ``vehicle``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    bars : {"none", "spring", "beam"}
+        Bars variant.
+    fidelity : {"paper", "modal", "fe"}
+        Beam model: one mode, ``modes`` modes, or finite elements.
+    modes : int
+        Bending modes per beam at ``fidelity="modal"`` [-].
+    elements : int, optional
+        Carbody elements at ``fidelity="fe"`` (default :data:`DEFAULT_ELEMENTS`);
+        the bars get the same element size.
+    damped : bool
+        Keep the suspension and structural damping.
+
+    Returns
+    -------
+    System
+        Inputs ``bogie 1`` (under ``suspension.position_1``) and ``bogie 2``;
+        ``metadata["points"]`` names the points of interest.
+    """
+    _check_model(bars, fidelity, modes, elements)
+    inputs = PrescribedInputs("bogies", ("bogie 1", "bogie 2"))
+    part = carbody_and_bars(vehicle, bars, fidelity, (inputs.at(0), inputs.at(1)), modes=modes, elements=elements)
+    return System(
+        (*part.bodies, inputs),
+        part.connectors,
+        name=part.label,
+        damped=damped,
+        metadata={"points": part.points, "vehicle": vehicle, "bars": bars, "fidelity": fidelity},
+    )
+
+
+@dataclass(frozen=True)
+class ModelChoice:
+    """Which beam model a study uses (see :func:`build_system`).
+
+    Attributes
+    ----------
+    fidelity : str
+        ``"paper"``, ``"modal"`` or ``"fe"``.
+    modes : int
+        Bending modes per beam for ``"modal"``.
+    elements : int or None
+        Carbody elements for ``"fe"`` (None: the default mesh).
+    """
+
+    fidelity: str = "paper"
+    modes: int = 1
+    elements: int | None = None
+
+    def build(self, vehicle: Vehicle, bars: str, damped: bool = True) -> System:
+        return build_system(vehicle, bars, self.fidelity, modes=self.modes, elements=self.elements, damped=damped)
+
+    @property
+    def description(self) -> str:
+        if self.fidelity == "modal":
+            return f"modal, {self.modes} bending modes per beam"
+        if self.fidelity == "fe":
+            return f"finite elements, {self.elements or DEFAULT_ELEMENTS} carbody elements"
+        return "article's model (one bending mode per beam)"

@@ -1,0 +1,427 @@
+r"""Bodies: the parts of a model that carry coordinates.
+
+A body owns a block of generalised coordinates with its own mass, stiffness and
+damping matrices, and answers one question for the connectors: which linear
+combination of its coordinates is the vertical displacement, or the rotation
+(slope), at a point ``x`` along it.  Connectors (:mod:`antibend.model.connectors`) add
+their terms through these rows, so the same assembly serves the article's
+one-mode model, the multi-mode model, the finite-element model and the full
+vehicle.
+
+Bodies
+------
+:class:`ModalBeam`
+    Free–free beam as rigid bounce and pitch plus ``n_modes`` free–free bending
+    modes (a Ritz basis); ``n_modes=1`` is the article's model.
+:class:`FiniteElementBeam`
+    Free–free beam meshed with cubic Hermite Euler–Bernoulli elements.
+:class:`RigidBody`
+    Bounce and pitch only (a bogie).
+:class:`PrescribedInputs`
+    Coordinates whose motion is imposed (bogie or wheelset displacements);
+    the assembly moves them to the right-hand side.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property, lru_cache
+
+import numpy as np
+
+from antibend.model.beam import free_free_roots, modal_integrals, mode_shape
+
+__all__ = ["Body", "FiniteElementBeam", "ModalBeam", "Point", "PrescribedInputs", "RigidBody", "ShapeComponent"]
+
+
+@dataclass(frozen=True)
+class Point:
+    """A point ``x`` [m] on ``body`` (from the body's left end); ``x`` is the input index for inputs."""
+
+    body: Body
+    x: float
+
+
+@dataclass(frozen=True)
+class ShapeComponent:
+    """Part of a mode held by one shape of one body (for labelling modes)."""
+
+    body: str
+    shape: str
+    symmetric: bool
+    kinetic_energy: float
+
+
+def _shape_name(n: int) -> str:
+    return "bending" if n == 1 else f"bending {n}"
+
+
+class Body:
+    """Base class of bodies; see the module docstring for the protocol."""
+
+    name: str
+    length: float
+    prescribed = False
+
+    @property
+    def n_dof(self) -> int:
+        return len(self.coordinate_names)
+
+    coordinate_names: tuple[str, ...] = ()
+
+    def at(self, x: float) -> Point:
+        """The point ``x`` [m] of this body."""
+        return Point(self, float(x))
+
+    def mass_matrix(self) -> np.ndarray:
+        raise NotImplementedError
+
+    def stiffness_matrix(self) -> np.ndarray:
+        raise NotImplementedError
+
+    def damping_matrix(self) -> np.ndarray:
+        raise NotImplementedError
+
+    def displacement_rows(self, x) -> np.ndarray:
+        """Rows (len(x), n_dof) giving the vertical displacement at ``x``."""
+        raise NotImplementedError
+
+    def rotation_rows(self, x) -> np.ndarray:
+        """Rows (len(x), n_dof) giving the rotation (slope) at ``x``."""
+        raise NotImplementedError
+
+    def shape_components(self, phi: np.ndarray) -> list[ShapeComponent]:
+        """Split the body's part ``phi`` of a mode into named shapes, by kinetic energy."""
+        raise NotImplementedError
+
+
+@dataclass(frozen=True, eq=False)
+class RigidBody(Body):
+    """A rigid beam-like body with bounce and pitch about its centre.
+
+    Parameters
+    ----------
+    name : str
+        Body name.
+    length : float
+        Length over which points are measured (pitch about ``length/2``) [m].
+    mass : float
+        Mass [kg].
+    pitch_inertia : float
+        Pitch moment of inertia about the centre [kg m²].
+    """
+
+    name: str
+    length: float
+    mass: float
+    pitch_inertia: float
+    coordinate_names: tuple[str, ...] = ("bounce", "pitch")
+
+    def mass_matrix(self):
+        return np.diag([self.mass, self.pitch_inertia])
+
+    def stiffness_matrix(self):
+        return np.zeros((2, 2))
+
+    def damping_matrix(self):
+        return np.zeros((2, 2))
+
+    def displacement_rows(self, x):
+        x = np.atleast_1d(np.asarray(x, float))
+        return np.column_stack([np.ones_like(x), x - self.length / 2])
+
+    def rotation_rows(self, x):
+        x = np.atleast_1d(np.asarray(x, float))
+        return np.column_stack([np.zeros_like(x), np.ones_like(x)])
+
+    def shape_components(self, phi):
+        m = np.diag(self.mass_matrix())
+        energy = m * np.abs(phi) ** 2
+        return [
+            ShapeComponent(self.name, "bounce", True, float(energy[0])),
+            ShapeComponent(self.name, "pitch", False, float(energy[1])),
+        ]
+
+
+@dataclass(frozen=True, eq=False)
+class ModalBeam(Body):
+    r"""Free–free Euler–Bernoulli beam in a Ritz basis of rigid and bending modes.
+
+    .. math::  u(x, t) = z + (x - L/2)\,\theta + \sum_n Y_n(x)\,T_n
+
+    with :math:`Y_n` the free–free modes of :mod:`antibend.model.beam`.  Mass
+    :math:`\mathrm{diag}(m, mL^2/12, \rho\!\int\!Y_n^2)`, stiffness
+    :math:`EI\!\int\!Y_n''^2`, damping ``material_damping`` × stiffness
+    (Kelvin–Voigt, stiffness-proportional).
+
+    Parameters
+    ----------
+    name : str
+        Body name.
+    length : float
+        Beam length :math:`L` [m].
+    mass : float
+        Beam mass :math:`m` [kg].
+    bending_stiffness : float
+        :math:`EI` [N m²].
+    material_damping : float
+        :math:`\mu/E` [s].
+    n_modes : int
+        Number of flexible modes kept (1 in the article).
+    """
+
+    name: str
+    length: float
+    mass: float
+    bending_stiffness: float
+    material_damping: float
+    n_modes: int = 1
+
+    @cached_property
+    def roots(self) -> np.ndarray:
+        return free_free_roots(self.n_modes)
+
+    @cached_property
+    def _integrals(self):
+        return [modal_integrals(lam, self.length) for lam in self.roots]
+
+    @property
+    def coordinate_names(self):
+        return ("bounce", "pitch", *(_shape_name(n) for n in range(1, self.n_modes + 1)))
+
+    @property
+    def n_dof(self) -> int:
+        return 2 + self.n_modes
+
+    @property
+    def modal_masses(self) -> np.ndarray:
+        """Modal masses :math:`\\rho\\int Y_n^2 dx` [kg]."""
+        return self.mass / self.length * np.array([i["Y2"] for i in self._integrals])
+
+    @property
+    def modal_stiffnesses(self) -> np.ndarray:
+        """Modal stiffnesses :math:`EI\\int Y_n''^2 dx` [N/m]."""
+        return self.bending_stiffness * np.array([i["Ypp2"] for i in self._integrals])
+
+    def mass_matrix(self):
+        return np.diag([self.mass, self.mass * self.length**2 / 12, *self.modal_masses])
+
+    def stiffness_matrix(self):
+        return np.diag([0.0, 0.0, *self.modal_stiffnesses])
+
+    def damping_matrix(self):
+        return self.material_damping * self.stiffness_matrix()
+
+    def _rows(self, x, derivative):
+        if np.ndim(x) == 0:  # a connector's point: the same few points in every build of a sweep
+            return _modal_rows(self.n_modes, float(self.length), float(x), derivative)
+        x = np.atleast_1d(np.asarray(x, float))
+        rigid = [np.ones_like(x), x - self.length / 2] if derivative == 0 else [np.zeros_like(x), np.ones_like(x)]
+        flexible = [mode_shape(lam, self.length, x, derivative) for lam in self.roots]
+        return np.column_stack(rigid + flexible)
+
+    def displacement_rows(self, x):
+        return self._rows(x, 0)
+
+    def rotation_rows(self, x):
+        return self._rows(x, 1)
+
+    def shape_projector(self) -> np.ndarray:
+        """Rows ``p_c`` (n_components, n_dof): component ``c`` of ``phi`` holds kinetic energy ``(p_c · phi)²``."""
+        return np.diag(np.sqrt(np.diag(self.mass_matrix())))
+
+    def shape_components(self, phi):
+        energy = np.diag(self.mass_matrix()) * np.abs(phi) ** 2
+        return [
+            ShapeComponent(self.name, name, bool(i % 2 == 0 if i < 2 else (i - 2) % 2 == 0), float(e))
+            for i, (name, e) in enumerate(zip(self.coordinate_names, energy))
+        ]
+
+
+@lru_cache(maxsize=4096)
+def _modal_rows(n_modes: int, length: float, x: float, derivative: int) -> np.ndarray:
+    """Row (1, 2 + n_modes) of :meth:`ModalBeam._rows` at one point, cached and read-only."""
+    rigid = [1.0, x - length / 2] if derivative == 0 else [0.0, 1.0]
+    flexible = [float(mode_shape(lam, length, x, derivative)) for lam in free_free_roots(n_modes)]
+    row = np.array([rigid + flexible])
+    row.flags.writeable = False
+    return row
+
+
+def _hermite(xi: np.ndarray, h: float, derivative: int) -> np.ndarray:
+    """Cubic Hermite shape functions on [0, h] at local ``xi`` (columns w1, t1, w2, t2)."""
+    s = xi / h
+    if derivative == 0:
+        return np.column_stack(
+            [1 - 3 * s**2 + 2 * s**3, h * (s - 2 * s**2 + s**3), 3 * s**2 - 2 * s**3, h * (-(s**2) + s**3)]
+        )
+    return np.column_stack([(-6 * s + 6 * s**2) / h, 1 - 4 * s + 3 * s**2, (6 * s - 6 * s**2) / h, -2 * s + 3 * s**2])
+
+
+#: Cubic Hermite Euler–Bernoulli element on [0, h], DOFs (w1, h t1, w2, h t2): consistent mass
+#: ``rho h / 420 *`` and stiffness ``EI / h^3 *`` these (Przemieniecki, *Theory of Matrix
+#: Structural Analysis*, McGraw-Hill, 1968, beam element stiffness and consistent mass).
+_HERMITE_MASS = np.array([[156, 22, 54, -13], [22, 4, 13, -3], [54, 13, 156, -22], [-13, -3, -22, 4]], float)
+_HERMITE_STIFFNESS = np.array([[12, 6, -12, 6], [6, 4, -6, 2], [-12, -6, 12, -6], [6, 2, -6, 4]], float)
+
+
+@dataclass(frozen=True, eq=False)
+class FiniteElementBeam(Body):
+    r"""Free–free Euler–Bernoulli beam meshed with cubic Hermite elements.
+
+    Nodes are placed at every position in ``nodes_at`` (the connection points) and
+    the intervals between them are split into equal elements no longer than
+    ``element_size``.  Coordinates are the nodal displacement and rotation.
+    Consistent mass matrix; stiffness-proportional (Kelvin–Voigt) damping
+    ``material_damping`` × K.
+
+    Parameters
+    ----------
+    name : str
+        Body name.
+    length : float
+        Beam length [m].
+    mass : float
+        Beam mass [kg].
+    bending_stiffness : float
+        :math:`EI` [N m²].
+    material_damping : float
+        :math:`\mu/E` [s].
+    element_size : float
+        Largest element length [m].
+    nodes_at : tuple of float
+        Positions that must be nodes [m] (ends are always nodes).
+    """
+
+    name: str
+    length: float
+    mass: float
+    bending_stiffness: float
+    material_damping: float
+    element_size: float
+    nodes_at: tuple[float, ...] = field(default=())
+
+    @cached_property
+    def nodes(self) -> np.ndarray:
+        """Node positions [m]."""
+        fixed = np.unique(np.clip(np.r_[0.0, self.length, np.asarray(self.nodes_at, float)], 0, self.length))
+        fixed = fixed[np.r_[True, np.diff(fixed) > 1e-9 * self.length]]
+        fixed[-1] = self.length
+        pieces = [fixed[:1]]
+        for a, b in zip(fixed[:-1], fixed[1:]):
+            n = max(1, int(np.ceil((b - a) / self.element_size - 1e-9)))
+            pieces.append(np.linspace(a, b, n + 1)[1:])
+        return np.concatenate(pieces)
+
+    @property
+    def n_elements(self) -> int:
+        return len(self.nodes) - 1
+
+    @property
+    def coordinate_names(self):
+        return tuple(f"{kind} {i}" for i in range(len(self.nodes)) for kind in ("w", "theta"))
+
+    def _assemble(self, kind: str) -> np.ndarray:
+        """Consistent mass (``kind="mass"``) or stiffness matrix, all elements at once."""
+        h = np.diff(self.nodes)
+        scale = np.ones((len(h), 4))
+        scale[:, 1::2] = h[:, None]  # rotation DOFs carry a length: D = diag(1, h, 1, h)
+        if kind == "mass":
+            blocks = (self.mass / self.length * h / 420)[:, None, None] * _HERMITE_MASS
+        else:
+            blocks = (self.bending_stiffness / h**3)[:, None, None] * _HERMITE_STIFFNESS
+        blocks = scale[:, :, None] * blocks * scale[:, None, :]
+        dofs = 2 * np.arange(len(h))[:, None] + np.arange(4)
+        out = np.zeros((2 * len(self.nodes),) * 2)
+        np.add.at(out, (dofs[:, :, None], dofs[:, None, :]), blocks)
+        return out
+
+    @cached_property
+    def _mass(self):
+        return self._assemble("mass")
+
+    @cached_property
+    def _stiffness(self):
+        return self._assemble("stiffness")
+
+    def mass_matrix(self):
+        return self._mass
+
+    def stiffness_matrix(self):
+        return self._stiffness
+
+    def damping_matrix(self):
+        return self.material_damping * self._stiffness
+
+    def _rows(self, x, derivative):
+        x = np.atleast_1d(np.asarray(x, float))
+        e = np.clip(np.searchsorted(self.nodes, x, side="right") - 1, 0, self.n_elements - 1)
+        h = np.diff(self.nodes)[e]
+        local = _hermite(x - self.nodes[e], h, derivative)
+        rows = np.zeros((len(x), self.n_dof))
+        cols = 2 * e[:, None] + np.arange(4)
+        np.put_along_axis(rows, cols, local, axis=1)
+        return rows
+
+    def displacement_rows(self, x):
+        return self._rows(x, 0)
+
+    def rotation_rows(self, x):
+        return self._rows(x, 1)
+
+    @cached_property
+    def _shape_basis(self):
+        """M-orthonormal basis of the free body: bounce, pitch, bending 1, 2, …"""
+        import scipy.linalg
+
+        m, k = self._mass, self._stiffness
+        w = np.zeros((self.n_dof, 2))
+        w[0::2, 0] = 1.0
+        w[0::2, 1] = self.nodes - self.length / 2
+        w[1::2, 1] = 1.0
+        vals, vecs = scipy.linalg.eigh(k, m)
+        flexible = vecs[:, 2:]
+        basis = np.column_stack([w, flexible])
+        norms = np.sqrt(np.einsum("ij,ik,kj->j", basis, m, basis))
+        names = ("bounce", "pitch", *(_shape_name(n) for n in range(1, flexible.shape[1] + 1)))
+        return basis / norms, names
+
+    def shape_projector(self) -> np.ndarray:
+        """Rows ``p_c`` (n_components, n_dof): component ``c`` of ``phi`` holds kinetic energy ``(p_c · phi)²``."""
+        return self._shape_basis[0].T @ self._mass
+
+    def shape_components(self, phi):
+        basis, names = self._shape_basis
+        coeff = basis.T @ (self._mass @ phi)
+        energy = np.abs(coeff) ** 2
+        return [
+            ShapeComponent(self.name, name, bool(i % 2 == 0 if i < 2 else (i - 2) % 2 == 0), float(en))
+            for i, (name, en) in enumerate(zip(names, energy))
+        ]
+
+
+@dataclass(frozen=True, eq=False)
+class PrescribedInputs(Body):
+    """Coordinates with imposed motion (e.g. the two bogies' vertical displacements).
+
+    ``Point(inputs, j)`` is input ``j``; the assembly puts these coordinates on the
+    right-hand side: a connector of stiffness ``k`` and damping ``c`` to input
+    ``j`` adds ``(k + i w c) r_j`` to the force.
+    """
+
+    name: str
+    coordinate_names: tuple[str, ...]
+    length: float = 0.0
+    prescribed = True
+
+    def displacement_rows(self, x):
+        idx = np.atleast_1d(np.asarray(x, int))
+        return np.eye(self.n_dof)[idx]
+
+    def rotation_rows(self, x):
+        raise TypeError(f"prescribed input {self.name!r} has no rotation")
+
+    def mass_matrix(self):
+        return np.zeros((self.n_dof, self.n_dof))
+
+    stiffness_matrix = damping_matrix = mass_matrix

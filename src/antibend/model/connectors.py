@@ -1,0 +1,132 @@
+r"""Connectors: massless elements that couple bodies through their point rows.
+
+Every connector here is linear and acts on one *relative row* ``r`` over the
+system's coordinates (prescribed inputs included): a spring of stiffness ``k``
+adds :math:`k\,r r^T` to the stiffness, a damper :math:`c\,r r^T` to the damping.
+What distinguishes the kinds is only how ``r`` is formed from the bodies' rows:
+
+* :class:`Spring`, :class:`Damper`, :class:`KelvinVoigt` — vertical, between the
+  displacements of two points (``b=None``: to the ground);
+* :class:`RotationalSpring` — between the rotations (slopes) of two points;
+* :class:`LeverArmBar` — an axial bar fixed at lever arm ``h`` below the neutral
+  axis of a beam between two of its sections: its elongation is
+  :math:`h\,(u'(x_a) - u'(x_b))` (the anti-bending bars' longitudinal action,
+  ``shared/spec/model.md`` §5).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from antibend.model.bodies import Point
+
+__all__ = ["Connector", "Damper", "KelvinVoigt", "LeverArmBar", "RotationalSpring", "Spring"]
+
+
+class Connector:
+    """Base class: a linear element with one relative row."""
+
+    stiffness: float = 0.0
+    damping: float = 0.0
+    name: str = ""
+
+    def relative_row(self, row) -> np.ndarray:
+        """The row ``r`` given ``row(point, kind)`` → global row over all coordinates."""
+        raise NotImplementedError
+
+    def points(self) -> tuple[Point, ...]:
+        raise NotImplementedError
+
+
+def _difference(row, a: Point, b: Point | None, kind: str) -> np.ndarray:
+    r = row(a, kind)
+    return r if b is None else r - row(b, kind)
+
+
+@dataclass(frozen=True, eq=False)
+class KelvinVoigt(Connector):
+    """Vertical spring and damper in parallel between points ``a`` and ``b``.
+
+    Parameters
+    ----------
+    a, b : Point
+        End points (``b=None``: the ground).
+    stiffness : float
+        Spring stiffness [N/m].
+    damping : float
+        Viscous damping [N s/m].
+    name : str
+        Label.
+    """
+
+    a: Point
+    b: Point | None
+    stiffness: float = 0.0
+    damping: float = 0.0
+    name: str = ""
+
+    def relative_row(self, row):
+        return _difference(row, self.a, self.b, "displacement")
+
+    def points(self):
+        return (self.a,) if self.b is None else (self.a, self.b)
+
+
+def Spring(a: Point, b: Point | None, stiffness: float, name: str = "") -> KelvinVoigt:
+    """Vertical spring of ``stiffness`` [N/m] between ``a`` and ``b``."""
+    return KelvinVoigt(a, b, stiffness=stiffness, name=name)
+
+
+def Damper(a: Point, b: Point | None, damping: float, name: str = "") -> KelvinVoigt:
+    """Vertical viscous damper of ``damping`` [N s/m] between ``a`` and ``b``."""
+    return KelvinVoigt(a, b, damping=damping, name=name)
+
+
+@dataclass(frozen=True, eq=False)
+class RotationalSpring(Connector):
+    """Rotational spring of ``stiffness`` [N m/rad] between the slopes at ``a`` and ``b``."""
+
+    a: Point
+    b: Point | None
+    stiffness: float
+    name: str = ""
+
+    def relative_row(self, row):
+        return _difference(row, self.a, self.b, "rotation")
+
+    def points(self):
+        return (self.a,) if self.b is None else (self.a, self.b)
+
+
+@dataclass(frozen=True, eq=False)
+class LeverArmBar(Connector):
+    r"""Axial bar at lever arm ``h`` under a beam, fixed to its sections ``a`` and ``b``.
+
+    The bar's elongation is :math:`h\,(u'(x_a) - u'(x_b))`; its axial force acts
+    on the beam as two opposite moments :math:`\pm k h^2 (u'(x_a) - u'(x_b))`.
+
+    Parameters
+    ----------
+    a, b : Point
+        The two sections the bar is fixed to (on the same or different bodies).
+    lever_arm : float
+        ``h`` [m].
+    stiffness : float
+        Axial stiffness of the bar with its fastenings in series [N/m].
+    name : str
+        Label.
+    """
+
+    a: Point
+    b: Point
+    lever_arm: float
+    stiffness: float
+    name: str = ""
+
+    def relative_row(self, row):
+        return self.lever_arm * _difference(row, self.a, self.b, "rotation")
+
+    def points(self):
+        return (self.a, self.b)

@@ -1,0 +1,212 @@
+r"""One assembly of bodies and connectors into matrices and input/output maps.
+
+The coordinates of all bodies are stacked; those of :class:`PrescribedInputs`
+bodies are *prescribed* (``u``), the rest *free* (``q``).  Each connector adds
+``k r rᵀ`` and ``c r rᵀ`` over the full vector; partitioning gives
+
+.. math::
+
+    M \ddot q + C \dot q + K q = -(K_{qu} u + C_{qu} \dot u),
+
+so the harmonic force per unit input is :math:`F(\omega) = -(K_{qu} + i\omega C_{qu})`.
+Outputs are rows over ``q`` (displacement or rotation of a point).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from functools import cached_property
+
+import numpy as np
+
+from antibend.model.bodies import Body, Point
+from antibend.model.connectors import Connector
+
+__all__ = ["System"]
+
+
+@dataclass(frozen=True, eq=False)
+class System:
+    """A linear model: bodies, connectors and named inputs.
+
+    Parameters
+    ----------
+    bodies : tuple of Body
+        All bodies, prescribed-input bodies included.
+    connectors : tuple of Connector
+        All connectors.
+    name : str
+        Description of the arrangement (for reports).
+    damped : bool
+        False drops every damping term (the article's undamped studies).
+    """
+
+    bodies: tuple[Body, ...]
+    connectors: tuple[Connector, ...]
+    name: str = ""
+    damped: bool = True
+    metadata: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        names = [b.name for b in self.bodies]
+        if len(set(names)) != len(names):
+            raise ValueError(f"body names must be unique, got {names}")
+        known = set(map(id, self.bodies))
+        for c in self.connectors:
+            for p in c.points():
+                if id(p.body) not in known:
+                    raise ValueError(f"connector {c.name!r} attaches to body {p.body.name!r}, not in the system")
+
+    # Layout -------------------------------------------------------------------------
+    @cached_property
+    def _layout(self):
+        free, prescribed = [], []
+        offset = {}
+        n_free = sum(b.n_dof for b in self.bodies if not b.prescribed)
+        i_free, i_pre = 0, n_free
+        for b in self.bodies:
+            if b.prescribed:
+                offset[id(b)] = i_pre
+                i_pre += b.n_dof
+                prescribed.append(b)
+            else:
+                offset[id(b)] = i_free
+                i_free += b.n_dof
+                free.append(b)
+        return offset, n_free, i_pre - n_free
+
+    @property
+    def n_dof(self) -> int:
+        """Number of free coordinates."""
+        return self._layout[1]
+
+    @property
+    def n_inputs(self) -> int:
+        """Number of prescribed coordinates."""
+        return self._layout[2]
+
+    def body(self, name: str) -> Body:
+        """The body called ``name``."""
+        for b in self.bodies:
+            if b.name == name:
+                return b
+        raise KeyError(f"no body {name!r}; the bodies are {[b.name for b in self.bodies]}")
+
+    @property
+    def free_bodies(self) -> tuple[Body, ...]:
+        return tuple(b for b in self.bodies if not b.prescribed)
+
+    def slice(self, body: Body | str) -> slice:
+        """The slice of ``body``'s coordinates in the free (or prescribed) vector."""
+        if isinstance(body, str):
+            body = self.body(body)
+        start = self._layout[0][id(body)]
+        if body.prescribed:
+            start -= self.n_dof
+        return slice(start, start + body.n_dof)
+
+    @property
+    def coordinate_names(self) -> list[str]:
+        return [f"{b.name} {c}" for b in self.free_bodies for c in b.coordinate_names]
+
+    # Rows -----------------------------------------------------------------------------
+    def _full_rows(self, point: Point, kind: str) -> np.ndarray:
+        offset, n_free, n_in = self._layout
+        body = point.body
+        local = body.displacement_rows(point.x) if kind == "displacement" else body.rotation_rows(point.x)
+        row = np.zeros(n_free + n_in)
+        row[offset[id(body)] : offset[id(body)] + body.n_dof] = local[0]
+        return row
+
+    def output_rows(self, points, kind: str = "displacement") -> np.ndarray:
+        """Rows (n_points, n_dof) over the free coordinates for ``points``.
+
+        ``points`` is a sequence of :class:`Point` on free bodies; ``kind`` is
+        ``"displacement"`` [m/m] or ``"rotation"`` [rad/m].
+        """
+        rows = np.zeros((len(points), self.n_dof))
+        for i, p in enumerate(points):
+            if p.body.prescribed:
+                raise ValueError(f"output point on prescribed input {p.body.name!r}")
+            sl = self.slice(p.body)
+            local = p.body.displacement_rows(p.x) if kind == "displacement" else p.body.rotation_rows(p.x)
+            rows[i, sl] = local[0]
+        return rows
+
+    # Matrices -------------------------------------------------------------------------
+    @cached_property
+    def _matrices(self):
+        n = sum(self._layout[1:])
+        totals = {kind: np.zeros((n, n)) for kind in ("mass", "damping", "stiffness")}
+        for kind, _, value in self.terms():
+            totals[kind] += value
+        return totals["mass"], totals["damping"], totals["stiffness"]
+
+    @property
+    def mass(self) -> np.ndarray:
+        """Mass matrix ``M`` (n_dof, n_dof) [kg, kg m, kg m²]."""
+        n = self.n_dof
+        return self._matrices[0][:n, :n]
+
+    @property
+    def damping(self) -> np.ndarray:
+        """Damping matrix ``C`` over the free coordinates."""
+        n = self.n_dof
+        return self._matrices[1][:n, :n]
+
+    @property
+    def stiffness(self) -> np.ndarray:
+        """Stiffness matrix ``K`` over the free coordinates."""
+        n = self.n_dof
+        return self._matrices[2][:n, :n]
+
+    @property
+    def input_stiffness(self) -> np.ndarray:
+        """``-K_qu`` (n_dof, n_inputs): static force per unit input displacement."""
+        n = self.n_dof
+        return -self._matrices[2][:n, n:]
+
+    @property
+    def input_damping(self) -> np.ndarray:
+        """``-C_qu`` (n_dof, n_inputs): force per unit input velocity."""
+        n = self.n_dof
+        return -self._matrices[1][:n, n:]
+
+    def input_force(self, omega) -> np.ndarray:
+        """Harmonic force per unit input, ``(n_freq, n_dof, n_inputs)``, at ``omega`` [rad/s]."""
+        omega = np.atleast_1d(omega)
+        return self.input_stiffness[None] + 1j * omega[:, None, None] * self.input_damping[None]
+
+    def terms(self) -> list[tuple[str, str, np.ndarray]]:
+        """The assembled matrices as a sum of their parts, free and prescribed coordinates together.
+
+        Each part is ``(matrix, source, value)``: ``matrix`` is ``"mass"``,
+        ``"damping"`` or ``"stiffness"``, ``source`` the body or connector name and
+        ``value`` its (n_dof + n_inputs)² contribution (a body's block, or a
+        connector's ``k r rᵀ`` / ``c r rᵀ``).  The sum of the parts of one kind is the
+        full matrix whose free block is :attr:`mass`, :attr:`damping` or
+        :attr:`stiffness` (no damping parts when ``damped`` is False).  Parametric
+        studies scale the parts (:mod:`antibend.analysis.sweep`).
+        """
+        offset, n_free, n_in = self._layout
+        n = n_free + n_in
+        out = []
+        for b in self.bodies:
+            sl = slice(offset[id(b)], offset[id(b)] + b.n_dof)
+            for kind, local in (("mass", b.mass_matrix()), ("stiffness", b.stiffness_matrix())) + (
+                (("damping", b.damping_matrix()),) if self.damped else ()
+            ):
+                full = np.zeros((n, n))
+                full[sl, sl] = local
+                out.append((kind, b.name, full))
+        for con in self.connectors:
+            r = con.relative_row(self._full_rows)
+            rr = np.outer(r, r)
+            out.append(("stiffness", con.name, con.stiffness * rr))
+            if self.damped:
+                out.append(("damping", con.name, con.damping * rr))
+        return out
+
+    def with_damping(self, enabled: bool) -> System:
+        """The same system with its damping kept (True) or removed (False)."""
+        return replace(self, damped=enabled)

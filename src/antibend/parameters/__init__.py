@@ -1,0 +1,55 @@
+"""Parameters: frozen, validated sections, cited presets and TOML files.
+
+The lowest layer: it imports nothing else of antibend.
+
+* :mod:`~antibend.parameters.sections` — the sections (:class:`Carbody`,
+  :class:`Suspension`, :class:`Bars`, :class:`Fastening`, :class:`Bogie`) and the
+  :class:`Vehicle`, each field with its unit and allowed range, checked once when built;
+* :mod:`~antibend.parameters.presets` — named presets, one module per source;
+* :mod:`~antibend.parameters.config` — dotted-key updates and TOML files.
+"""
+
+from antibend.parameters.config import apply_overrides, dump_vehicle, load_vehicle, parse_override, update_vehicle
+from antibend.parameters.presets import PRESETS, get_preset, manchester_benchmark_bogie, reference_vehicle
+from antibend.parameters.sections import (
+    Bars,
+    Bogie,
+    Carbody,
+    Fastening,
+    MissingExtra,
+    ParameterError,
+    Suspension,
+    Vehicle,
+    check_choice,
+    check_positive,
+    parameter_keys,
+    require,
+    sections,
+    unknown_key,
+)
+
+__all__ = [
+    "PRESETS",
+    "Bars",
+    "Bogie",
+    "Carbody",
+    "Fastening",
+    "MissingExtra",
+    "ParameterError",
+    "Suspension",
+    "Vehicle",
+    "apply_overrides",
+    "check_choice",
+    "check_positive",
+    "dump_vehicle",
+    "get_preset",
+    "load_vehicle",
+    "manchester_benchmark_bogie",
+    "parameter_keys",
+    "parse_override",
+    "require",
+    "reference_vehicle",
+    "sections",
+    "unknown_key",
+    "update_vehicle",
+]

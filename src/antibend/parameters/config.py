@@ -1,0 +1,96 @@
+"""Parameter files (TOML) and command-line overrides.
+
+A file holds one table per section of :class:`~antibend.parameters.Vehicle`
+(``[carbody]``, ``[suspension]``, ``[bars]``, ``[fastening]``) with the field
+names as keys in SI units; keys left out keep the preset's value, an optional
+key left out stays unset.  ``inf`` is written as TOML's ``inf``.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import fields, replace
+from pathlib import Path
+from typing import Any
+
+from antibend.parameters.sections import OPTIONAL, ParameterError, Vehicle, parameter_keys, sections, unknown_key
+
+__all__ = ["apply_overrides", "dump_vehicle", "load_vehicle", "parse_override", "update_vehicle"]
+
+
+def update_vehicle(vehicle: Vehicle, values: dict[str, Any]) -> Vehicle:
+    """``vehicle`` with the dotted ``section.field`` keys of ``values`` replaced.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown key (with the closest known one) or a value out of range.
+    """
+    keys = parameter_keys()
+    grouped: dict[str, dict[str, Any]] = {}
+    for key, value in values.items():
+        if key not in keys:
+            raise unknown_key(key, keys)
+        section, name = key.split(".", 1)
+        grouped.setdefault(section, {})[name] = value
+    changes = {s: replace(getattr(vehicle, s), **v) for s, v in grouped.items()}
+    return replace(vehicle, **changes)
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """Split ``SECTION.KEY=VALUE`` into the key and a float (``inf`` allowed; ``none`` unsets)."""
+    if "=" not in text:
+        raise ParameterError("--set", text, "must be SECTION.KEY=VALUE, e.g. fastening.vertical_stiffness=1e6")
+    key, raw = (part.strip() for part in text.split("=", 1))
+    keys = parameter_keys()
+    if key not in keys:
+        raise unknown_key(key, keys)
+    if raw.lower() in ("none", "unset") and keys[key]["allowed"].endswith(OPTIONAL):
+        return key, None
+    try:
+        return key, float(raw)
+    except ValueError:
+        raise ParameterError(key, raw, f"must be a number, {keys[key]['allowed']}") from None
+
+
+def apply_overrides(vehicle: Vehicle, overrides) -> Vehicle:
+    """Apply ``--set`` strings ``SECTION.KEY=VALUE`` in order."""
+    values = dict(parse_override(o) for o in overrides)
+    return update_vehicle(vehicle, values) if values else vehicle
+
+
+def load_vehicle(path, base: Vehicle | None = None) -> Vehicle:
+    """Read a TOML parameter file on top of ``base`` (default: the reference vehicle)."""
+    from antibend.parameters.presets import reference_vehicle
+
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ParameterError("config", str(path), "file not found") from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise ParameterError("config", str(path), f"cannot be read ({err})") from None
+    except tomllib.TOMLDecodeError as err:
+        raise ParameterError("config", str(path), f"is not valid TOML ({err})") from None
+    vehicle = base or reference_vehicle()
+    name = data.pop("name", None)
+    secs = sections()
+    values = {}
+    for section, table in data.items():
+        if section not in secs or not isinstance(table, dict):
+            raise unknown_key(section, secs)
+        for key, value in table.items():
+            values[f"{section}.{key}"] = value
+    vehicle = update_vehicle(vehicle, values)
+    if name is not None:
+        vehicle = replace(vehicle, name=str(name))
+    return vehicle
+
+
+def dump_vehicle(vehicle: Vehicle) -> dict[str, Any]:
+    """The TOML document of ``vehicle`` as nested dicts (unset optional keys omitted)."""
+    doc: dict[str, Any] = {"name": vehicle.name}
+    for section in sections():
+        obj = getattr(vehicle, section)
+        doc[section] = {f.name: getattr(obj, f.name) for f in fields(obj) if getattr(obj, f.name) is not None}
+    return doc

@@ -1,0 +1,249 @@
+r"""Random response of the full vehicle to track irregularity, in the frequency domain.
+
+``shared/spec/vehicle.md`` §3.  With :math:`H_{rj}(\omega)` the acceleration of
+output ``r`` per unit displacement of wheelset ``j`` (from
+:func:`antibend.analysis.frf.frequency_response`, one input at a time) and the
+wheelset delays ``d_j``,
+
+.. math::
+
+    G_r(\omega) = \Big|\sum_j H_{rj}(\omega)\,e^{-i\omega d_j / V}\Big|^2 G(\omega),
+    \qquad a_{r,\mathrm{rms}} = \sqrt{\int G_r\,df},
+
+with :math:`G` the one-sided temporal PSD of the track at speed ``V``
+(:meth:`antibend.ride.track.TrackSpectrum.temporal_psd_hz`).  All PSDs are
+one-sided and over frequency in Hz: ``(m/s²)²/Hz``.
+
+The transfer functions do not depend on the speed, so :func:`wheelset_transfer`
+computes them once and :func:`random_response` combines them at each speed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import trapezoid
+
+from antibend.analysis.frf import frequency_response
+from antibend.analysis.modes import natural_modes
+from antibend.model.system import System
+from antibend.model.vehicle import POSITIONS
+from antibend.parameters import ParameterError
+from antibend.ride.track import TrackSpectrum, _check_speed
+
+__all__ = [
+    "DEFAULT_BAND_HZ",
+    "RandomResponse",
+    "WheelsetTransfer",
+    "default_outputs",
+    "random_response",
+    "response_frequencies",
+    "wheelset_transfer",
+]
+
+#: Frequency band of the frequency-domain integrals [Hz] (Wb's band limits are 0.4 and 100 Hz).
+DEFAULT_BAND_HZ = (0.1, 100.0)
+
+
+def default_outputs(system: System) -> tuple[str, ...]:
+    """The carbody floor at the centre and above each bogie, and the bars' middle if there are bars."""
+    names = [POSITIONS[p] for p in ("centre", "front", "rear")]
+    if "bars middle" in system.metadata.get("points", {}):
+        names.append("bars middle")
+    return tuple(names)
+
+
+def response_frequencies(system: System, band_hz=DEFAULT_BAND_HZ, n: int = 1500) -> np.ndarray:
+    """A log grid over ``band_hz`` [Hz], crowded around every damped natural frequency.
+
+    Around each mode of damped frequency ``f_d`` and ratio ``zeta`` in the band,
+    61 points span ``f_d ± 6 zeta f_d`` (at least ``± 6e-4 f_d``), so every
+    resonance peak is resolved for the trapezoidal integral of the PSD.
+    """
+    f_lo, f_hi = band_hz
+    if not (0 < f_lo < f_hi and np.isfinite(f_hi)):
+        raise ParameterError("band", band_hz, "must satisfy 0 < f_min < f_max, finite [Hz]")
+    grids = [np.geomspace(f_lo, f_hi, n)]
+    modes = natural_modes(system)
+    for fd, z in zip(modes.damped_frequency_hz, np.nan_to_num(modes.damping_ratio)):
+        if f_lo < fd < f_hi:
+            width = max(abs(z), 1e-4) * fd
+            grids.append(fd + width * np.linspace(-6, 6, 61))
+    f = np.unique(np.concatenate(grids))
+    return f[(f >= f_lo) & (f <= f_hi)]
+
+
+@dataclass(frozen=True)
+class WheelsetTransfer:
+    """Acceleration per unit displacement of each wheelset.
+
+    Attributes
+    ----------
+    frequency_hz : numpy.ndarray
+        Frequencies [Hz], (n_freq,).
+    values : numpy.ndarray
+        ``H_rj``, (n_freq, n_outputs, n_wheelsets) [(m/s²)/m].
+    outputs : tuple of str
+        Output point names.
+    delays_m : numpy.ndarray
+        Wheelset delays ``d_j`` [m].
+    system_name : str
+        Description of the model.
+    """
+
+    frequency_hz: np.ndarray
+    values: np.ndarray
+    outputs: tuple[str, ...]
+    delays_m: np.ndarray
+    system_name: str = ""
+
+    def combined(self, speed_m_per_s: float) -> np.ndarray:
+        r"""``sum_j H_rj exp(-i omega d_j / V)`` [(m/s²)/m], (n_freq, n_outputs)."""
+        _check_speed(speed_m_per_s)
+        omega = 2 * np.pi * self.frequency_hz
+        phase = np.exp(-1j * np.outer(omega, self.delays_m) / speed_m_per_s)
+        return np.einsum("foj,fj->fo", self.values, phase)
+
+
+def wheelset_transfer(system: System, frequency_hz=None, outputs=None) -> WheelsetTransfer:
+    """Acceleration FRFs of ``outputs`` to each wheelset of a full-vehicle ``system``.
+
+    Parameters
+    ----------
+    system : System
+        A model from :func:`antibend.model.vehicle.build_vehicle_system`.
+    frequency_hz : array_like, optional
+        Frequencies [Hz]; default :func:`response_frequencies`.
+    outputs : sequence of str, optional
+        Point names; default :func:`default_outputs`.
+    """
+    if "wheelset_delays" not in system.metadata:
+        raise ParameterError(
+            "system", system.name, "must be a full vehicle (antibend.model.vehicle.build_vehicle_system)"
+        )
+    f = response_frequencies(system) if frequency_hz is None else np.asarray(frequency_hz, dtype=float)
+    outputs = default_outputs(system) if outputs is None else tuple(outputs)
+    values = np.empty((len(f), len(outputs), system.n_inputs), dtype=complex)
+    for j in range(system.n_inputs):
+        unit = np.zeros(system.n_inputs)
+        unit[j] = 1.0
+        values[:, :, j] = frequency_response(system, f, outputs, unit, "acceleration").values
+    return WheelsetTransfer(f, values, outputs, np.asarray(system.metadata["wheelset_delays"], float), system.name)
+
+
+@dataclass(frozen=True)
+class RandomResponse:
+    """One-sided acceleration PSDs at the outputs, for one track and speed.
+
+    Attributes
+    ----------
+    frequency_hz : numpy.ndarray
+        Frequencies [Hz].
+    psd : numpy.ndarray
+        One-sided acceleration PSD, (n_freq, n_outputs) [(m/s²)²/Hz].
+    outputs : tuple of str
+        Output names.
+    speed_m_per_s : float
+        Running speed [m/s].
+    track : str
+        Track spectrum name.
+    """
+
+    frequency_hz: np.ndarray
+    psd: np.ndarray
+    outputs: tuple[str, ...]
+    speed_m_per_s: float
+    track: str
+    metadata: dict = field(default_factory=dict)
+
+    def __getitem__(self, output: str) -> np.ndarray:
+        return self.psd[:, self.outputs.index(output)]
+
+    def rms(self, band_hz=None) -> np.ndarray:
+        """Rms acceleration ``sqrt(∫ G_r df)`` over the grid (or ``band_hz``) [m/s²], per output."""
+        f, g = self.frequency_hz, self.psd
+        if band_hz is not None:
+            keep = (f >= band_hz[0]) & (f <= band_hz[1])
+            f, g = f[keep], g[keep]
+        return np.sqrt(trapezoid(g, f, axis=0))
+
+    def to_pandas(self):
+        """A :class:`pandas.DataFrame` indexed by frequency, one PSD column per output."""
+        import pandas as pd
+
+        return pd.DataFrame(
+            self.psd, index=pd.Index(self.frequency_hz, name="frequency_hz"), columns=list(self.outputs)
+        )
+
+    def to_xarray(self):
+        """An :class:`xarray.DataArray` over (frequency_hz, output)."""
+        import xarray as xr
+
+        return xr.DataArray(
+            self.psd,
+            coords={"frequency_hz": self.frequency_hz, "output": list(self.outputs)},
+            dims=("frequency_hz", "output"),
+            attrs={"units": "(m/s^2)^2/Hz, one-sided", "speed_m_per_s": self.speed_m_per_s, "track": self.track},
+        )
+
+    def plot(self, ax=None, outputs=None, **kwargs):
+        """Log–log PSD plot; returns the axes."""
+        if ax is None:
+            from matplotlib.figure import Figure
+
+            ax = Figure().subplots()
+        for o in outputs or self.outputs:
+            ax.loglog(self.frequency_hz, self[o], label=o, **kwargs)
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel("acceleration PSD, one-sided [(m/s²)²/Hz]")
+        ax.legend()
+        return ax
+
+
+def random_response(
+    system: System | WheelsetTransfer,
+    track: TrackSpectrum,
+    speed_m_per_s: float,
+    frequency_hz=None,
+    outputs=None,
+) -> RandomResponse:
+    """Acceleration PSDs of a full vehicle running at ``speed_m_per_s`` on ``track``.
+
+    Parameters
+    ----------
+    system : System or WheelsetTransfer
+        A full-vehicle model, or its precomputed :func:`wheelset_transfer`.
+    track : TrackSpectrum
+        Track irregularity (one-sided spatial PSD).
+    speed_m_per_s : float
+        Running speed ``V`` [m/s].
+    frequency_hz, outputs
+        As in :func:`wheelset_transfer` (ignored for a ``WheelsetTransfer``).
+
+    Returns
+    -------
+    RandomResponse
+        One-sided acceleration PSDs [(m/s²)²/Hz].
+
+    Examples
+    --------
+    >>> from antibend.parameters.presets import reference_vehicle
+    >>> from antibend.ride.track import get_track
+    >>> from antibend.model.vehicle import build_vehicle_system
+    >>> system = build_vehicle_system(reference_vehicle(), bars="none")
+    >>> r = random_response(system, get_track("ore-low"), 160 / 3.6)
+    >>> r.outputs[0], bool(r.rms()[0] > 0)
+    ('carbody centre', True)
+    """
+    transfer = system if isinstance(system, WheelsetTransfer) else wheelset_transfer(system, frequency_hz, outputs)
+    h = transfer.combined(speed_m_per_s)
+    g_track = track.temporal_psd_hz(transfer.frequency_hz, speed_m_per_s)
+    return RandomResponse(
+        transfer.frequency_hz,
+        np.abs(h) ** 2 * g_track[:, None],
+        transfer.outputs,
+        float(speed_m_per_s),
+        track.name,
+        {"system": transfer.system_name, "track_description": track.description},
+    )

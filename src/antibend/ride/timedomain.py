@@ -1,0 +1,301 @@
+r"""Time-domain runs of the full vehicle on a generated track profile.
+
+``shared/spec/vehicle.md`` §5.  The same linear system as the frequency domain,
+
+.. math:: M\ddot q + C\dot q + Kq = K_u u + C_u \dot u,
+
+(``K_u``, ``C_u`` = :attr:`~antibend.model.system.System.input_stiffness`,
+:attr:`~antibend.model.system.System.input_damping``) is written in first order
+without input derivatives through the state :math:`x = [q,\ v]`,
+:math:`v = \dot q - M^{-1}C_u u`:
+
+.. math::
+
+    \dot q = v + M^{-1}C_u u, \qquad
+    \dot v = M^{-1}\big(-Kq - Cv + (K_u - C M^{-1} C_u)\,u\big),
+
+and the acceleration of an output row ``r`` is :math:`r\dot v + r M^{-1}C_u\dot u`;
+the last term vanishes for points on bodies not damped directly to an input
+(the carbody and the bars), which is checked.  The comfort weighting (and EN
+12299's ``Wb`` for ``N_MVZ``, if another is chosen) is put in series with each
+output (its state space from
+:meth:`antibend.ride.comfort.Weighting.state_space`) and the whole is discretised
+exactly with a first-order hold of the input (:func:`scipy.signal.cont2discrete`,
+``method="foh"``: the wheelset displacements vary linearly between samples).
+No ODE solver is involved.
+
+The profile is periodic (:func:`antibend.ride.track.random_profile`), and the run
+is its periodic steady state: the initial state :math:`x_0` solves
+:math:`x_0 = A_d^N x_0 + x_N^{(0)}` (one pass from rest gives :math:`x_N^{(0)}`,
+a second pass from :math:`x_0` the run), so there is no start-up transient and
+the mean square over the run equals the sum over the profile's harmonics, each
+scaled by the first-order hold's :math:`\mathrm{sinc}^2(f\,\Delta t)` (the hold
+interpolates the samples linearly).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg
+from scipy import signal
+
+from antibend.model.system import System
+from antibend.parameters import ParameterError, check_positive
+from antibend.ride.comfort import Weighting, get_weighting, mean_comfort_vertical
+from antibend.ride.random_response import default_outputs
+from antibend.ride.track import TrackProfile, TrackSpectrum, _check_speed, random_profile
+
+__all__ = ["N_MVZ_WEIGHTING", "TimeDomainResult", "acceleration_state_space", "simulate", "weighted_state_space"]
+
+#: The weighting that defines N_MVZ (EN 12299).
+N_MVZ_WEIGHTING = "wb-en12299"
+
+#: Time steps held in memory at once by the recursion.
+_CHUNK_STEPS = 4096
+
+
+def acceleration_state_space(system: System, outputs) -> tuple[np.ndarray, ...]:
+    """Continuous ``(A, B, C, D)`` from the inputs (displacements [m]) to accelerations [m/s²] at ``outputs``.
+
+    Parameters
+    ----------
+    system : System
+        Assembled model (inputs: the prescribed coordinates).
+    outputs : sequence of str or Point
+        Output points (names from ``system.metadata["points"]``).
+    """
+    from antibend.analysis.frf import _resolve_points
+
+    pts, _ = _resolve_points(system, outputs)
+    rows = system.output_rows(pts)
+    m, c, k = system.mass, system.damping, system.stiffness
+    ku, cu = system.input_stiffness, system.input_damping
+    n = system.n_dof
+    minv = np.linalg.inv(m)
+    minv_cu = minv @ cu
+    feed = rows @ minv_cu
+    if np.any(np.abs(feed) > 1e-12 * max(1.0, np.abs(minv_cu).max())):
+        raise ParameterError("output", list(outputs), "must lie on bodies not damped directly to an input")
+    a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ k, -minv @ c]])
+    b = np.vstack([minv_cu, minv @ (ku - c @ minv_cu)])
+    c_out = rows @ a[n:]
+    d_out = rows @ b[n:]
+    return a, b, c_out, d_out
+
+
+def weighted_state_space(system: System, outputs, weighting) -> tuple[np.ndarray, ...]:
+    """Continuous ``(A, B, C, D)`` with outputs ``[a_1 … a_m, W a_1 … W a_m, …]``: the accelerations,
+    then the accelerations weighted by each of ``weighting`` (one :class:`Weighting` or a sequence)."""
+    weightings = [weighting] if isinstance(weighting, Weighting) else list(weighting)
+    a, b, c, d = acceleration_state_space(system, outputs)
+    m, nx = c.shape[0], a.shape[0]
+    filters = [w.state_space() for w in weightings]
+    n_total = nx + m * sum(f[0].shape[0] for f in filters)
+    big_a = np.zeros((n_total, n_total))
+    big_b = np.zeros((n_total, b.shape[1]))
+    big_c = np.zeros(((1 + len(filters)) * m, n_total))
+    big_d = np.zeros(((1 + len(filters)) * m, b.shape[1]))
+    big_a[:nx, :nx], big_b[:nx] = a, b
+    big_c[:m, :nx], big_d[:m] = c, d
+    start = nx
+    for k, (aw, bw, cw, dw) in enumerate(filters):
+        nw = aw.shape[0]
+        for i in range(m):
+            sl = slice(start, start + nw)
+            row = (1 + k) * m + i
+            big_a[sl, sl] = aw
+            big_a[sl, :nx] = bw @ c[i : i + 1]
+            big_b[sl] = bw @ d[i : i + 1]
+            big_c[row, sl] = cw[0]
+            big_c[row, :nx] = dw[0, 0] * c[i]
+            big_d[row] = dw[0, 0] * d[i]
+            start += nw
+    return big_a, big_b, big_c, big_d
+
+
+def _recursion(ad, bd, cd, dd, u, x0, progress=None) -> tuple[np.ndarray, np.ndarray]:
+    """Outputs of ``x[n+1] = Ad x[n] + Bd u[n]``, ``y[n] = Cd x[n] + Dd u[n]``, and the final state."""
+    n_steps = u.shape[0]
+    y = np.empty((n_steps, cd.shape[0]))
+    x = np.array(x0, dtype=float)
+    states = np.empty((min(_CHUNK_STEPS, n_steps), ad.shape[0]))
+    for start in range(0, n_steps, _CHUNK_STEPS):
+        stop = min(start + _CHUNK_STEPS, n_steps)
+        forced = u[start:stop] @ bd.T
+        for i in range(stop - start):
+            states[i] = x
+            x = ad @ x + forced[i]
+        y[start:stop] = states[: stop - start] @ cd.T + u[start:stop] @ dd.T
+        if progress is not None:
+            progress(stop - start)
+    return y, x
+
+
+def _final_state(ad, bd, u) -> np.ndarray:
+    """The state after ``len(u)`` steps of ``x[n+1] = Ad x[n] + Bd u[n]`` from rest."""
+    x = np.zeros(ad.shape[0])
+    for start in range(0, u.shape[0], _CHUNK_STEPS):
+        for f in u[start : start + _CHUNK_STEPS] @ bd.T:
+            x = ad @ x + f
+    return x
+
+
+@dataclass(frozen=True)
+class TimeDomainResult:
+    """Accelerations of one time-domain run.
+
+    Attributes
+    ----------
+    time_s : numpy.ndarray
+        Sample times [s].
+    acceleration : numpy.ndarray
+        Vertical acceleration, (n_samples, n_outputs) [m/s²].
+    weighted : numpy.ndarray
+        The same, frequency-weighted by ``weighting`` [m/s²].
+    comfort_weighted : numpy.ndarray
+        The same, weighted by EN 12299's ``Wb`` (``wb-en12299``), which defines
+        ``N_MVZ`` whatever ``weighting`` is [m/s²].
+    outputs : tuple of str
+        Output names.
+    speed_m_per_s : float
+        Running speed [m/s].
+    track : str
+        Track spectrum name.
+    weighting : str
+        Weighting name.
+    sample_rate_hz : float
+        Sampling rate [Hz].
+    profile : TrackProfile
+        The profile run on (seeded).
+    """
+
+    time_s: np.ndarray
+    acceleration: np.ndarray
+    weighted: np.ndarray
+    comfort_weighted: np.ndarray
+    outputs: tuple[str, ...]
+    speed_m_per_s: float
+    track: str
+    weighting: str
+    sample_rate_hz: float
+    profile: TrackProfile
+    metadata: dict = field(default_factory=dict)
+
+    def rms(self) -> np.ndarray:
+        """Rms acceleration over the run [m/s²], per output."""
+        return np.sqrt(np.mean(self.acceleration**2, axis=0))
+
+    def weighted_rms(self) -> np.ndarray:
+        """Weighted rms acceleration over the run [m/s²], per output."""
+        return np.sqrt(np.mean(self.weighted**2, axis=0))
+
+    def n_mvz(self, block_s: float = 5.0) -> np.ndarray:
+        """``N_MVZ = 6 a_ZP95`` per output (EN 12299 ``Wb``, 5-s blocks, 95th percentile) [-]."""
+        return np.array(
+            [
+                mean_comfort_vertical(self.comfort_weighted[:, i], self.sample_rate_hz, block_s)[0]
+                for i in range(len(self.outputs))
+            ]
+        )
+
+
+def simulate(
+    system: System,
+    track: TrackSpectrum,
+    speed_m_per_s: float,
+    duration_s: float,
+    *,
+    seed: int | None = 0,
+    sample_rate_hz: float = 400.0,
+    band_hz: tuple[float, float] = (0.1, 100.0),
+    weighting: Weighting | str = "wb-en12299",
+    outputs=None,
+    amplitudes: str = "fixed",
+    progress=None,
+) -> TimeDomainResult:
+    """Run a full vehicle over a seeded random profile of ``track``.
+
+    Parameters
+    ----------
+    system : System
+        A full-vehicle model (:func:`antibend.model.vehicle.build_vehicle_system`).
+    track : TrackSpectrum
+        Track irregularity.
+    speed_m_per_s : float
+        Running speed ``V`` [m/s].
+    duration_s : float
+        Run length ``T`` [s]; the profile has length ``V T`` and period ``V T``.
+    seed : int, optional
+        Seed of the profile's phases.
+    sample_rate_hz : float
+        Sampling rate [Hz]; ``band_hz[1]`` must not exceed half of it.
+    band_hz : (float, float)
+        Frequency band of the profile at this speed [Hz]: the wavelengths
+        ``V / f_max`` to ``V / f_min`` are kept.
+    weighting : Weighting or str
+        Comfort weighting applied in series (default ``wb-en12299``); ``N_MVZ``
+        always uses ``wb-en12299``, which EN 12299 defines it with.
+    outputs : sequence of str, optional
+        Output points (default: carbody centre, above front and rear bogie, bars middle).
+    amplitudes : {"fixed", "rayleigh"}
+        Harmonic amplitudes of the profile (:func:`antibend.ride.track.random_profile`).
+    progress : callable, optional
+        Called with the number of time steps done, as they are done.
+
+    Returns
+    -------
+    TimeDomainResult
+    """
+    _check_speed(speed_m_per_s)
+    check_positive("--duration", duration_s, "s")
+    check_positive("sample_rate_hz", sample_rate_hz, "Hz")
+    if np.shape(band_hz) != (2,):
+        raise ParameterError("band_hz", band_hz, "must be two frequencies (f_min, f_max) [Hz]")
+    f_lo, f_hi = band_hz
+    if not (0 < f_lo < f_hi <= sample_rate_hz / 2):
+        raise ParameterError("band_hz", band_hz, f"must satisfy 0 < f_min < f_max <= {sample_rate_hz / 2:g} Hz")
+    if duration_s * f_lo < 1:
+        raise ParameterError("--duration", duration_s, f"must be at least 1/f_min = {1 / f_lo:g} s for the band")
+    if "wheelset_delays" not in system.metadata:
+        raise ParameterError(
+            "system", system.name, "must be a full vehicle (antibend.model.vehicle.build_vehicle_system)"
+        )
+    weighting = get_weighting(weighting) if isinstance(weighting, str) else weighting
+    outputs = default_outputs(system) if outputs is None else tuple(outputs)
+    v = float(speed_m_per_s)
+    dt = 1.0 / sample_rate_hz
+    profile = random_profile(track, v * duration_s, v * dt, (v / f_hi, v / f_lo), seed, amplitudes)
+    delays = np.asarray(system.metadata["wheelset_delays"], float)
+    u = np.column_stack([profile.elevation(lag=d) for d in delays])
+    # EN 12299's Wb rides along for N_MVZ when another weighting is asked for.
+    weightings = [weighting] + ([] if weighting.name == N_MVZ_WEIGHTING else [get_weighting(N_MVZ_WEIGHTING)])
+    ad, bd, cd, dd, _ = signal.cont2discrete(weighted_state_space(system, outputs, weightings), dt, method="foh")
+    n_steps = u.shape[0]
+    # Periodic steady state: x0 = Ad^N x0 + x_N, with x_N the state after one period from rest.
+    # lstsq: a body decoupled from the inputs (e.g. bars on zero-stiffness fastenings) has free
+    # rigid modes (eigenvalue 1 of Ad) that stay at rest; the minimum-norm solution keeps them there.
+    # The states span many scales (displacements, velocities, filter states): the system is
+    # equilibrated first (its condition number falls from ~1e8), which makes the run periodic to
+    # ~1e-10 of the accelerations instead of ~1e-7.
+    x_end = _final_state(ad, bd, u)
+    p = np.eye(ad.shape[0]) - np.linalg.matrix_power(ad, n_steps)
+    rows = 1.0 / np.sqrt(np.maximum(np.abs(p).max(axis=1), np.finfo(float).tiny))
+    cols = 1.0 / np.sqrt(np.maximum(np.abs(p).max(axis=0), np.finfo(float).tiny))
+    x0 = cols * scipy.linalg.lstsq(rows[:, None] * p * cols[None, :], rows * x_end)[0]
+    y, _ = _recursion(ad, bd, cd, dd, u, x0, progress)
+    m = len(outputs)
+    return TimeDomainResult(
+        np.arange(n_steps) * dt,
+        y[:, :m],
+        y[:, m : 2 * m],
+        y[:, -m:],
+        outputs,
+        v,
+        track.name,
+        weighting.name,
+        float(sample_rate_hz),
+        profile,
+        {"system": system.name, "band_hz": (float(f_lo), float(f_hi))},
+    )
