@@ -290,10 +290,12 @@ def test_parse_grid_values():
 def test_cli_names_a_missing_extra(tmp_path, capsys, monkeypatch):
     import sys
 
-    monkeypatch.setitem(sys.modules, "xarray", None)  # import xarray now raises ImportError
-    assert main(["sweep", "--grid", "fastening.vertical_stiffness=1:2:2", "--out", str(tmp_path / "s.nc")]) == 2
+    monkeypatch.setitem(sys.modules, "distributed", None)  # import distributed now raises ImportError
+    out = str(tmp_path / "s.nc")
+    argv = ["sweep", "--grid", "fastening.vertical_stiffness=1:2:2", "--scheduler", "tcp://127.0.0.1:1", "--out", out]
+    assert main(argv) == 2
     err = capsys.readouterr().err
-    assert "antibend[sweep]" in err and err.count("\n") == 1
+    assert err == "antibend: error: --scheduler needs the optional package distributed: pip install 'antibend[sweep]'\n"
 
 
 def test_fe_sweep_over_bar_length_keeps_one_size(vehicle):
