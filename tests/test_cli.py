@@ -169,7 +169,7 @@ def test_study_outside_its_range_is_one_line(capsys, tmp_path):
     )
     errors = [line for line in err.splitlines() if "error" in line]
     assert code == 2 and len(errors) == 1 and "fourth resonance" in errors[0] and "Traceback" not in err
-    assert not any(out.iterdir())
+    assert not out.exists()  # staged: a failed run creates nothing
 
 
 def test_atomic_write_gives_the_usual_file_mode(tmp_path):

@@ -6,6 +6,7 @@ Each command lives in its own module and registers itself on :data:`cli`;
 
 from __future__ import annotations
 
+import signal
 import sys
 
 import click
@@ -23,6 +24,7 @@ def main(argv: list[str] | None = None) -> int:
     """Run the CLI with ``argv`` (default ``sys.argv[1:]``); return the exit status."""
     from threadpoolctl import threadpool_limits
 
+    previous = _interrupt_on_sigterm()
     try:
         # Every command works on small dense matrices (or splits the work itself): BLAS threads
         # would only contend, and on a busy machine they slow such solves by an order of magnitude.
@@ -46,7 +48,22 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     except BrokenPipeError:
         return 1
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
     return 0
+
+
+def _raise_interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
+def _interrupt_on_sigterm():
+    """Treat SIGTERM (what ``timeout`` and schedulers send) as Ctrl-C, so outputs are cleaned up; the old handler."""
+    try:
+        return signal.signal(signal.SIGTERM, _raise_interrupt)
+    except ValueError:  # not the main thread: leave signals alone
+        return None
 
 
 def _entry() -> None:  # console script

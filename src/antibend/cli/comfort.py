@@ -11,7 +11,7 @@ import click
 import numpy as np
 
 from antibend.model.arrangements import BARS_VARIANTS
-from antibend.output.files import atomic_write, ensure_writable_dir
+from antibend.output.files import atomic_write, check_output_folder, staged_folder
 from antibend.parameters import ParameterError
 
 from .common import cli, fidelity_options, parameter_options
@@ -100,7 +100,7 @@ def comfort(vehicle, model, speeds, track, bars_variants, weighting, time_domain
     if time_domain and duration < 10:
         raise ParameterError("--duration", duration, "must be at least 10 s (two 5-s blocks of the N_MVZ percentile)")
     variants = tuple(dict.fromkeys(bars_variants)) or BARS_VARIANTS
-    out_dir = ensure_writable_dir(out)
+    check_output_folder(out)
 
     from antibend.studies.comfort import comfort_study
 
@@ -121,7 +121,9 @@ def comfort(vehicle, model, speeds, track, bars_variants, weighting, time_domain
     finally:
         if bar is not None:
             bar.close()
-    _write(study, out_dir)
+    with staged_folder(out) as stage:
+        _write(study, stage)
+    out_dir = Path(out)
     click.echo(
         f"wrote {out_dir / 'comfort.csv'}, {out_dir / 'report.md'} and the plots ({spectrum.name}, {weight.name})"
     )

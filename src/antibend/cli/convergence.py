@@ -8,7 +8,7 @@ from pathlib import Path
 
 import click
 
-from antibend.output.files import atomic_write, ensure_writable_dir
+from antibend.output.files import atomic_write, check_output_folder, staged_folder
 
 from .common import cli, parameter_options
 
@@ -186,17 +186,19 @@ def convergence(vehicle, out, studies):
     from antibend.output.tables import csv_text
     from antibend.studies.convergence import CONVERGENCE_STUDIES, case_summary, convergence_study, study_cases
 
-    folder = Path(ensure_writable_dir(out))
+    check_output_folder(out)
     start = time.perf_counter()
     cases = study_cases(vehicle, [s.replace("-", " ") for s in studies] or CONVERGENCE_STUDIES)
     result = convergence_study(vehicle, cases, progress=lambda m: click.echo(f"  {m}", err=True))
     summary = case_summary(result)
     elapsed = time.perf_counter() - start
     rows, orders = result.to_pandas()
-    atomic_write(folder / "convergence.csv", rows.to_csv(index=False, float_format="%.12g"))
-    atomic_write(folder / "orders.csv", orders.to_csv(index=False, float_format="%.6g"))
     header = list(summary[0]) if summary else []
-    atomic_write(folder / "summary.csv", csv_text(header, [[s[k] for k in header] for s in summary]))
-    save_png(convergence_figure(result), folder / "convergence.png")
-    atomic_write(folder / "convergence.md", convergence_markdown(vehicle, result, summary, elapsed))
+    with staged_folder(out) as stage:
+        atomic_write(stage / "convergence.csv", rows.to_csv(index=False, float_format="%.12g"))
+        atomic_write(stage / "orders.csv", orders.to_csv(index=False, float_format="%.6g"))
+        atomic_write(stage / "summary.csv", csv_text(header, [[s[k] for k in header] for s in summary]))
+        save_png(convergence_figure(result), stage / "convergence.png")
+        atomic_write(stage / "convergence.md", convergence_markdown(vehicle, result, summary, elapsed))
+    folder = Path(out)
     click.echo(f"wrote {folder}/convergence.md, convergence.png and the tables in {elapsed:.1f} s")

@@ -13,7 +13,7 @@ import numpy as np
 from antibend.analysis.frf import frequency_response
 from antibend.analysis.modes import natural_modes
 from antibend.model.bodies import Point
-from antibend.output.files import atomic_write, ensure_writable_dir, ensure_writable_file
+from antibend.output.files import atomic_write, check_output_folder, ensure_writable_file, staged_folder
 from antibend.parameters import ParameterError, parameter_keys
 
 from .common import bars_option, cli, fidelity_options, parameter_options
@@ -150,9 +150,10 @@ def reproduce(vehicle, model, out):
     """Run every study of the article and write figures, tables and report.md."""
     from antibend.output.report import reproduce as run
 
-    ensure_writable_dir(out)
+    check_output_folder(out)
     start = time.perf_counter()
-    run(vehicle, out, model, progress=lambda m: click.echo(f"  {m}", err=True))
+    with staged_folder(out) as folder:
+        run(vehicle, folder, model, progress=lambda m: click.echo(f"  {m}", err=True))
     click.echo(f"wrote {out}/report.md and the figures in {time.perf_counter() - start:.1f} s")
 
 

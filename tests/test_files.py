@@ -1,0 +1,63 @@
+"""Outputs are never damaged: staged folders swap in whole or not at all."""
+
+import pytest
+
+from antibend.output.files import TMP_PREFIX, atomic_write, check_output_folder, staged_folder
+from antibend.parameters import ParameterError
+
+
+def _tree(folder):
+    return {p.name: p.read_text() for p in folder.iterdir()}
+
+
+def test_a_staged_folder_replaces_the_old_one_whole(tmp_path):
+    out = tmp_path / "run"
+    out.mkdir()
+    atomic_write(out / "old.txt", "old")
+    with staged_folder(out) as stage:
+        atomic_write(stage / "new.txt", "new")
+        assert _tree(out) == {"old.txt": "old"}  # nothing visible before the swap
+    assert _tree(out) == {"new.txt": "new"}
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(TMP_PREFIX)]
+
+
+@pytest.mark.parametrize("fault", [KeyboardInterrupt, OSError, RuntimeError])
+def test_an_interrupted_run_leaves_the_previous_folder_exactly_as_it_was(tmp_path, fault):
+    out = tmp_path / "run"
+    out.mkdir()
+    atomic_write(out / "a.csv", "1,2\n")
+    with pytest.raises(fault), staged_folder(out) as stage:
+        atomic_write(stage / "a.csv", "half")
+        raise fault
+    assert _tree(out) == {"a.csv": "1,2\n"}
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(TMP_PREFIX)]
+
+
+def test_stale_temporaries_of_a_killed_run_are_removed(tmp_path):
+    (tmp_path / f"{TMP_PREFIX}run.abc").mkdir()
+    (tmp_path / f"{TMP_PREFIX}run.abc" / "x").write_text("x")
+    (tmp_path / f"{TMP_PREFIX}run.old.def").write_text("x")
+    (tmp_path / f"{TMP_PREFIX}other.ghi").write_text("kept: another output's")
+    with staged_folder(tmp_path / "run") as stage:
+        (stage / "done").write_text("")
+    names = sorted(p.name for p in tmp_path.iterdir())
+    assert names == [f"{TMP_PREFIX}other.ghi", "run"]
+
+
+@pytest.mark.parametrize("kind", ["file", "link", "missing parent", "empty"])
+def test_an_output_folder_that_is_not_a_folder_is_refused_before_anything_is_written(tmp_path, kind):
+    target = tmp_path / "x"
+    if kind == "file":
+        target.write_text("keep")
+    elif kind == "link":
+        (tmp_path / "real").mkdir()
+        target.symlink_to(tmp_path / "real")
+    elif kind == "missing parent":
+        target = tmp_path / "no" / "x"
+    else:
+        target = ""
+    before = sorted(p.name for p in tmp_path.iterdir())
+    with pytest.raises(ParameterError) as err:
+        check_output_folder(target)
+    assert err.value.key == "--out"
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
