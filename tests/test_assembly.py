@@ -201,7 +201,10 @@ def test_static_response_follows_the_bogies(values, bars, excitation):
     l1, l2 = v.support_positions
     xs = [v.carbody.length / 2] + ([l2 + v.bars.length / 2] if bars == "beam" else [])
     expected = [z2 + (z1 - z2) * (x - x2) / (x1 - x2) for x in xs]
-    np.testing.assert_allclose(h, expected, rtol=1e-7, atol=1e-9)
+    # The static solve K q = f is accurate to its forward-error bound n·κ(K)·eps (Higham, Accuracy and
+    # Stability of Numerical Algorithms, 2002, §7.1); stiff fastenings on a soft suspension reach κ ~ 1e8.
+    bound = s.n_dof * np.linalg.cond(s.stiffness) * np.finfo(float).eps
+    np.testing.assert_allclose(h, expected, rtol=1e-7, atol=max(1e-9, bound))
 
 
 @settings(max_examples=30, deadline=None)
