@@ -87,7 +87,17 @@ def test_modes_labels_and_symmetry(vehicle):
     assert modes.label[:4] == ("carbody bounce", "carbody pitch", "carbody bending", "bars bounce")
     assert modes.symmetry[:4] == ("symmetric", "antisymmetric", "symmetric", "symmetric")
     df = modes.to_pandas()
-    assert list(df.columns) == ["natural_frequency_hz", "damped_frequency_hz", "damping_ratio", "symmetry", "label"]
+    assert list(df.columns[:8]) == [
+        "natural_frequency_hz",
+        "damped_frequency_hz",
+        "damping_ratio",
+        "symmetry",
+        "label",
+        "mixed",
+        "carbody_bending_share",
+        "share carbody bounce",
+    ]
+    assert [c for c in df.columns[7:]] == [f"share {c}" for c in modes.character_names]
     assert len(df) == len(modes)
 
 

@@ -22,7 +22,11 @@ def test_modes_json_fields(capsys):
     doc = json.loads(out)
     assert doc["bars"] == "beam" and doc["fidelity"] == "paper"
     fields = {"natural_frequency_hz", "damped_frequency_hz", "damping_ratio", "symmetry", "label"}
+    fields |= {"mixed", "carbody_bending_share", "energy_shares"}
     assert all(set(m) == fields for m in doc["modes"])
+    # Each mode's kinetic-energy shares sum to one (those below 1e-6 are left out of the JSON).
+    assert all(abs(sum(m["energy_shares"].values()) - 1) < 1e-4 for m in doc["modes"])
+    assert doc["mixed_threshold"] == 0.5
     assert [m["label"] for m in doc["modes"]][:3] == ["carbody bounce", "carbody pitch", "carbody bending"]
     assert {m["symmetry"] for m in doc["modes"]} == {"symmetric", "antisymmetric"}
 

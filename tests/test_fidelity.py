@@ -125,12 +125,24 @@ def test_modal_with_one_mode_is_the_article_model(bars):
 def test_modal_eigenvalues_decrease_with_nested_bases():
     """Rayleigh–Ritz on nested bases: adding modes can only lower every (sorted) eigenvalue."""
     v = reference_vehicle()
-    previous = None
+    previous = previous_tol = None
     for n in (1, 2, 3, 5, 8):
-        w = natural_modes(build_system(v, "beam", "modal", modes=n, damped=False)).natural_frequency_hz
+        system = build_system(v, "beam", "modal", modes=n, damped=False)
+        modes = natural_modes(system)
+        w, phi = modes.natural_frequency_hz, np.abs(modes.shapes)
+        # Rounding of each Rayleigh quotient phi'K phi / phi'M phi: n eps times the ratio of the sum of
+        # |terms| to the sum (Higham, Accuracy and Stability of Numerical Algorithms, 2002, §3.1); the
+        # stiff fastening terms cancel in K (~1e4 for the bounce): the floor on which an eigenvalue that
+        # the added (orthogonal) shapes leave unchanged can move.
+        k, m = np.abs(system.stiffness), np.abs(system.mass)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            kk = np.einsum("ir,ij,jr->r", phi, k, phi) / np.einsum(
+                "ir,ij,jr->r", modes.shapes, system.stiffness, modes.shapes
+            )
+        tol = len(w) * np.finfo(float).eps * (np.abs(kk) + np.einsum("ir,ij,jr->r", phi, m, phi))
         if previous is not None:
-            assert np.all(w[: len(previous)] <= previous * (1 + 1e-12))
-        previous = w
+            assert np.all(w[: len(previous)] <= previous * (1 + tol[: len(previous)] + previous_tol))
+        previous, previous_tol = w, tol
 
 
 @pytest.mark.parametrize("bars", ["spring", "beam"])

@@ -19,8 +19,9 @@ from antibend.parameters.config import update_vehicle
 from antibend.parameters.presets import reference_vehicle
 from antibend.studies.article import with_fastening
 
+GRID_KZ_MAX = 1e11
 GRID = [
-    "fastening.vertical_stiffness=1e4:1e11:6:log",
+    f"fastening.vertical_stiffness=1e4:{GRID_KZ_MAX:g}:6:log",
     "fastening.longitudinal_factor=0.5:5:3",
     "bars.length=5.28:8.48:3",
 ]
@@ -107,11 +108,14 @@ def test_sweep_equals_single_design_runs(vehicle, result):
     for idx in _sample(result):
         system = build_system(update_vehicle(vehicle, _design(result, idx)), "beam")
         modes = natural_modes(system)
-        # natural_modes's plain eigh carries ~eps·ω_max²/ω² (1.4e-9 at 100 GN/m); the sweep refines by
-        # Rayleigh quotients, so the two agree to that, and the damped poles to ~1e-10.
-        np.testing.assert_allclose(result.natural_frequency_hz[idx], modes.natural_frequency_hz, rtol=1e-8)
-        np.testing.assert_allclose(result.damped_frequency_hz[idx], modes.damped_frequency_hz, rtol=1e-9)
-        np.testing.assert_allclose(result.damping_ratio[idx], modes.damping_ratio, rtol=1e-8)
+        # One implementation (Rayleigh-refined eigh, balanced state, pairing) on matrices assembled two
+        # ways: the sweep's scaled parts and the builder's sum differ by rounding, eps × the stiffest
+        # fastening over the suspension (the terms that cancel in a low mode's K φ): ~2e-11 here.
+        rtol = np.finfo(float).eps * GRID_KZ_MAX / vehicle.suspension.vertical_stiffness
+        np.testing.assert_allclose(result.natural_frequency_hz[idx], modes.natural_frequency_hz, rtol=rtol)
+        np.testing.assert_allclose(result.damped_frequency_hz[idx], modes.damped_frequency_hz, rtol=rtol)
+        # zeta = -Re s/|s|: the same absolute error (relative to |s|), not relative to a small zeta.
+        np.testing.assert_allclose(result.damping_ratio[idx], modes.damping_ratio, rtol=0, atol=rtol)
         assert list(result.label_of(idx)) == list(modes.label)
         peak = carbody_bending_peak(system)
         assert result.peak_frequency_hz[idx] == pytest.approx(peak.frequency_hz, rel=1e-10)
@@ -340,19 +344,34 @@ def test_damped_sweep_with_a_free_body_is_a_one_line_error(capsys, tmp_path):
     assert not list(tmp_path.iterdir())
 
 
+def _brent_bending_peak(system):
+    """The carbody bending peak by a second method: every maximum of |H_c| by Brent's method on
+    d|H|²/dω over a pole-dense grid (response_peaks), the nearest to the mode's damped frequency
+    within PEAK_WINDOW half-bandwidths; None if there is none."""
+    from antibend.analysis.peaks import PEAK_WINDOW, response_peaks
+
+    modes = natural_modes(system)
+    i = modes.find("carbody bending")
+    fd, zeta = modes.damped_frequency_hz[i], modes.damping_ratio[i]
+    half = fd * zeta / np.sqrt(1 - zeta**2)
+    peaks = response_peaks(system, "carbody centre", f_min=0.1, f_max=max(100.0, 2 * fd))
+    near = [p for p in peaks if abs(p.frequency_hz - fd) <= PEAK_WINDOW * half + 1e-12 * fd]
+    return min(near, key=lambda p: abs(p.frequency_hz - fd)) if near else None
+
+
 def test_heavily_damped_bending_peak_is_not_taken_from_another_mode(vehicle, monkeypatch):
     """With heavy structural damping the bending maximum may vanish; the bounce peak must never stand
     in, and where Newton from the pole fails the bracketing scan must still find what Brent finds."""
-    import antibend.analysis.sweep.solve as sweep_module
+    import antibend.analysis.peaks as peaks_module
 
     bracketed = []
-    original = sweep_module._bracketed_peak
+    original = peaks_module._bracketed_peak
 
     def counting(poles, residues, w0, width):
         bracketed.append(len(w0))
         return original(poles, residues, w0, width)
 
-    monkeypatch.setattr(sweep_module, "_bracketed_peak", counting)
+    monkeypatch.setattr(peaks_module, "_bracketed_peak", counting)
     v = update_vehicle(vehicle, {"carbody.material_damping": 0.0187})
     res = sweep(v, ["fastening.vertical_stiffness=1e7:1e10:25:log"])
     assert sum(bracketed) > 0  # the grid reaches designs where Newton alone fails
@@ -360,11 +379,13 @@ def test_heavily_damped_bending_peak_is_not_taken_from_another_mode(vehicle, mon
     for i, kz in enumerate(res.axes[0].values):
         system = build_system(with_fastening(v, vertical_stiffness=kz), "beam")
         got = res.peak_frequency_hz[i]
-        try:
-            ref = carbody_bending_peak(system).frequency_hz
-        except ModeNotFound:
+        ref = _brent_bending_peak(system)
+        if ref is None:
             assert np.isnan(got), kz
+            with pytest.raises(ModeNotFound):
+                carbody_bending_peak(system)
             continue
-        assert got == pytest.approx(ref, rel=1e-10), kz
+        assert got == pytest.approx(ref.frequency_hz, rel=1e-10), kz
+        assert res.peak_magnitude[i] == pytest.approx(ref.magnitude, rel=1e-12), kz
         found += 1
     assert 0 < found < res.axes[0].size  # both outcomes occur on this grid

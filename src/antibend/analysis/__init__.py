@@ -10,7 +10,7 @@
 
 from antibend.analysis.frf import FRF_METHODS, excitation_vector, frequency_response
 from antibend.analysis.modal import PoleResidue, modal_transfer, pole_residue
-from antibend.analysis.modes import natural_modes, state_space_poles
+from antibend.analysis.modes import natural_modes
 from antibend.analysis.peaks import PEAK_WINDOW, carbody_bending_peak, response_peaks
 from antibend.analysis.results import FrequencyResponse, ModeNotFound, Modes, Peak
 
@@ -29,5 +29,4 @@ __all__ = [
     "natural_modes",
     "pole_residue",
     "response_peaks",
-    "state_space_poles",
 ]

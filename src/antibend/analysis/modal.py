@@ -51,11 +51,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 
+from antibend.analysis.modes import balanced_state_matrix, undamped_modes
 from antibend.model.system import System
 
-__all__ = ["PoleResidue", "modal_transfer", "pole_residue", "undamped_modes"]
+__all__ = ["PoleResidue", "modal_transfer", "pole_residue"]
 
 #: Frequencies per evaluation chunk (keeps the work arrays in cache).
 CHUNK_FREQUENCIES = 4096
@@ -233,32 +233,13 @@ class PoleResidue:
         return h, dh, d2h
 
 
-def undamped_modes(m, k) -> tuple[np.ndarray, np.ndarray]:
-    """Undamped ``omega_n**2`` and mass-normalised modes, eigenvalues refined by Rayleigh quotients.
-
-    The eigenvalues of ``eigh`` carry an absolute error of order ``eps * max(omega**2)``,
-    large for the low modes of a model with stiff connections (a 10 GN/m fastening
-    gives ~1e-9 relative on the bounce mode); the Rayleigh quotient of the computed
-    vector is accurate to second order in the vector's error (~1e-12).
-    """
-    _, phi = scipy.linalg.eigh(k, m)
-    mm = np.einsum("ir,ij,jr->r", phi, m, phi)
-    kk = np.einsum("ir,ij,jr->r", phi, k, phi)
-    return kk / mm, phi / np.sqrt(mm)
-
-
 def _balanced_state(m, c, k):
     """Undamped modes and the balanced modal state matrix; None if a mode has zero frequency."""
-    w2, phi = undamped_modes(m, k)
-    if w2.min() <= 1e-12 * max(w2.max(), 1.0):
+    omega, phi = undamped_modes(m[None], k[None])
+    omega, phi = omega[0], phi[0]
+    if omega.min() ** 2 <= 1e-12 * max(omega.max() ** 2, 1.0):
         return None
-    omega = np.sqrt(w2)
-    n = len(omega)
-    a = np.zeros((2 * n, 2 * n))
-    a[:n, n:] = np.diag(omega)
-    a[n:, :n] = -np.diag(omega)
-    a[n:, n:] = -(phi.T @ c @ phi)
-    return omega, phi, a
+    return omega, phi, balanced_state_matrix(omega[None], (phi.T @ c @ phi)[None])[0]
 
 
 def pole_residue(system: System, rows: np.ndarray, u: np.ndarray) -> PoleResidue:
@@ -286,8 +267,8 @@ def pole_residue(system: System, rows: np.ndarray, u: np.ndarray) -> PoleResidue
     b0 = system.input_stiffness @ u
     b1 = system.input_damping @ u
     if not np.any(c) and not np.any(b1):
-        w2, phi = undamped_modes(m, k)
-        omega_n = np.sqrt(np.clip(w2, 0.0, None))
+        omega_n, phi = undamped_modes(m[None], k[None])
+        omega_n, phi = omega_n[0], phi[0]
         gain = (rows @ phi).T * (phi.T @ b0)[:, None]
         poles = np.concatenate([1j * omega_n, -1j * omega_n])
         # 1/(wn^2 + s^2) = [1/(s - i wn) - 1/(s + i wn)] / (2 i wn)
@@ -315,8 +296,7 @@ def pole_residue(system: System, rows: np.ndarray, u: np.ndarray) -> PoleResidue
         out = rows @ v[:n]
         force0 = w[:, n:] @ (minv @ b0)
         force1 = w[:, n:] @ (minv @ b1)
-        w2 = scipy.linalg.eigh(k, m, eigvals_only=True)
-        omega_n = np.sqrt(np.clip(w2, 0.0, None))
+        omega_n = undamped_modes(m[None], k[None])[0][0]
     residues = (out * (force0 + lam * force1)[None, :]).T
     error = float(np.abs(v @ w - np.eye(2 * n)).max())
     return PoleResidue(lam, residues, False, omega_n, np.zeros((n, rows.shape[0])), error)

@@ -1,108 +1,280 @@
-r"""Undamped modes and damped poles of an assembled :class:`~antibend.model.System`.
+r"""Undamped modes and damped poles: one batched implementation for one design or a stack.
 
-:func:`natural_modes` solves ``K φ = ω² M φ`` and pairs each mode with the damped
-pole of the first-order model whose eigenvector matches it best, with symmetry
-and an energy-based label.
+The undamped modes solve :math:`K\phi = \omega^2 M\phi`: with :math:`M = LL^T` and
+:math:`T = L^{-T}`, :func:`numpy.linalg.eigh` of :math:`T^T K T` gives
+:math:`y` and :math:`\phi = T y`, and each frequency is then refined by the Rayleigh
+quotient :math:`\phi^T K\phi / \phi^T M\phi` (accurate to second order in the
+vector's error, where the eigenvalue itself carries :math:`\sim\epsilon\,\omega_{max}^2`:
+4e-9 relative on the bounce mode of a 100 GN/m fastening).
+
+The damped poles are the eigenvalues of the balanced modal state matrix
+(:mod:`antibend.analysis.modal`),
+
+.. math::
+
+    A = \begin{bmatrix} 0 & \Omega \\ -\Omega & -\Phi^T C \Phi \end{bmatrix},
+    \qquad z = [\Omega\eta;\ \dot\eta],
+
+and each undamped mode is paired with the pole whose modal velocity part
+:math:`\dot\eta = \lambda\eta` it dominates (optimal assignment where two modes lead
+on one pole).  An overdamped mode has two real poles, :math:`s_1 s_2 = \omega^2`,
+:math:`s_1 + s_2 = -2\zeta\omega`: the second is the best-matching unassigned real pole.
+
+:func:`natural_modes` is the batch of one of these functions, which the sweeps
+(:mod:`antibend.analysis.sweep`) call on stacks of designs; the character and labels
+come from :mod:`antibend.analysis.character`.
+
+References
+----------
+Ewins, D. J., *Modal Testing: Theory, Practice and Application*, 2nd ed., Research
+Studies Press, 2000, §2.4–2.6; Parlett, B. N., *The Symmetric Eigenvalue Problem*,
+SIAM, 1998, §4.6 (Rayleigh quotient accuracy).
 """
 
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg
-from scipy.optimize import linear_sum_assignment
 
+from antibend.analysis.character import (
+    MIXED_THRESHOLD,
+    character_labels,
+    characters,
+    classify,
+    energy_shares,
+)
 from antibend.analysis.results import Modes
 
 from ..model.system import System
+from ..parameters import ParameterError
 
-__all__ = ["natural_modes", "state_space_poles"]
-
-
-def state_space_poles(system: System) -> tuple[np.ndarray, np.ndarray]:
-    """Poles ``s`` and displacement parts of the eigenvectors of the first-order model."""
-    n = system.n_dof
-    m, c, k = system.mass, system.damping, system.stiffness
-    a = np.zeros((2 * n, 2 * n))
-    a[:n, n:] = np.eye(n)
-    minv = np.linalg.inv(m)
-    a[n:, :n] = -minv @ k
-    a[n:, n:] = -minv @ c
-    s, v = np.linalg.eig(a)
-    return s, v[:n]
+__all__ = [
+    "balanced_state_matrix",
+    "damped_poles",
+    "damping_ratios",
+    "mass_normalisation",
+    "natural_modes",
+    "pair_poles",
+    "refined_modes",
+    "undamped_modes",
+]
 
 
-def _label(system: System, phi: np.ndarray):
-    comps, fractions = [], {}
-    for body in system.free_bodies:
-        cs = body.shape_components(phi[system.slice(body)])
-        comps += cs
-        fractions[body.name] = sum(c.kinetic_energy for c in cs)
-    total = sum(fractions.values()) or 1.0
-    fractions = {b: e / total for b, e in fractions.items()}
-    dominant_body = max(fractions, key=fractions.get)
-    own = [c for c in comps if c.body == dominant_body]
-    shape = max(own, key=lambda c: c.kinetic_energy).shape
-    sym = sum(c.kinetic_energy for c in comps if c.symmetric)
-    anti = sum(c.kinetic_energy for c in comps if not c.symmetric)
-    return f"{dominant_body} {shape}", "symmetric" if sym >= anti else "antisymmetric", fractions
+def mass_normalisation(m: np.ndarray) -> np.ndarray:
+    """``T = L⁻ᵀ`` with ``M = L Lᵀ`` (Cholesky), so that ``Tᵀ M T = I``; stacks (..., n, n)."""
+    return np.swapaxes(np.linalg.inv(np.linalg.cholesky(m)), -1, -2)
 
 
-def natural_modes(system: System) -> Modes:
-    """Undamped modes of ``system`` with their damped poles.
+def refined_modes(t, k_normalised, k, m) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Undamped modes from the mass-normalised stiffness ``Tᵀ K T``, frequencies by Rayleigh quotients.
 
-    Each undamped mode is paired with the damped pole whose eigenvector matches it
-    best (modal assurance criterion weighted by ``M``, optimal assignment).
+    Parameters
+    ----------
+    t : numpy.ndarray
+        ``L⁻ᵀ`` (..., n, n) from :func:`mass_normalisation` (may broadcast).
+    k_normalised : numpy.ndarray
+        ``Tᵀ K T`` (..., n, n) [1/s²].
+    k, m : numpy.ndarray
+        The physical stiffness and mass (..., n, n) [N/m, kg], for the Rayleigh quotients.
+
+    Returns
+    -------
+    omega : numpy.ndarray
+        Natural angular frequencies (..., n) [rad/s], ascending.
+    y : numpy.ndarray
+        Orthonormal eigenvectors of ``Tᵀ K T`` (..., n, n).
+    phi : numpy.ndarray
+        Mass-normalised mode shapes ``T y`` (..., n, n).
+    """
+    _, y = np.linalg.eigh(k_normalised)
+    phi = t @ y
+    kk = (phi * (k @ phi)).sum(axis=-2)
+    mm = (phi * (m @ phi)).sum(axis=-2)
+    omega = np.sqrt(np.clip(kk / mm, 0.0, None))
+    order = np.argsort(omega, axis=-1, kind="stable")  # the quotients may reorder a near-tie
+    y = np.take_along_axis(y, order[..., None, :], axis=-1)
+    return np.take_along_axis(omega, order, axis=-1), y, np.take_along_axis(phi, order[..., None, :], axis=-1)
+
+
+def undamped_modes(m: np.ndarray, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Natural angular frequencies [rad/s] and mass-normalised shapes of stacks ``m``, ``k`` (..., n, n)."""
+    t = mass_normalisation(m)
+    omega, _, phi = refined_modes(t, np.swapaxes(t, -1, -2) @ k @ t, k, m)
+    return omega, phi
+
+
+def balanced_state_matrix(omega: np.ndarray, modal_damping: np.ndarray) -> np.ndarray:
+    """The balanced modal state matrix ``[[0, Ω], [-Ω, -C̃]]`` (..., 2n, 2n).
+
+    Parameters
+    ----------
+    omega : numpy.ndarray
+        Undamped natural angular frequencies (..., n) [rad/s].
+    modal_damping : numpy.ndarray
+        ``C̃ = Φᵀ C Φ`` (..., n, n) [1/s].
+    """
+    n = omega.shape[-1]
+    a = np.zeros((*omega.shape[:-1], 2 * n, 2 * n))
+    idx = np.arange(n)
+    a[..., idx, n + idx] = omega
+    a[..., n + idx, idx] = -omega
+    a[..., n:, n:] = -modal_damping
+    return a
+
+
+def damped_poles(omega: np.ndarray, modal_damping: np.ndarray) -> tuple[np.ndarray, np.ndarray, bool]:
+    """Eigenvalues and eigenvectors of :func:`balanced_state_matrix`, stacks (B, n) and (B, n, n).
+
+    Returns
+    -------
+    lam : numpy.ndarray
+        Poles (B, n_poles) [rad/s]: only the upper of each conjugate pair when every
+        pole of the stack is in such a pair (``paired``), else all 2n.
+    v : numpy.ndarray
+        Eigenvectors (B, 2n, n_poles).
+    paired : bool
+        Whether the lower half-plane conjugates were dropped.
+    """
+    lam, v = np.linalg.eig(balanced_state_matrix(omega, modal_damping))
+    # LAPACK lists a complex pair as (upper, lower) neighbours, the lower the exact conjugate.
+    paired = bool(np.all(lam[:, 1::2] == lam[:, ::2].conj()) and np.all(lam[:, ::2].imag > 0))
+    if paired:
+        lam, v = lam[:, ::2], v[:, :, ::2]
+    return lam, v, paired
+
+
+def pair_poles(lam: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Pair every undamped mode with a damped pole.
+
+    Pole ``j``'s weight on mode ``r`` is ``|η̇_r|² / Σ|η̇|²`` of its velocity part (its
+    displacement part for a pole at zero); each mode takes the pole it weighs most on,
+    by optimal assignment in a design where two modes would take one pole.
+
+    Parameters
+    ----------
+    lam, v : numpy.ndarray
+        From :func:`damped_poles` (B, n_poles), (B, 2n, n_poles).
+
+    Returns
+    -------
+    s : numpy.ndarray
+        The pole of each mode (B, n) [rad/s].
+    partner : numpy.ndarray
+        Real part of the second real pole of an overdamped mode, else NaN (B, n) [rad/s].
+    choice : numpy.ndarray
+        Index into ``lam`` of each mode's pole (B, n).
+    """
+    from scipy.optimize import linear_sum_assignment
+
+    n = v.shape[1] // 2
+    still = np.abs(lam) <= 1e-12 * np.maximum(1.0, np.abs(lam).max(axis=1, keepdims=True))
+    x = np.where(still[:, None, :], v[:, :n, :], v[:, n:, :])
+    eta2 = x.real**2 + x.imag**2
+    keep = lam.imag >= -1e-12 * np.maximum(1.0, np.abs(lam))
+    total = eta2.sum(axis=1, keepdims=True)
+    mac = np.where(keep[:, None, :], eta2 / np.where(total > 0, total, 1.0), -1.0)
+    choice = mac.argmax(axis=2)
+    srt = np.sort(choice, axis=1)
+    for b in np.flatnonzero(np.any(srt[:, 1:] == srt[:, :-1], axis=1)):  # a tie: optimal assignment
+        cols = np.flatnonzero(keep[b])
+        r, cc = linear_sum_assignment(-mac[b][:, cols])
+        choice[b, r] = cols[cc]
+    s = np.take_along_axis(lam, choice, axis=1)
+    partner = np.full(s.shape, np.nan)
+    real_assigned = (s.imag == 0) & ~np.take_along_axis(still, choice, axis=1)
+    for b in np.flatnonzero(real_assigned.any(axis=1)):  # overdamped modes: rare, a loop
+        used = set(choice[b].tolist())
+        spare = [j for j in np.flatnonzero(keep[b] & (lam[b].imag == 0) & ~still[b]) if j not in used]
+        for i in np.flatnonzero(real_assigned[b]):
+            if not spare:
+                break
+            j = spare.pop(int(np.argmax(mac[b, i, spare])))
+            partner[b, i] = lam[b, j].real
+    return s, partner, choice
+
+
+def damping_ratios(s: np.ndarray, partner: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Damped angular frequencies ``|Im s|`` [rad/s] and damping ratios [-] of paired poles (B, n).
+
+    ``ζ = -Re s/|s|``; for an overdamped mode ``ζ = -(s₁ + s₂)/(2√(s₁s₂))``; NaN at a pole at zero.
+    """
+    mag = np.abs(s)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        zeta = np.where(mag > 1e-9 * np.maximum(1.0, mag.max(axis=1, keepdims=True)), -s.real / mag, np.nan)
+        over = np.isfinite(partner) & (s.real * partner > 0)
+        zeta = np.where(over, -(s.real + partner) / (2 * np.sqrt(np.abs(s.real * partner))), zeta)
+    return np.abs(s.imag), zeta
+
+
+def natural_modes(system: System, *, threshold: float = MIXED_THRESHOLD) -> Modes:
+    """Undamped modes of ``system`` with their damped poles, energy shares and labels.
+
+    The batch of one of :func:`refined_modes`, :func:`damped_poles`, :func:`pair_poles`
+    and :mod:`antibend.analysis.character`, as a sweep computes them for every design.
 
     Parameters
     ----------
     system : System
         The assembled model.
+    threshold : float
+        Mixed threshold [-] (:data:`antibend.analysis.character.MIXED_THRESHOLD`).
 
     Returns
     -------
     Modes
         Ascending in undamped natural frequency.
+
+    Examples
+    --------
+    >>> from antibend import build_system, reference_vehicle
+    >>> modes = natural_modes(build_system(reference_vehicle(), bars="none"))
+    >>> modes.label[:3]
+    ('carbody bounce', 'carbody pitch', 'carbody bending')
     """
-    m, k, c = system.mass, system.stiffness, system.damping
-    w2, phi = scipy.linalg.eigh(k, m)
-    omega = np.sqrt(np.clip(w2, 0.0, None))
-    n = len(omega)
+    if not isinstance(system, System):
+        raise ParameterError(
+            "system", type(system).__name__, "an assembled System, e.g. antibend.build_system(vehicle)"
+        )
+    m, k, c = system.mass[None], system.stiffness[None], system.damping[None]
+    t = mass_normalisation(m)
+    omega, _, phi = refined_modes(t, np.swapaxes(t, -1, -2) @ k @ t, k, m)
     if not np.any(c):
-        fd, zeta = omega.copy(), np.where(omega > 0, 0.0, np.nan)
+        fd, zeta = omega, np.where(omega > 0, 0.0, np.nan)
     else:
-        s, psi = state_space_poles(system)
-        keep = s.imag >= -1e-12 * np.maximum(1.0, np.abs(s))
-        s, psi = s[keep], psi[:, keep]
-        mphi = phi.T @ m
-        num = np.abs(mphi @ psi) ** 2
-        den = np.real(np.einsum("ij,ik,kj->j", psi.conj(), m, psi))[None, :] * np.ones((n, 1))
-        mac = num / np.where(den > 0, den, 1.0)
-        rows, cols = linear_sum_assignment(-mac)
-        order = np.empty(n, int)
-        order[rows] = cols
-        s_kept, s = s, s[order]
-        fd = np.abs(s.imag)
-        mag = np.abs(s)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            zeta = np.where(mag > 1e-9 * max(1.0, mag.max()), -s.real / mag, np.nan)
-        # An overdamped mode has two real poles with s1 s2 = w^2, s1 + s2 = -2 zeta w: pair the
-        # one assigned above with the best-matching unassigned real pole.
-        spare = [j for j in np.flatnonzero(s_kept.imag == 0) if j not in set(cols)]
-        for i in np.flatnonzero((s.imag == 0) & (omega > 0)):
-            if not spare:
-                break
-            j = spare.pop(int(np.argmax(mac[i, spare])))
-            if s[i].real * s_kept[j].real > 0:
-                zeta[i] = -(s[i].real + s_kept[j].real) / (2 * np.sqrt(s[i].real * s_kept[j].real))
-    labels, syms, fracs = zip(*(_label(system, phi[:, i]) for i in range(n)))
+        lam, v, _ = damped_poles(omega, np.swapaxes(phi, -1, -2) @ c @ phi)
+        s, partner, _ = pair_poles(lam, v)
+        fd, zeta = damping_ratios(s, partner)
+    chars = characters(system)
+    shares = energy_shares(chars.projector @ phi[0])
+    kind = classify(shares, threshold)
+    body_share = np.stack([shares[:, chars.body == ib].sum(axis=1) for ib in range(len(chars.body_names))], axis=1)
+    symmetric = shares @ chars.symmetric.astype(float) >= 0.5
     return Modes(
-        natural_frequency_hz=omega / (2 * np.pi),
-        damped_frequency_hz=fd / (2 * np.pi),
-        damping_ratio=zeta,
-        symmetry=tuple(syms),
-        label=tuple(labels),
-        shapes=phi,
-        kinetic_energy_fraction=tuple(fracs),
+        natural_frequency_hz=omega[0] / (2 * np.pi),
+        damped_frequency_hz=fd[0] / (2 * np.pi),
+        damping_ratio=zeta[0],
+        symmetry=tuple("symmetric" if sym else "antisymmetric" for sym in symmetric),
+        label=tuple(character_labels(kind, chars.names).tolist()),
+        shapes=phi[0],
+        kinetic_energy_fraction=tuple(dict(zip(chars.body_names, map(float, row))) for row in body_share),
         coordinate_names=tuple(system.coordinate_names),
         system_name=system.name,
+        character_names=chars.names,
+        energy_shares=shares,
+        primary=kind.primary,
+        secondary=kind.secondary,
+        mixed=kind.mixed,
+        shape_coordinates=(chars.projector @ phi[0]).T,
+        body_points=_body_points(system),
     )
+
+
+def _body_points(system: System) -> tuple:
+    """Per free body: name, sample positions [m] and the displacement rows there (for plots)."""
+    out = []
+    for body in system.free_bodies:
+        length = float(getattr(body, "length", 0.0) or 0.0)
+        x = np.linspace(0.0, length, 41) if length > 0 else np.zeros(1)
+        rows = np.zeros((len(x), system.n_dof))
+        rows[:, system.slice(body)] = body.displacement_rows(x)
+        out.append((body.name, x, rows))
+    return tuple(out)

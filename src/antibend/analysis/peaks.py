@@ -10,13 +10,14 @@ import numpy as np
 from scipy.optimize import brentq
 
 from antibend.analysis.frf import _resolve_points, _response_and_slope, _transfer_by, excitation_vector
+from antibend.analysis.modal import pole_residue
 from antibend.analysis.modes import natural_modes
 from antibend.analysis.results import ModeNotFound, Peak
 
 from ..model.system import System
 from ..parameters import ParameterError
 
-__all__ = ["PEAK_WINDOW", "carbody_bending_peak", "response_peaks"]
+__all__ = ["PEAK_WINDOW", "carbody_bending_peak", "mode_peaks", "response_peaks"]
 
 
 def response_peaks(
@@ -87,29 +88,149 @@ def response_peaks(
 #: An isolated base-excited mode peaks within 0.16 |Re s| of Im s even at zeta = 0.5.
 PEAK_WINDOW = 1.0
 
+#: Points per window of the bracketing scan (as dense as the grid of :func:`response_peaks`:
+#: 10 per half-bandwidth).
+_SCAN_POINTS = 21
 
-def carbody_bending_peak(system: System) -> Peak:
-    """The peak of the carbody-centre FRF belonging to the carbody bending mode.
 
-    The mode is the lowest labelled ``carbody bending``; its peak is the FRF
-    maximum (exact, by root-finding) nearest to its damped frequency, within
-    :data:`PEAK_WINDOW` half-bandwidths of it.
+def _response(poles, residues, w):
+    """``H``, ``dH/dω`` and ``d²H/dω²`` of the pole–residue form at ``w`` (one per design)."""
+    d = 1.0 / (1j * w[:, None] - poles)
+    t1 = d * residues
+    t2 = t1 * d
+    one = np.ones(poles.shape[1])  # sums as products: much faster than .sum over a short axis
+    return t1 @ one, -1j * (t2 @ one), -2 * ((t2 * d) @ one)
+
+
+def _slope(poles, residues, w):
+    """``d|H|²/dω / 2`` and its derivative at ``w``, and ``|H|``."""
+    h, dh, d2h = _response(poles, residues, w)
+    return np.real(np.conj(h) * dh), np.abs(dh) ** 2 + np.real(np.conj(h) * d2h), np.abs(h)
+
+
+def _newton_peak(poles, residues, w0, width, iterations=8):
+    """Stationary point of |H|² reached from ``w0`` (vectorised Newton, steps ≤ ``width``); NaN
+    where it has not converged to a maximum within ``iterations``."""
+    w = w0.copy()
+    active = np.arange(len(w))  # designs still moving
+    for _ in range(iterations):
+        g, gp, _ = _slope(poles[active], residues[active], w[active])
+        step = np.where(gp < 0, -g / np.where(gp < 0, gp, -1.0), np.sign(g) * width[active])
+        step = np.clip(step, -width[active], width[active])
+        w[active] += step
+        active = active[np.abs(step) > 1e-14 * np.abs(w[active])]
+        if not len(active):
+            break
+    g, gp, mag = _slope(poles, residues, w)
+    ok = (gp < 0) & (np.abs(g) <= 1e-8 * np.abs(gp) * np.abs(w))
+    return np.where(ok, w, np.nan), np.where(ok, mag, np.nan)
+
+
+def _bracketed_peak(poles, residues, w0, width):
+    """The maximum of |H| nearest ``w0`` within ``w0 ± width``: a scan of the slope's sign
+    brackets each maximum, then Newton steps kept inside the bracket (else bisection)."""
+    grid = w0[:, None] + width[:, None] * np.linspace(-1.0, 1.0, _SCAN_POINTS)
+    b, p = grid.shape
+    g = _slope(np.repeat(poles, p, axis=0), np.repeat(residues, p, axis=0), grid.ravel())[0].reshape(b, p)
+    falls = (g[:, :-1] > 0) & (g[:, 1:] <= 0)
+    middle = 0.5 * (grid[:, :-1] + grid[:, 1:])
+    distance = np.where(falls, np.abs(middle - w0[:, None]), np.inf)
+    i = distance.argmin(axis=1)
+    found = np.isfinite(distance[np.arange(b), i])
+    lo, hi = grid[np.arange(b), i], grid[np.arange(b), i + 1]
+    w = 0.5 * (lo + hi)
+    for _ in range(100):
+        gw, gp, _ = _slope(poles, residues, w)
+        lo, hi = np.where(gw > 0, w, lo), np.where(gw > 0, hi, w)
+        newton = w - gw / np.where(gp < 0, gp, -1.0)
+        w_new = np.where((gp < 0) & (newton > lo) & (newton < hi), newton, 0.5 * (lo + hi))
+        settled = (np.abs(w_new - w) <= 1e-14 * w) | (hi - lo <= 1e-13 * hi) | ~found
+        w = w_new
+        if np.all(settled):
+            break
+    mag = _slope(poles, residues, w)[2]
+    return np.where(found, w, np.nan), np.where(found, mag, np.nan)
+
+
+def mode_peaks(poles: np.ndarray, residues: np.ndarray, pole: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    r"""The peak of each design's mode: the maximum of :math:`|H|` in the mode's window, batched.
+
+    The window of a damped pole :math:`s` is :math:`\mathrm{Im}\,s \pm`
+    :data:`PEAK_WINDOW` :math:`|\mathrm{Re}\,s|`; the peak is the root of
+    :math:`d|H|^2/d\omega` nearest :math:`\mathrm{Im}\,s` in it.  A vectorised Newton
+    iteration from the pole finds it in a few steps; where it does not land in the
+    window (heavy damping, a maximum outside it) a bracketing scan of the window
+    decides (10 points per half-bandwidth), then safeguarded Newton steps.
+
+    Parameters
+    ----------
+    poles, residues : numpy.ndarray
+        Pole–residue form :math:`H(i\omega) = \sum_k R_k/(i\omega - \lambda_k)` of each design
+        (B, n_poles) [rad/s, output unit · rad/s].
+    pole : numpy.ndarray
+        The damped pole of each design's mode (B,) [rad/s].
+
+    Returns
+    -------
+    omega : numpy.ndarray
+        Peak angular frequencies (B,) [rad/s]; NaN where the window has no maximum or the
+        mode is overdamped (a real pole).
+    magnitude : numpy.ndarray
+        :math:`|H|` there (B,).
+    """
+    pole = np.asarray(pole, complex)
+    w0 = np.abs(pole.imag)
+    width = np.maximum(np.abs(pole.real), 1e-9 * np.maximum(w0, 1.0))
+    w = np.full(len(pole), np.nan)
+    mag = np.full(len(pole), np.nan)
+    ok = w0 > 0
+    if not np.any(ok):
+        return w, mag
+    p, r, w0, width = poles[ok], residues[ok], w0[ok], width[ok]
+    wk, mk = _newton_peak(p, r, w0, width)
+    window = PEAK_WINDOW * width
+    retry = ~(np.abs(wk - w0) <= window)  # also NaN
+    if np.any(retry):
+        wk[retry], mk[retry] = _bracketed_peak(p[retry], r[retry], w0[retry], window[retry])
+    w[ok], mag[ok] = wk, mk
+    return w, mag
+
+
+def carbody_bending_peak(system: System, mode: str | int = "carbody bending") -> Peak:
+    """The peak of the carbody-centre FRF belonging to one mode, by default the carbody bending mode.
+
+    The mode is the one :meth:`Modes.find` gives for ``mode`` (or the index ``mode``);
+    its peak is the FRF maximum nearest to its damped frequency within
+    :data:`PEAK_WINDOW` half-bandwidths of it (:func:`mode_peaks`, the batch of one, as
+    a sweep computes it).  Undamped, the peak is the natural frequency, of infinite magnitude.
+
+    Parameters
+    ----------
+    system : System
+        The assembled model.
+    mode : str or int
+        A mode label or character name (``"carbody bending"``) or a mode index.
 
     Raises
     ------
     ModeNotFound
-        No mode is labelled ``carbody bending``, or no maximum lies in its window.
+        No mode carries that label, or no maximum lies in its window.
     """
     modes = natural_modes(system)
-    i = modes.find("carbody bending")
-    target, zeta = modes.damped_frequency_hz[i], np.nan_to_num(modes.damping_ratio[i])
-    # |Re s| from the damped frequency and the damping ratio: Im s = |s| sqrt(1 - zeta^2).
-    half_bandwidth = target * zeta / np.sqrt(1 - zeta**2) if zeta < 1 else np.inf
-    peaks = response_peaks(system, "carbody centre", f_min=0.1, f_max=max(100.0, 2 * target))
-    near = [p for p in peaks if abs(p.frequency_hz - target) <= PEAK_WINDOW * half_bandwidth + 1e-12 * target]
-    if not near or zeta >= 1:
+    i = modes.find(mode) if isinstance(mode, str) else int(mode)
+    name = modes.label[i]
+    if not np.any(system.damping) and not np.any(system.input_damping):
+        return Peak(float(modes.natural_frequency_hz[i]), float("inf"), "carbody centre")
+    u, _ = excitation_vector(system, "symmetric")
+    (pt,), _ = _resolve_points(system, ["carbody centre"])
+    form = pole_residue(system, system.output_rows([pt]), u)
+    zeta = modes.damping_ratio[i]
+    wd = 2 * np.pi * modes.damped_frequency_hz[i]
+    pole = complex(-zeta * wd / np.sqrt(1 - zeta**2), wd) if zeta < 1 else complex(-1.0, 0.0)
+    w, mag = mode_peaks(form.poles[None], form.residues[:, 0][None], np.array([pole]))
+    if not np.isfinite(w[0]):
         raise ModeNotFound(
-            f"|H_c(l_c/2)| has no maximum within {PEAK_WINDOW:g} half-bandwidths of the carbody bending mode "
-            f"({target:.4g} Hz) for these parameters"
+            f"|H_c(l_c/2)| has no maximum within {PEAK_WINDOW:g} half-bandwidths of the {name} mode "
+            f"({modes.damped_frequency_hz[i]:.4g} Hz) for these parameters"
         )
-    return min(near, key=lambda p: abs(p.frequency_hz - target))
+    return Peak(float(w[0] / (2 * np.pi)), float(mag[0]), "carbody centre")

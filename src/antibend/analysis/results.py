@@ -25,7 +25,7 @@ def _finite_or_none(x: float):
     return None if not math.isfinite(x) else float(x)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Modes:
     """Natural and damped modes of a system, ascending in undamped frequency.
 
@@ -38,15 +38,33 @@ class Modes:
     damping_ratio : numpy.ndarray
         Modal damping ratios ``-Re(s)/|s|`` [-] (NaN for a rigid-body mode).
     symmetry : tuple of str
-        ``"symmetric"`` or ``"antisymmetric"``, from the mode shape.
+        ``"symmetric"`` or ``"antisymmetric"``: where most of the kinetic energy is.
     label : tuple of str
-        Dominant body (most kinetic energy) and its dominant shape.
+        Character label, unique within the system: the dominant character
+        (``"carbody bending"``), or for a mixed mode its two leading characters
+        (``"carbody bending + bars bounce"``); see :mod:`antibend.analysis.character`.
     shapes : numpy.ndarray
         Undamped mode shapes (n_dof, n_modes), mass-normalised.
     kinetic_energy_fraction : tuple of dict
         For each mode, the fraction of kinetic energy held by each body.
     coordinate_names : tuple of str
         Names of the rows of ``shapes``.
+    system_name : str
+        The system's description (vehicle, bars, model).
+    character_names : tuple of str
+        The characters, one per body and free–free shape (columns of ``energy_shares``).
+    energy_shares : numpy.ndarray
+        Kinetic-energy share of each character in each mode (n_modes, n_characters) [-].
+    primary, secondary : numpy.ndarray
+        Index into ``character_names`` of each mode's naming character and of its
+        leading other one.
+    mixed : numpy.ndarray
+        True where no character holds more than half of the mode's kinetic energy.
+    shape_coordinates : numpy.ndarray
+        The modes in the characters' shapes, ``(P φ)ᵀ`` (n_modes, n_characters)
+        [sqrt(kg) × shape unit]: mass-weighted, comparable between designs.
+    body_points : tuple
+        Per free body ``(name, x [m], displacement rows)`` for :meth:`plot`.
     """
 
     natural_frequency_hz: np.ndarray
@@ -58,37 +76,90 @@ class Modes:
     kinetic_energy_fraction: tuple[dict, ...]
     coordinate_names: tuple[str, ...] = ()
     system_name: str = ""
+    character_names: tuple[str, ...] = ()
+    energy_shares: np.ndarray | None = None
+    primary: np.ndarray | None = None
+    secondary: np.ndarray | None = None
+    mixed: np.ndarray | None = None
+    shape_coordinates: np.ndarray | None = None
+    body_points: tuple = ()
 
     def __len__(self):
         return len(self.natural_frequency_hz)
 
+    def __repr__(self):
+        head = f"Modes of {self.system_name}" if self.system_name else "Modes"
+        return f"{head} ({len(self)} modes)\n{self.table()}"
+
+    def share(self, character: str) -> np.ndarray:
+        """Kinetic-energy share of ``character`` (e.g. ``"carbody bending"``) in every mode [-]."""
+        if character not in self.character_names:
+            raise ModeNotFound(
+                f"no character {character!r} in this system; the characters are {', '.join(self.character_names)}"
+            )
+        return self.energy_shares[:, self.character_names.index(character)]
+
+    @property
+    def carbody_bending_share(self) -> np.ndarray:
+        """Kinetic-energy share of the carbody's first bending shape in every mode [-]."""
+        return self.share("carbody bending")
+
     def find(self, label: str) -> int:
-        """Index of the lowest mode with ``label``; KeyError if none."""
+        """Index of the mode labelled ``label``, or else of the mixed mode named first by that character.
+
+        Raises
+        ------
+        ModeNotFound
+            No mode carries that label or primary character.
+        """
         for i, lab in enumerate(self.label):
             if lab == label:
                 return i
+        if label in self.character_names:
+            hits = np.flatnonzero(np.asarray(self.primary) == self.character_names.index(label))
+            if len(hits):
+                return int(hits[0])
         raise ModeNotFound(
             f"no mode is labelled {label!r} for these parameters; the labels are {', '.join(self.label)}"
         )
 
     def records(self) -> list[dict]:
-        """One dict per mode with the JSON field names of ``antibend modes --json``."""
-        return [
-            {
+        """One dict per mode with the JSON field names of ``antibend modes --json``.
+
+        ``energy_shares`` maps each character holding at least 1e-6 of the mode's
+        kinetic energy to its share, largest first.
+        """
+        out = []
+        for i in range(len(self)):
+            rec = {
                 "natural_frequency_hz": _finite_or_none(self.natural_frequency_hz[i]),
                 "damped_frequency_hz": _finite_or_none(self.damped_frequency_hz[i]),
                 "damping_ratio": _finite_or_none(self.damping_ratio[i]),
                 "symmetry": self.symmetry[i],
                 "label": self.label[i],
             }
-            for i in range(len(self))
-        ]
+            if self.energy_shares is not None:
+                row = self.energy_shares[i]
+                rec["mixed"] = bool(self.mixed[i])
+                rec["carbody_bending_share"] = (
+                    float(self.carbody_bending_share[i]) if "carbody bending" in self.character_names else None
+                )
+                rec["energy_shares"] = {
+                    self.character_names[j]: float(row[j]) for j in np.argsort(-row, kind="stable") if row[j] >= 1e-6
+                }
+            out.append(rec)
+        return out
 
     def to_pandas(self):
-        """The modes as a :class:`pandas.DataFrame`, one row per mode."""
+        """The modes as a :class:`pandas.DataFrame`, one row per mode, one ``share <character>`` column each."""
         import pandas as pd
 
-        return pd.DataFrame(self.records())
+        frame = pd.DataFrame([{k: v for k, v in r.items() if k != "energy_shares"} for r in self.records()])
+        if self.energy_shares is not None:
+            shares = pd.DataFrame(self.energy_shares, columns=[f"share {c}" for c in self.character_names])
+            frame = pd.concat([frame, shares], axis=1)
+        frame.index = pd.RangeIndex(1, len(self) + 1, name="mode")
+        return frame
 
     def table(self) -> str:
         """A fixed-width text table."""
@@ -101,6 +172,38 @@ class Modes:
                 f"{i:>3}  {r['natural_frequency_hz']:>12.6g}  {fd:>12}  {zeta:>9}  {r['symmetry']:<13}  {r['label']}"
             )
         return "\n".join(lines)
+
+    def plot(self, modes=None, axes=None):
+        """Mode shapes along each body: one panel per body, one curve per mode.
+
+        Parameters
+        ----------
+        modes : sequence of int, optional
+            Indices of the modes to draw (default: the first four).
+        axes : sequence of matplotlib Axes, optional
+            One per free body; created if omitted.
+
+        Returns
+        -------
+        list of matplotlib.axes.Axes
+        """
+        import matplotlib.pyplot as plt
+
+        modes = list(range(min(4, len(self)))) if modes is None else [int(i) for i in modes]
+        bodies = [b for b in self.body_points if len(b[1]) > 1]
+        if axes is None:
+            _, axes = plt.subplots(len(bodies), 1, sharex=True, squeeze=False, figsize=(6, 2.2 * len(bodies)))
+            axes = list(axes[:, 0])
+        scale = {i: max(np.abs(rows @ self.shapes[:, i]).max() for _, _, rows in bodies) or 1.0 for i in modes}
+        for ax, (name, x, rows) in zip(axes, bodies):
+            for i in modes:
+                ax.plot(x, rows @ self.shapes[:, i] / scale[i], label=f"{i + 1}: {self.label[i]}")
+            ax.axhline(0.0, color="0.6", lw=0.6)
+            ax.set_ylabel(f"{name} [-]")
+        axes[-1].set_xlabel("position along the body [m]")
+        axes[0].legend(fontsize="small")
+        axes[0].set_title(f"mode shapes, {self.system_name}" if self.system_name else "mode shapes")
+        return list(axes)
 
 
 @dataclass(frozen=True)

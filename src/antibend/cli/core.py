@@ -10,6 +10,7 @@ from dataclasses import replace
 import click
 import numpy as np
 
+from antibend.analysis.character import MIXED_THRESHOLD
 from antibend.analysis.frf import frequency_response
 from antibend.analysis.modes import natural_modes
 from antibend.model.bodies import Point
@@ -38,6 +39,7 @@ def modes(vehicle, bars, model, as_json, undamped):
             "fidelity": model.fidelity,
             "model": model.description,
             "damped": not undamped,
+            "mixed_threshold": MIXED_THRESHOLD,
             "modes": result.records(),
         }
         click.echo(json.dumps(doc, indent=2))

@@ -134,6 +134,10 @@ class RigidBody(Body):
         x = np.atleast_1d(np.asarray(x, float))
         return np.column_stack([np.zeros_like(x), np.ones_like(x)])
 
+    def shape_projector(self) -> np.ndarray:
+        """Rows ``p_c`` (n_components, n_dof): component ``c`` of ``phi`` holds kinetic energy ``(p_c · phi)²``."""
+        return np.diag(np.sqrt(np.diag(self.mass_matrix())))
+
     def shape_components(self, phi):
         m = np.diag(self.mass_matrix())
         energy = m * np.abs(phi) ** 2

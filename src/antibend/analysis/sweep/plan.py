@@ -33,11 +33,11 @@ Chunks run on one thread per core, or on a dask.distributed cluster
 from __future__ import annotations
 
 import itertools
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from antibend.analysis.character import characters
 from antibend.analysis.sweep.grid import GridAxis
 from antibend.model.arrangements import ModelChoice
 from antibend.parameters import ParameterError, Vehicle
@@ -191,7 +191,7 @@ class SweepPlan:
         the blocks' projectors are those of the base masses, and a component's energy scales
         with its body's mass factor (a body's mass matrix only ever scales as a whole).
     labels : tuple of str
-        Mode labels ("carbody bending", "bars bounce", …).
+        The characters ("carbody bending", "bars bounce", …) of every shape combination.
     bending_label : int
         Index of ``"carbody bending"`` in ``labels`` (-1 if absent).
     n_modes : int
@@ -238,54 +238,12 @@ class SweepPlan:
         return [(g, a, min(a + chunk, n)) for g in range(len(self.parts)) for a in range(0, n, chunk)]
 
 
-# Mode labels without a Python loop over designs ------------------------------------
-def _body_projector(body) -> np.ndarray | None:
-    """Rows ``p_c`` with ``shape_components(phi)[c].kinetic_energy == (p_c · phi)²``, by polarisation.
-
-    Bodies may provide ``shape_projector()`` directly; otherwise the quadratic
-    forms are recovered from ``shape_components`` at unit vectors and their sums,
-    and checked at a random vector.  None if the body's energies are not of that form.
-    """
-    if hasattr(body, "shape_projector"):
-        return body.shape_projector()
-    n = body.n_dof
-    eye = np.eye(n)
-
-    def energies(v):
-        return np.array([c.kinetic_energy for c in body.shape_components(v)])
-
-    diag = np.array([energies(eye[i]) for i in range(n)]).T  # (n_comp, n): p_ci²
-    pairs: dict[int, np.ndarray] = {}
-    p = np.zeros_like(diag)
-    for c in range(len(diag)):
-        i0 = int(np.argmax(diag[c]))
-        if diag[c, i0] <= 0:
-            continue
-        if i0 not in pairs:  # energies at e_i0 + e_i, all components at once
-            pairs[i0] = np.array([energies(eye[i0] + eye[i]) for i in range(n)]).T
-        p0 = math.sqrt(diag[c, i0])
-        p[c] = (pairs[i0][c] - diag[c, i0] - diag[c]) / (2 * p0)
-        p[c, i0] = p0
-    v = np.random.default_rng(0).standard_normal(n)
-    if not np.allclose((p @ v) ** 2, energies(v), rtol=1e-8, atol=1e-12 * max(energies(v).max(), 1e-300)):
-        return None
-    return p
-
-
+# Mode character without a Python loop over designs ------------------------------------
 def _labelling(system):
-    """Projectors over the free coordinates, and the body and label of each component."""
-    rows, bodies, labels = [], [], []
-    for ib, body in enumerate(system.free_bodies):
-        p = _body_projector(body)
-        comps = body.shape_components(np.zeros(body.n_dof))
-        if p is None:
-            return None
-        full = np.zeros((len(p), system.n_dof))
-        full[:, system.slice(body)] = p
-        rows.append(full)
-        bodies += [ib] * len(p)
-        labels += [f"{body.name} {c.shape}" for c in comps]
-    return np.concatenate(rows), np.array(bodies), labels
+    """Projectors over the free coordinates, and the body and name of each character
+    (:func:`antibend.analysis.character.characters`)."""
+    chars = characters(system)
+    return chars.projector, chars.body, list(chars.names)
 
 
 # Planning ------------------------------------------------------------------------------
@@ -375,10 +333,7 @@ def plan_sweep(
             raise ParameterError("--grid", ", ".join(axes[i].key for i in shape), "changes the model's size")
         parts_list.append(parts)
         rows.append(s.output_rows([s.metadata["points"]["carbody centre"]])[0])
-        lab = _labelling(s)
-        if lab is None:
-            raise ParameterError("--fidelity", model.fidelity, "mode labels cannot be computed for this model")
-        labellings.append(lab)
+        labellings.append(_labelling(s))
     kinds = np.array([_KINDS.index(k) for k in sig0[0]])
     mass_part = {src: j for j, (kind, src) in enumerate(zip(sig0[0], sig0[1])) if kind == "mass"}
     body_names = [b.name for b in base.free_bodies]

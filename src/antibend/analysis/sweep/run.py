@@ -14,7 +14,7 @@ from antibend.analysis.sweep.solve import evaluate_chunk
 from antibend.model.arrangements import ModelChoice
 from antibend.parameters import ParameterError, Vehicle, require
 
-__all__ = ["SweepResult", "run_sweep", "sweep"]
+__all__ = ["SweepResult", "label_codes", "run_sweep", "sweep"]
 
 
 @dataclass(frozen=True)
@@ -30,7 +30,14 @@ class SweepResult:
     mode_label : numpy.ndarray
         Index into ``labels`` of each mode's label (grid shape..., n_modes).
     labels : tuple of str
-        Mode labels.
+        Mode labels (:mod:`antibend.analysis.character`: ``"carbody bending"``, or for a
+        mixed mode ``"carbody bending + bars bounce"``), unique within a design.
+    carbody_bending_share : numpy.ndarray
+        Kinetic-energy share of the carbody's first bending shape in each mode (grid shape...,
+        n_modes) [-].
+    mixed : numpy.ndarray
+        True where no character holds more than half of a mode's kinetic energy (grid shape...,
+        n_modes).
     peak_frequency_hz : numpy.ndarray
         Frequency of the carbody-centre FRF peak of the carbody bending mode
         (grid shape) [Hz]; NaN where there is none.
@@ -48,6 +55,8 @@ class SweepResult:
     labels: tuple[str, ...]
     peak_frequency_hz: np.ndarray
     peak_magnitude: np.ndarray
+    carbody_bending_share: np.ndarray | None = None
+    mixed: np.ndarray | None = None
     attrs: dict = field(default_factory=dict)
 
     def to_xarray(self):
@@ -69,6 +78,12 @@ class SweepResult:
                     self.mode_label,
                     {"flag_values": np.arange(len(self.labels), dtype=np.int16), "flag_meanings": flags},
                 ),
+                "carbody_bending_share": (
+                    md,
+                    self.carbody_bending_share,
+                    {"units": "1", "long_name": "kinetic-energy share of carbody bending"},
+                ),
+                "mixed": (md, self.mixed.astype(np.int8), {"long_name": "no character above one half"}),
                 "peak_frequency_hz": (
                     dims,
                     self.peak_frequency_hz,
@@ -88,6 +103,19 @@ class SweepResult:
     def label_of(self, index) -> np.ndarray:
         """The mode labels as strings, for ``mode_label[index]``."""
         return np.asarray(self.labels, dtype=object)[self.mode_label[index]]
+
+
+def label_codes(primary, secondary, mixed, names) -> tuple[np.ndarray, tuple[str, ...]]:
+    """Compact label indices and the labels that occur, from the character indices of modes.
+
+    The labels are those of :func:`antibend.analysis.character.character_labels`.
+    """
+    v = len(names)
+    code = np.where(mixed, v + primary.astype(np.int64) * v + secondary, primary)
+    uniq, inverse = np.unique(code, return_inverse=True)
+    labels = tuple(names[c] if c < v else f"{names[(c - v) // v]} + {names[(c - v) % v]}" for c in uniq.tolist())
+    dtype = np.int16 if len(uniq) < 2**15 else np.int32
+    return inverse.reshape(code.shape).astype(dtype), labels
 
 
 _FIELDS = ("natural_frequency_hz", "damped_frequency_hz", "damping_ratio", "mode_label")
@@ -118,7 +146,10 @@ def run_sweep(
         "natural_frequency_hz": np.full((n_shape, n_scal, nm), np.nan),
         "damped_frequency_hz": np.full((n_shape, n_scal, nm), np.nan),
         "damping_ratio": np.full((n_shape, n_scal, nm), np.nan),
-        "mode_label": np.zeros((n_shape, n_scal, nm), np.int16),
+        "mode_primary": np.zeros((n_shape, n_scal, nm), np.int32),
+        "mode_secondary": np.zeros((n_shape, n_scal, nm), np.int32),
+        "mode_mixed": np.zeros((n_shape, n_scal, nm), bool),
+        "carbody_bending_share": np.full((n_shape, n_scal, nm), np.nan),
         "peak_frequency_hz": np.full((n_shape, n_scal), np.nan),
         "peak_magnitude": np.full((n_shape, n_scal), np.nan),
     }
@@ -165,15 +196,18 @@ def run_sweep(
         arr = arr.reshape(*shape_sizes, *scal_sizes, *extra)
         return np.transpose(arr, [*perm, *range(len(order), len(order) + len(extra))])
 
+    codes, labels = label_codes(flat["mode_primary"], flat["mode_secondary"], flat["mode_mixed"], plan.labels)
     return SweepResult(
         axes=plan.axes,
         natural_frequency_hz=to_grid(flat["natural_frequency_hz"], (nm,)),
         damped_frequency_hz=to_grid(flat["damped_frequency_hz"], (nm,)),
         damping_ratio=to_grid(flat["damping_ratio"], (nm,)),
-        mode_label=to_grid(flat["mode_label"], (nm,)),
-        labels=plan.labels,
+        mode_label=to_grid(codes, (nm,)),
+        labels=labels,
         peak_frequency_hz=to_grid(flat["peak_frequency_hz"], ()),
         peak_magnitude=to_grid(flat["peak_magnitude"], ()),
+        carbody_bending_share=to_grid(flat["carbody_bending_share"], (nm,)),
+        mixed=to_grid(flat["mode_mixed"], (nm,)),
         attrs=dict(plan.description),
     )
 

@@ -1,10 +1,15 @@
-"""One chunk of a sweep: assembly by one matrix product, stacked eigensolves, pairing, labels and peaks."""
+"""One chunk of a sweep: assembly by one matrix product, then the stacked eigensolves, pairing,
+character and peaks of :mod:`antibend.analysis.modes`, :mod:`antibend.analysis.character` and
+:mod:`antibend.analysis.peaks` (the functions :func:`~antibend.analysis.modes.natural_modes` calls
+for one design)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from antibend.analysis.peaks import PEAK_WINDOW
+from antibend.analysis.character import MIXED_THRESHOLD, classify, energy_shares
+from antibend.analysis.modes import damped_poles, damping_ratios, pair_poles, refined_modes
+from antibend.analysis.peaks import mode_peaks
 from antibend.analysis.sweep.plan import Block, SweepPlan
 from antibend.parameters import ParameterError
 
@@ -38,17 +43,15 @@ def _distinct(block: Block, multi, sizes, n: int):
 def _solve_block(block: Block, cu: np.ndarray, damped: bool) -> dict[str, np.ndarray]:
     """Undamped modes, damped poles and carbody-centre residues of one block, for part factors ``cu``.
 
-    Undamped modes: ``M = L Lᵀ``, ``eigh`` of ``K̃ = L⁻¹ K L⁻ᵀ`` (eigenvectors ``y``, shapes
-    ``φ = L⁻ᵀ y``) and Rayleigh quotients ``φᵀKφ / φᵀMφ``, as :mod:`antibend.analysis.modal`; a mass that no
-    design of the chunk changes is factorised once and the parts are transformed instead of the
-    designs.  Damped poles: ``eig`` of the balanced modal state matrix, paired with the modes by
-    MAC.  Returns per design: ``omega`` (B, nb), ``energy`` (B, n_components, nb), and when
-    damped ``s`` (B, nb, the pole of each mode), ``partner`` (the second real pole of an
-    overdamped mode, else NaN) and, if the block carries the output, ``poles`` and
-    ``residues`` (B, 2 nb).
+    Undamped modes: :func:`~antibend.analysis.modes.refined_modes` of ``K̃ = Tᵀ K T`` (``M = L Lᵀ``,
+    ``T = L⁻ᵀ``); a mass that no design of the chunk changes is factorised once and the parts
+    are transformed instead of the designs.  Damped poles:
+    :func:`~antibend.analysis.modes.damped_poles` and :func:`~antibend.analysis.modes.pair_poles`.
+    Returns per design: ``omega`` (B, nb), ``coordinates`` (B, n_components, nb: the modes in the
+    bodies' free–free shapes, ``P φ``), and when damped ``s`` (B, nb, the pole of each mode),
+    ``partner`` (the second real pole of an overdamped mode, else NaN) and, if the block carries
+    the output, ``poles`` and ``residues`` (B, 2 nb).
     """
-    from scipy.optimize import linear_sum_assignment
-
     n = len(block.coords)
     (sel_m, sel_c, sel_k), (mat_m, mat_c, mat_k) = block.parts, block.matrices
     cm = cu[:, sel_m]
@@ -63,17 +66,12 @@ def _solve_block(block: Block, cu: np.ndarray, damped: bool) -> dict[str, np.nda
             return (cu[:, sel] @ parts.reshape(len(sel), n * n)).reshape(-1, n, n)
         return t.transpose(0, 2, 1) @ (cu[:, sel] @ mats).reshape(-1, n, n) @ t
 
-    _, y = np.linalg.eigh(normalised(sel_k, mat_k))
-    # Rayleigh quotients in the physical coordinates: the low modes of a stiff design to ~1e-11,
-    # where eigh's eigenvalues carry ~eps·ω_max²/ω² (4e-9 at 100 GN/m).
-    phi = t @ y
-    kk = (phi * ((cu[:, sel_k] @ mat_k).reshape(-1, n, n) @ phi)).sum(axis=1)
-    omega = np.sqrt(np.clip(kk / (phi * (m @ phi)).sum(axis=1), 0.0, None))
-    out = {"omega": omega, "energy": ((block.projector @ t) @ y) ** 2}
+    omega, y, phi = refined_modes(t, normalised(sel_k, mat_k), (cu[:, sel_k] @ mat_k).reshape(-1, n, n), m)
+    out = {"omega": omega, "coordinates": block.projector @ phi}
     if not damped:
         return out
     if np.any(omega <= 1e-6 * omega.max(axis=1, keepdims=True)):
-        # The balanced state form below has no room for a rigid-body mode.
+        # The balanced state form has no room for a rigid-body mode.
         raise ParameterError(
             "--grid",
             "a design with a free body",
@@ -81,41 +79,10 @@ def _solve_block(block: Block, cu: np.ndarray, damped: bool) -> dict[str, np.nda
             "with --bars beam); start the grid above zero or sweep --undamped",
         )
     ct = y.transpose(0, 2, 1) @ normalised(sel_c, mat_c) @ y
-    a = np.zeros((len(y), 2 * n, 2 * n))
-    idx = np.arange(n)
-    a[:, idx, n + idx] = omega
-    a[:, n + idx, idx] = -omega
-    a[:, n:, n:] = -ct
-    lam, v = np.linalg.eig(a)
-    # LAPACK lists a complex pair as (upper, lower) neighbours, the lower the exact conjugate: when
-    # every pole of the chunk is in such a pair, the upper ones carry everything.
-    paired = bool(np.all(lam[:, 1::2] == lam[:, ::2].conj()) and np.all(lam[:, ::2].imag > 0))
-    if paired:
-        lam, v = lam[:, ::2], v[:, :, ::2]
-    x = v[:, :n, :] / omega[:, :, None]  # modal displacements of each pole
-    eta2 = x.real**2 + x.imag**2
-    keep = lam.imag >= -1e-12 * np.maximum(1.0, np.abs(lam))
-    mac = np.where(keep[:, None, :], eta2 / eta2.sum(axis=1, keepdims=True), -1.0)
-    choice = mac.argmax(axis=2)  # (B, n)
-    srt = np.sort(choice, axis=1)
-    for b in np.flatnonzero(np.any(srt[:, 1:] == srt[:, :-1], axis=1)):  # a tie: optimal assignment
-        cols = np.flatnonzero(keep[b])
-        r, cc = linear_sum_assignment(-mac[b][:, cols])
-        choice[b, r] = cols[cc]
-    s = np.take_along_axis(lam, choice, axis=1)
-    # An overdamped mode has two real poles (s1 s2 = w², s1 + s2 = -2 zeta w): as natural_modes
-    # does, pair the assigned one with the best-matching unassigned real pole (rare: a loop).
-    partner = np.full(s.shape, np.nan)
-    real_assigned = (s.imag == 0) & (omega > 0)
-    for b in np.flatnonzero(real_assigned.any(axis=1)):
-        used = set(choice[b].tolist())
-        spare = [j for j in np.flatnonzero(keep[b] & (lam[b].imag == 0)) if j not in used]
-        for i in np.flatnonzero(real_assigned[b]):
-            if not spare:
-                break
-            j = spare.pop(int(np.argmax(mac[b, i, spare])))
-            partner[b, i] = lam[b, j].real
+    lam, v, paired = damped_poles(omega, ct)
+    s, partner, _ = pair_poles(lam, v)
     out.update(s=s, partner=partner)
+    x = v[:, :n, :] / omega[:, :, None]  # modal displacements of each pole
     out_modal = (block.output @ t)[:, None, :] @ y
     f0 = ((cu[:, sel_k] @ block.forcing[1])[:, None, :] @ t) @ y
     f1 = ((cu[:, sel_c] @ block.forcing[0])[:, None, :] @ t) @ y
@@ -135,87 +102,21 @@ def _solve_block(block: Block, cu: np.ndarray, damped: bool) -> dict[str, np.nda
     return out
 
 
-def _response(poles, residues, w):
-    """``H``, ``dH/dω`` and ``d²H/dω²`` of the pole–residue form at ``w`` (one per design)."""
-    d = 1.0 / (1j * w[:, None] - poles)
-    t1 = d * residues
-    t2 = t1 * d
-    one = np.ones(poles.shape[1])  # sums as products: much faster than .sum over a short axis
-    return t1 @ one, -1j * (t2 @ one), -2 * ((t2 * d) @ one)
+def evaluate_chunk(plan: SweepPlan, task: tuple[int, int, int], detail: bool = False) -> dict[str, np.ndarray]:
+    """Modes, character and peak of the designs of one task (see :meth:`SweepPlan.tasks`).
 
-
-def _slope(poles, residues, w):
-    """``d|H|²/dω / 2`` and its derivative at ``w``, and ``|H|``."""
-    h, dh, d2h = _response(poles, residues, w)
-    return np.real(np.conj(h) * dh), np.abs(dh) ** 2 + np.real(np.conj(h) * d2h), np.abs(h)
-
-
-def _newton_peak(poles, residues, w0, width, iterations=8):
-    """Stationary point of |H|² reached from ``w0`` (vectorised Newton, steps ≤ ``width``); NaN
-    where it has not converged to a maximum within ``iterations``."""
-    w = w0.copy()
-    active = np.arange(len(w))  # designs still moving
-    for _ in range(iterations):
-        g, gp, _ = _slope(poles[active], residues[active], w[active])
-        step = np.where(gp < 0, -g / np.where(gp < 0, gp, -1.0), np.sign(g) * width[active])
-        step = np.clip(step, -width[active], width[active])
-        w[active] += step
-        active = active[np.abs(step) > 1e-14 * np.abs(w[active])]
-        if not len(active):
-            break
-    g, gp, mag = _slope(poles, residues, w)
-    ok = (gp < 0) & (np.abs(g) <= 1e-8 * np.abs(gp) * np.abs(w))
-    return np.where(ok, w, np.nan), np.where(ok, mag, np.nan)
-
-
-#: Points per window of the bracketing scan (as dense as the single-design grid of
-#: :func:`antibend.analysis.peaks.response_peaks`: 10 per half-bandwidth).
-_SCAN_POINTS = 21
-
-
-def _bracketed_peak(poles, residues, w0, width):
-    """The maximum of |H| nearest ``w0`` within ``w0 ± width``: a scan of the slope's sign
-    brackets each maximum, then Newton steps kept inside the bracket (else bisection)."""
-    grid = w0[:, None] + width[:, None] * np.linspace(-1.0, 1.0, _SCAN_POINTS)
-    b, p = grid.shape
-    g = _slope(np.repeat(poles, p, axis=0), np.repeat(residues, p, axis=0), grid.ravel())[0].reshape(b, p)
-    falls = (g[:, :-1] > 0) & (g[:, 1:] <= 0)
-    middle = 0.5 * (grid[:, :-1] + grid[:, 1:])
-    distance = np.where(falls, np.abs(middle - w0[:, None]), np.inf)
-    i = distance.argmin(axis=1)
-    found = np.isfinite(distance[np.arange(b), i])
-    lo, hi = grid[np.arange(b), i], grid[np.arange(b), i + 1]
-    w = 0.5 * (lo + hi)
-    for _ in range(100):
-        gw, gp, _ = _slope(poles, residues, w)
-        lo, hi = np.where(gw > 0, w, lo), np.where(gw > 0, hi, w)
-        newton = w - gw / np.where(gp < 0, gp, -1.0)
-        w_new = np.where((gp < 0) & (newton > lo) & (newton < hi), newton, 0.5 * (lo + hi))
-        settled = (np.abs(w_new - w) <= 1e-14 * w) | (hi - lo <= 1e-13 * hi) | ~found
-        w = w_new
-        if np.all(settled):
-            break
-    mag = _slope(poles, residues, w)[2]
-    return np.where(found, w, np.nan), np.where(found, mag, np.nan)
-
-
-def _bending_peak(poles, residues, w0, width):
-    """The carbody bending peak of :func:`antibend.analysis.peaks.carbody_bending_peak`, per design: a
-    maximum of |H| within ``PEAK_WINDOW`` × ``width`` of ``w0``; NaN where there is none.
-
-    Newton from the damped pole finds it in a few steps; where it does not (heavy damping,
-    a maximum outside the window) a bracketing scan of the window decides.
+    Parameters
+    ----------
+    plan : SweepPlan
+        The sweep.
+    task : tuple of int
+        ``(shape combination, first design, last design + 1)``.
+    detail : bool
+        Also return, for all modes: ``coordinates`` (B, n_modes, n_characters, the modes in the
+        characters' shapes, indexed like ``plan.labels``), ``pole`` (B, n_modes) and the
+        carbody-centre pole–residue form ``poles``, ``residues`` (B, n_poles) — what
+        :mod:`antibend.analysis.tracking` needs.
     """
-    w, mag = _newton_peak(poles, residues, w0, width)
-    window = PEAK_WINDOW * width
-    retry = ~(np.abs(w - w0) <= window)  # also NaN
-    if np.any(retry):
-        w[retry], mag[retry] = _bracketed_peak(poles[retry], residues[retry], w0[retry], window[retry])
-    return w, mag
-
-
-def evaluate_chunk(plan: SweepPlan, task: tuple[int, int, int]) -> dict[str, np.ndarray]:
-    """Modes and peak of the designs of one task (see :meth:`SweepPlan.tasks`)."""
     g, start, stop = task
     coef = _coefficients(plan, start, stop)
     bsz = len(coef)
@@ -235,55 +136,55 @@ def evaluate_chunk(plan: SweepPlan, task: tuple[int, int, int]) -> dict[str, np.
 
     poles = [r["poles"] for r in solved if "poles" in r]
     residues = [r["residues"] for r in solved if "residues" in r]
-    omega, energy = joined("omega"), joined("energy", axis=2)
-    if damped:
-        s, partner = joined("s"), joined("partner")
+    omega, coords = joined("omega"), joined("coordinates", axis=2)
     order = np.argsort(omega, axis=1, kind="stable")
     omega = np.take_along_axis(omega, order, axis=1)
-    # Labels: dominant body by kinetic energy, then its dominant shape; a component's energy
-    # scales with its body's mass factor (the projectors are those of the base masses).
-    energy *= coef[:, plan.component_mass_part[g], None]
-    comp_body, comp_label = plan.component_body[g], plan.component_label[g]
-    n_bodies = comp_body.max() + 1
-    body_energy = np.stack([energy[:, comp_body == ib].sum(axis=1) for ib in range(n_bodies)], axis=1)
-    dominant = body_energy.argmax(axis=1)  # (B, n_modes)
-    masked = np.where(comp_body[None, :, None] == dominant[:, None, :], energy, -1.0)
-    label = np.take_along_axis(comp_label[masked.argmax(axis=1)], order, axis=1)
+    # Character: a component's amplitude scales with the square root of its body's mass factor
+    # (the blocks' projectors are those of the base masses; a body's mass only ever scales as a whole).
+    coords = coords * np.sqrt(coef[:, plan.component_mass_part[g], None])
+    coords = np.take_along_axis(coords, order[:, None, :], axis=2)
+    # Onto the plan's characters (a FE mesh may have more components for a longer bar).
+    full = np.zeros((bsz, len(plan.labels), coords.shape[2]))
+    np.add.at(full, (slice(None), plan.component_label[g]), coords)
+    shares = energy_shares(full)  # (B, n_modes, n_characters)
+    kind = classify(shares, MIXED_THRESHOLD)
     if damped:
+        s, partner = joined("s"), joined("partner")
         s = np.take_along_axis(s, order, axis=1)
-        fd = np.abs(s.imag) / (2 * np.pi)
-        mag = np.abs(s)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            zeta = np.where(mag > 1e-9 * np.maximum(1.0, mag.max(axis=1, keepdims=True)), -s.real / mag, np.nan)
-            partner = np.take_along_axis(partner, order, axis=1)
-            over = np.isfinite(partner) & (s.real * partner > 0)
-            zeta = np.where(over, -(s.real + partner) / (2 * np.sqrt(np.abs(s.real * partner))), zeta)
+        wd, zeta = damping_ratios(s, np.take_along_axis(partner, order, axis=1))
+        fd = wd / (2 * np.pi)
     else:
+        s = 1j * omega
         fd = omega / (2 * np.pi)
         zeta = np.where(omega > 0, 0.0, np.nan)
-    # The carbody bending peak.
-    is_bending = label == plan.bending_label
+    # The carbody bending peak: the mode whose primary character is the carbody bending.
+    is_bending = kind.primary == plan.bending_label
     has = is_bending.any(axis=1)
     r_b = is_bending.argmax(axis=1)
     rows_b = np.arange(bsz)
+    peak_w = np.full(bsz, np.nan)
+    peak_mag = np.full(bsz, np.nan)
     if not damped:
         peak_w = np.where(has, omega[rows_b, r_b], np.nan)
         peak_mag = np.where(has, np.inf, np.nan)
     elif poles:
-        pole = s[rows_b, r_b]
-        width = np.maximum(np.abs(pole.real), 1e-9)
-        peak_w = np.full(bsz, np.nan)
-        peak_mag = np.full(bsz, np.nan)
-        lam_all, res_all = np.concatenate(poles, axis=1)[has], np.concatenate(residues, axis=1)[has]
-        peak_w[has], peak_mag[has] = _bending_peak(lam_all, res_all, np.abs(pole.imag[has]), width[has])
-    else:
-        peak_w = peak_mag = np.full(bsz, np.nan)
+        lam_all, res_all = np.concatenate(poles, axis=1), np.concatenate(residues, axis=1)
+        peak_w[has], peak_mag[has] = mode_peaks(lam_all[has], res_all[has], s[rows_b, r_b][has])
     nm = plan.n_modes
-    return {
+    bending = plan.bending_label
+    out = {
         "natural_frequency_hz": omega[:, :nm] / (2 * np.pi),
         "damped_frequency_hz": fd[:, :nm],
         "damping_ratio": zeta[:, :nm],
-        "mode_label": label[:, :nm].astype(np.int16),
+        "mode_primary": kind.primary[:, :nm].astype(np.int32),
+        "mode_secondary": kind.secondary[:, :nm].astype(np.int32),
+        "mode_mixed": kind.mixed[:, :nm],
+        "carbody_bending_share": shares[:, :nm, bending] if bending >= 0 else np.full((bsz, nm), np.nan),
         "peak_frequency_hz": peak_w / (2 * np.pi),
         "peak_magnitude": peak_mag,
     }
+    if detail:
+        out.update(coordinates=np.swapaxes(full, 1, 2), pole=s)
+        if damped and poles:
+            out.update(poles=np.concatenate(poles, axis=1), residues=np.concatenate(residues, axis=1))
+    return out
