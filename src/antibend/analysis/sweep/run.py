@@ -14,7 +14,7 @@ from antibend.analysis.sweep.solve import evaluate_chunk
 from antibend.model.arrangements import ModelChoice
 from antibend.parameters import ParameterError, Vehicle, require
 
-__all__ = ["SweepResult", "label_codes", "run_sweep", "sweep"]
+__all__ = ["SweepResult", "evaluate_plan", "label_codes", "run_sweep", "sweep"]
 
 
 @dataclass(frozen=True)
@@ -118,7 +118,76 @@ def label_codes(primary, secondary, mixed, names) -> tuple[np.ndarray, tuple[str
     return inverse.reshape(code.shape).astype(dtype), labels
 
 
-_FIELDS = ("natural_frequency_hz", "damped_frequency_hz", "damping_ratio", "mode_label")
+def evaluate_plan(
+    plan: SweepPlan,
+    *,
+    chunk: int = DEFAULT_CHUNK,
+    scheduler: str | None = None,
+    progress=None,
+    workers: int | None = None,
+    detail: bool = False,
+) -> dict[str, np.ndarray]:
+    """Every design of ``plan`` through :func:`~antibend.analysis.sweep.solve.evaluate_chunk`, in grid order.
+
+    Locally the chunks run on ``workers`` threads (default: one per core); with
+    ``scheduler`` on that dask.distributed cluster.  Returns each field of
+    :func:`~antibend.analysis.sweep.solve.evaluate_chunk` (``detail`` included) with the grid's
+    shape in front of its own.
+    """
+    # Bound the work arrays: ~_STATE_ENTRIES state-matrix entries per chunk (a few hundred MB in all).
+    chunk = max(1, min(chunk, _STATE_ENTRIES // (2 * plan.n_dof) ** 2))
+    tasks = plan.tasks(chunk)
+    n_scal = plan.n_scaling_designs
+    n_shape = len(plan.parts)
+    flat: dict[str, np.ndarray] = {}
+
+    def store(task, res):
+        g, a, b = task
+        for name, arr in res.items():
+            if name not in flat:
+                fill = np.nan if np.issubdtype(arr.dtype, np.inexact) else 0
+                flat[name] = np.full((n_shape, n_scal, *arr.shape[1:]), fill, dtype=arr.dtype)
+            flat[name][g, a:b] = arr
+        if progress is not None:
+            progress(b - a)
+
+    if scheduler is None:
+        # numpy's stacked LAPACK calls release the GIL: chunks run on ``workers`` threads.
+        workers = max(1, min(workers or os.cpu_count() or 1, len(tasks)))
+        if workers == 1:
+            for task in tasks:
+                store(task, evaluate_chunk(plan, task, detail))
+        else:
+            from threadpoolctl import threadpool_limits
+
+            # The chunks are the parallelism: BLAS threads inside each would only oversubscribe.
+            with threadpool_limits(1), ThreadPoolExecutor(workers) as pool:
+                for task, res in zip(tasks, pool.map(lambda t: evaluate_chunk(plan, t, detail), tasks)):
+                    store(task, res)
+    else:
+        distributed = require("distributed", "scheduler", "sweep")
+        Client, as_completed = distributed.Client, distributed.as_completed
+        try:
+            client = Client(scheduler, timeout="4s")
+        except (OSError, TimeoutError, ValueError) as err:
+            raise ParameterError("--scheduler", scheduler, f"no dask scheduler answers there ({err})") from None
+        with client:
+            shared = client.scatter(plan, broadcast=True)
+            futures = {client.submit(evaluate_chunk, shared, t, detail, pure=False): t for t in tasks}
+            for fut in as_completed(futures):
+                store(futures[fut], fut.result())
+    # (shape combos, scaling designs) -> grid order
+    shape_sizes = [plan.axes[i].size for i in plan.shape_axes]
+    scal_sizes = [plan.axes[i].size for i in plan.scaling_axes]
+    order = list(plan.shape_axes) + list(plan.scaling_axes)
+    perm = np.argsort(order)
+
+    def to_grid(arr):
+        extra = arr.shape[2:]
+        arr = arr.reshape(*shape_sizes, *scal_sizes, *extra)
+        return np.transpose(arr, [*perm, *range(len(order), len(order) + len(extra))])
+
+    return {name: to_grid(arr) for name, arr in flat.items()}
 
 
 def run_sweep(
@@ -136,78 +205,19 @@ def run_sweep(
     ``progress`` is a callable taking the number of designs just finished (e.g. a
     tqdm bar's ``update``), or None.
     """
-    # Bound the work arrays: ~_STATE_ENTRIES state-matrix entries per chunk (a few hundred MB in all).
-    chunk = max(1, min(chunk, _STATE_ENTRIES // (2 * plan.n_dof) ** 2))
-    tasks = plan.tasks(chunk)
-    n_scal = plan.n_scaling_designs
-    n_shape = len(plan.parts)
-    nm = plan.n_modes
-    flat = {
-        "natural_frequency_hz": np.full((n_shape, n_scal, nm), np.nan),
-        "damped_frequency_hz": np.full((n_shape, n_scal, nm), np.nan),
-        "damping_ratio": np.full((n_shape, n_scal, nm), np.nan),
-        "mode_primary": np.zeros((n_shape, n_scal, nm), np.int32),
-        "mode_secondary": np.zeros((n_shape, n_scal, nm), np.int32),
-        "mode_mixed": np.zeros((n_shape, n_scal, nm), bool),
-        "carbody_bending_share": np.full((n_shape, n_scal, nm), np.nan),
-        "peak_frequency_hz": np.full((n_shape, n_scal), np.nan),
-        "peak_magnitude": np.full((n_shape, n_scal), np.nan),
-    }
-
-    def store(task, res):
-        g, a, b = task
-        for name, arr in res.items():
-            flat[name][g, a:b] = arr
-        if progress is not None:
-            progress(b - a)
-
-    if scheduler is None:
-        # numpy's stacked LAPACK calls release the GIL: chunks run on ``workers`` threads.
-        workers = max(1, min(workers or os.cpu_count() or 1, len(tasks)))
-        if workers == 1:
-            for task in tasks:
-                store(task, evaluate_chunk(plan, task))
-        else:
-            from threadpoolctl import threadpool_limits
-
-            # The chunks are the parallelism: BLAS threads inside each would only oversubscribe.
-            with threadpool_limits(1), ThreadPoolExecutor(workers) as pool:
-                for task, res in zip(tasks, pool.map(lambda t: evaluate_chunk(plan, t), tasks)):
-                    store(task, res)
-    else:
-        distributed = require("distributed", "scheduler", "sweep")
-        Client, as_completed = distributed.Client, distributed.as_completed
-        try:
-            client = Client(scheduler, timeout="4s")
-        except (OSError, TimeoutError, ValueError) as err:
-            raise ParameterError("--scheduler", scheduler, f"no dask scheduler answers there ({err})") from None
-        with client:
-            shared = client.scatter(plan, broadcast=True)
-            futures = {client.submit(evaluate_chunk, shared, t, pure=False): t for t in tasks}
-            for fut in as_completed(futures):
-                store(futures[fut], fut.result())
-    # (shape combos, scaling designs) -> grid order
-    shape_sizes = [plan.axes[i].size for i in plan.shape_axes]
-    scal_sizes = [plan.axes[i].size for i in plan.scaling_axes]
-    order = list(plan.shape_axes) + list(plan.scaling_axes)
-    perm = np.argsort(order)
-
-    def to_grid(arr, extra):
-        arr = arr.reshape(*shape_sizes, *scal_sizes, *extra)
-        return np.transpose(arr, [*perm, *range(len(order), len(order) + len(extra))])
-
-    codes, labels = label_codes(flat["mode_primary"], flat["mode_secondary"], flat["mode_mixed"], plan.labels)
+    res = evaluate_plan(plan, chunk=chunk, scheduler=scheduler, progress=progress, workers=workers)
+    codes, labels = label_codes(res["mode_primary"], res["mode_secondary"], res["mode_mixed"], plan.labels)
     return SweepResult(
         axes=plan.axes,
-        natural_frequency_hz=to_grid(flat["natural_frequency_hz"], (nm,)),
-        damped_frequency_hz=to_grid(flat["damped_frequency_hz"], (nm,)),
-        damping_ratio=to_grid(flat["damping_ratio"], (nm,)),
-        mode_label=to_grid(codes, (nm,)),
+        natural_frequency_hz=res["natural_frequency_hz"],
+        damped_frequency_hz=res["damped_frequency_hz"],
+        damping_ratio=res["damping_ratio"],
+        mode_label=codes,
         labels=labels,
-        peak_frequency_hz=to_grid(flat["peak_frequency_hz"], ()),
-        peak_magnitude=to_grid(flat["peak_magnitude"], ()),
-        carbody_bending_share=to_grid(flat["carbody_bending_share"], (nm,)),
-        mixed=to_grid(flat["mode_mixed"], (nm,)),
+        peak_frequency_hz=res["peak_frequency_hz"],
+        peak_magnitude=res["peak_magnitude"],
+        carbody_bending_share=res["carbody_bending_share"],
+        mixed=res["mode_mixed"],
         attrs=dict(plan.description),
     )
 
