@@ -27,6 +27,10 @@ Comparisons
     Craig–Bampton model), against the same loop on the full FE model (on 5
     designs, scaled).
 
+(e) ``antibend reproduce`` (article's model and the converged FE model), and the
+    branch tracking of its parameter studies in both models: Table 3 along K (one line
+    per k_z) and along k_z (K = ∞), the bar-length study along the length (K = 2, 5).
+
 Time is wall-clock (best of the repeats for the short runs); peak memory is the
 peak of Python-traced allocations (``tracemalloc``, which numpy reports to) in a
 separate run of the same size.
@@ -36,11 +40,13 @@ from __future__ import annotations
 
 import argparse
 import gc
+import math
 import os
 import platform
 import sys
 import time
 import tracemalloc
+from functools import partial
 
 import numpy as np
 
@@ -209,10 +215,10 @@ def bench_peaks(quick):
         certified.append(bool(mags[1] >= mags[0] and mags[1] >= mags[2]))
     header()
     row("ours: sweep (vectorised Newton)", 20, t_sw, mem_sw, t_sw / 20, "(plan + solve, 20 designs)")
-    row("ours: carbody_bending_peak (Brent)", 20, t_br, mem_br, t_sw / 20, "(modes + all peaks, one by one)")
+    row("ours: carbody_bending_peak", 20, t_br, mem_br, t_sw / 20, "(one design at a time)")
     row("10 µHz grid scan (direct solve)", 20, t_sc, mem_sc, t_sw / 20, f"({n_scan} points in ±2 bandwidths windows)")
     print(
-        f"  {'k_z N/m':>10} {'K':>5} {'ours Hz':>18} {'scan − ours µHz':>16} {'Brent − ours µHz':>17} {'±1 µHz max?':>12}"
+        f"  {'k_z N/m':>10} {'K':>5} {'ours Hz':>18} {'scan − ours µHz':>16} {'single − ours µHz':>17} {'±1 µHz max?':>12}"
     )
     for (kz, factor), a, b, cert, fbr in zip(
         [(kz, fa) for kz in STIFF_FASTENINGS for fa in LONGITUDINAL_FACTORS], f_sw, f_sc, certified, f_br
@@ -279,6 +285,54 @@ def bench_sweep(quick, fe):
     print(f"  target: ≤ {60 if fe else 10} s (got {t:.1f} s for {n} designs, best of 2 runs)")
 
 
+def bench_reproduce(quick):
+    print("\n(e) antibend reproduce (article's model + converged FE), and the branch tracking of its studies")
+    import tempfile
+
+    from antibend.analysis.sweep import GridAxis as Axis
+    from antibend.analysis.tracking import track_branches
+    from antibend.cli import main as cli_main
+    from antibend.model.arrangements import ModelChoice
+    from antibend.studies.article import BAR_LENGTH_FACTORS, BAR_LENGTH_FASTENING, BAR_LENGTHS
+
+    with tempfile.TemporaryDirectory() as tmp:
+        t_rep, mem_rep, code = measure(lambda: cli_main(["reproduce", "--out", os.path.join(tmp, "r")]))
+    vehicle = reference_vehicle()
+    inf = with_fastening(vehicle, longitudinal_factor=math.inf)
+    length_base = with_fastening(vehicle, vertical_stiffness=BAR_LENGTH_FASTENING)
+    studies = [
+        (
+            "Table 3 along K",
+            vehicle,
+            "fastening.longitudinal_factor",
+            sorted(LONGITUDINAL_FACTORS),
+            [Axis("fastening.vertical_stiffness", np.array(STIFF_FASTENINGS))],
+        ),
+        ("Table 3 along k_z", inf, "fastening.vertical_stiffness", sorted(STIFF_FASTENINGS, reverse=True), []),
+        (
+            "bar length",
+            length_base,
+            "bars.length",
+            list(BAR_LENGTHS),
+            [Axis("fastening.longitudinal_factor", np.array(BAR_LENGTH_FACTORS))],
+        ),
+    ]
+    header()
+    row("antibend reproduce", 1, t_rep, mem_rep, t_rep, f"exit {code}")
+    total = 0.0
+    for fidelity in ("paper", "fe"):
+        model = ModelChoice(fidelity)
+        for name, base, key, values, others in studies:
+            t, mem, branches = measure(partial(track_branches, base, key, values, others, model=model))
+            total += t
+            solved = sum(len(b.evaluated_values) for b in branches)
+            peaks = " ".join(f"{p:.2f}" for b in branches for p in b.peak_frequency_hz)
+            row(f"track {name} ({fidelity})", solved, t, mem, t / solved, f"peaks {peaks} Hz")
+    print(
+        f"  target: reproduce with tracking in both models under 60 s (reproduce {t_rep:.1f} s + tracking {total:.1f} s)"
+    )
+
+
 def machine():
     print("antibend benchmarks")
     print(
@@ -308,7 +362,7 @@ def machine():
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run)")
-    parser.add_argument("--only", default="a,b,c,d", help="comparisons to run, e.g. a,b")
+    parser.add_argument("--only", default="a,b,c,d,e", help="comparisons to run, e.g. a,b")
     args = parser.parse_args(argv)
     which = set(args.only.split(","))
     machine()
@@ -320,6 +374,8 @@ def main(argv=None):
         bench_sweep(args.quick, fe=False)
     if "d" in which:
         bench_sweep(args.quick, fe=True)
+    if "e" in which:
+        bench_reproduce(args.quick)
     return 0
 
 

@@ -213,3 +213,54 @@ def test_modes_repr_is_the_table_and_plot_draws_every_body(vehicle):
     carbody = curves[0]
     assert carbody[0] * carbody[len(carbody) // 2] < 0
     np.testing.assert_allclose(carbody, carbody[::-1], atol=1e-9)
+
+
+def test_sweep_track_equals_track_mode(vehicle, tmp_path, capsys):
+    from antibend.cli import main
+
+    out = tmp_path / "t.nc"
+    code = main(
+        [
+            "sweep",
+            "--grid",
+            "fastening.longitudinal_factor=0.5:5:4",
+            "--grid",
+            "fastening.vertical_stiffness=1e8:1e10:3:log",
+            "--track",
+            "fastening.vertical_stiffness",
+            "--out",
+            str(out),
+            "--quiet",
+        ]
+    )
+    assert code == 0, capsys.readouterr().err
+    import xarray as xr
+
+    with xr.open_dataset(out, engine="scipy") as ds:
+        ds = ds.load()
+    names = ds.tracked_label.attrs["flag_meanings"].split()
+    for factor in ds["fastening.longitudinal_factor"].values:
+        line = ds.sel({"fastening.longitudinal_factor": factor})
+        branch = track_mode(
+            update_vehicle(vehicle, {"fastening.longitudinal_factor": float(factor)}),
+            "fastening.vertical_stiffness",
+            ds["fastening.vertical_stiffness"].values,
+        )
+        np.testing.assert_allclose(line.tracked_peak_frequency_hz, branch.peak_frequency_hz, rtol=1e-12)
+        np.testing.assert_allclose(line.tracked_natural_frequency_hz, branch.natural_frequency_hz, rtol=1e-12)
+        np.testing.assert_allclose(line.tracked_carbody_bending_share, branch.carbody_bending_share, atol=1e-12)
+        np.testing.assert_allclose(line.tracked_min_mac, branch.min_mac, atol=1e-12)
+        np.testing.assert_array_equal(line.tracked_mode, branch.mode_index + 1)
+        assert [names[i].replace("_", " ") for i in line.tracked_label.values] == list(branch.label)
+
+
+def test_sweep_track_must_be_a_grid_key(tmp_path, capsys):
+    from antibend.cli import main
+
+    code = main(
+        ["sweep", "--grid", "fastening.vertical_stiffness=1e8:1e10:3:log", "--track", "bars.length"]
+        + ["--out", str(tmp_path / "t.nc"), "--quiet"]
+    )
+    err = capsys.readouterr().err
+    assert code == 2 and "--track" in err and err.count("\n") == 1
+    assert not list(tmp_path.iterdir())

@@ -57,7 +57,16 @@ from antibend.model.arrangements import ModelChoice
 from antibend.parameters import ParameterError, Vehicle
 from antibend.parameters.config import update_vehicle
 
-__all__ = ["MAC_MIN", "MAX_REFINEMENT_DEPTH", "Branch", "follow_branches", "track_branches", "track_mode"]
+__all__ = [
+    "GRID_FIELDS",
+    "MAC_MIN",
+    "MAX_REFINEMENT_DEPTH",
+    "Branch",
+    "follow_branches",
+    "track_branches",
+    "track_grid",
+    "track_mode",
+]
 
 #: Smallest MAC of a trusted continuation step (cos² of an 18.4° turn of the shape).
 MAC_MIN = 0.9
@@ -486,3 +495,74 @@ def track_mode(
     12.2
     """
     return track_branches(vehicle, key, values, model=model, bars=bars, start=start, damped=damped)[0]
+
+
+#: Fields of a :class:`Branch` laid out over a grid by :func:`track_grid` (name, unit).
+GRID_FIELDS = (
+    ("natural_frequency_hz", "Hz"),
+    ("damped_frequency_hz", "Hz"),
+    ("peak_frequency_hz", "Hz"),
+    ("other_peak_frequency_hz", "Hz"),
+    ("carbody_bending_share", "1"),
+    ("mixed", "1"),
+    ("min_mac", "1"),
+    ("mode_index", "1"),
+)
+
+
+def track_grid(
+    vehicle: Vehicle,
+    axes,
+    key: str,
+    *,
+    model: ModelChoice | None = None,
+    bars: str = "beam",
+    start: str = "carbody bending",
+    damped: bool = True,
+    progress=None,
+) -> tuple[dict[str, np.ndarray], tuple[str, ...]]:
+    """Track the ``start`` mode along the grid axis ``key`` at every point of the other axes.
+
+    Each line of the grid along ``key`` is the :func:`track_mode` of its design (the same
+    continuation and refinement points), all lines solved together.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Base design.
+    axes : sequence of GridAxis
+        The grid; one of them is ``key``.
+    key : str
+        The axis followed.
+    model, bars, start, damped, progress
+        As :func:`track_branches`.
+
+    Returns
+    -------
+    fields : dict of numpy.ndarray
+        The :data:`GRID_FIELDS` of the branches and ``label`` (index into ``labels``), each
+        with the grid's shape.
+    labels : tuple of str
+        The labels that occur.
+    """
+    axes = tuple(axes)
+    keys = [a.key for a in axes]
+    if key not in keys:
+        raise ParameterError("key", key, f"one of the grid's keys: {', '.join(keys)}")
+    ik = keys.index(key)
+    others = [a for i, a in enumerate(axes) if i != ik]
+    branches = track_branches(
+        vehicle, key, axes[ik].values, others, model=model, bars=bars, start=start, damped=damped, progress=progress
+    )
+    shape = [a.size for a in others] + [axes[ik].size]
+    perm = list(range(len(others)))
+    perm.insert(ik, len(others))  # key axis back to its place
+
+    def grid(arr):
+        return np.transpose(np.asarray(arr).reshape(shape), perm)
+
+    fields = {name: grid([getattr(b, name) for b in branches]) for name, _ in GRID_FIELDS}
+    every = [lab for b in branches for lab in b.label]
+    labels = tuple(dict.fromkeys(every))
+    fields["label"] = grid(np.array([labels.index(lab) for lab in every], np.int32))
+    return fields, labels

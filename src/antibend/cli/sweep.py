@@ -7,6 +7,7 @@ import time
 from pathlib import Path
 
 import click
+import numpy as np
 
 from antibend.output.files import atomic_write
 from antibend.parameters import ParameterError, require
@@ -45,14 +46,24 @@ def dataset_bytes(ds, path: Path) -> bytes | str:
 @click.option(
     "--scheduler", default=None, metavar="ADDRESS", help="Send chunks to this running dask.distributed scheduler."
 )
+@click.option(
+    "--track",
+    "track",
+    default=None,
+    metavar="KEY",
+    help="Also follow the carbody bending mode along this grid axis by continuation (tracked_* variables).",
+)
 @click.option("--quiet", is_flag=True, help="No progress bar.")
-def sweep(vehicle, bars, model, grids, out, undamped, n_modes, chunk, scheduler, quiet):
+def sweep(vehicle, bars, model, grids, out, undamped, n_modes, chunk, scheduler, track, quiet):
     """Natural frequencies, damping ratios and the carbody bending peak of every design of a grid.
 
     Each --grid adds one dimension, named by its key; e.g.
 
         antibend sweep --grid fastening.vertical_stiffness=1e6:1e11:1000:log
         --grid fastening.longitudinal_factor=0.5:5:1000 --out sweep.nc
+
+    With --track KEY the carbody bending mode is also followed along the axis KEY at every
+    point of the other axes (mode branches through veering), as antibend.analysis.tracking.track_mode.
     """
     from antibend.analysis.sweep import parse_grid, plan_sweep, run_sweep
 
@@ -68,6 +79,8 @@ def sweep(vehicle, bars, model, grids, out, undamped, n_modes, chunk, scheduler,
     if scheduler is not None:
         require("distributed", "--scheduler", "sweep")
     axes = [parse_grid(g) for g in grids]
+    if track is not None and track not in [a.key for a in axes]:
+        raise ParameterError("--track", track, f"one of the --grid keys: {', '.join(a.key for a in axes)}")
     t0 = time.perf_counter()
     plan = plan_sweep(vehicle, axes, bars, model, damped=not undamped, n_modes=n_modes)
     bar = None
@@ -85,6 +98,44 @@ def sweep(vehicle, bars, model, grids, out, undamped, n_modes, chunk, scheduler,
             bar.close()
     ds = result.to_xarray()
     ds.attrs["grid"] = " ".join(grids)
+    if track is not None:
+        _add_tracking(ds, vehicle, axes, track, model, bars, not undamped, quiet)
     atomic_write(path, dataset_bytes(ds, path))
     elapsed = time.perf_counter() - t0
     click.echo(f"wrote {path}: {plan.n_designs} designs × {plan.n_modes} modes in {elapsed:.2f} s")
+
+
+def _add_tracking(ds, vehicle, axes, key, model, bars, damped, quiet):
+    """The ``tracked_*`` variables of ``--track KEY`` (:func:`antibend.analysis.tracking.track_grid`)."""
+    from antibend.analysis.tracking import GRID_FIELDS, MAC_MIN, track_grid
+
+    bar = None
+    if not quiet and sys.stderr.isatty():
+        try:
+            from tqdm import tqdm
+
+            bar = tqdm(desc=f"track {key}", unit="design", unit_scale=True, file=sys.stderr, leave=False)
+        except ImportError:
+            bar = None
+    try:
+        fields, labels = track_grid(
+            vehicle, axes, key, model=model, bars=bars, damped=damped, progress=bar.update if bar else None
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+    dims = [a.key for a in axes]
+    for name, unit in GRID_FIELDS:
+        values = fields[name]
+        if name == "mode_index":
+            name, values = "mode", values + 1
+        ds[f"tracked_{name}"] = (dims, values.astype(np.int8) if values.dtype == bool else values, {"units": unit})
+    ds["tracked_label"] = (
+        dims,
+        fields["label"].astype(np.int16),
+        {
+            "flag_values": np.arange(len(labels), dtype=np.int16),
+            "flag_meanings": " ".join(lab.replace(" ", "_") for lab in labels),
+        },
+    )
+    ds.attrs["tracked"] = f"carbody bending along {key} (MAC continuation, refined below MAC {MAC_MIN:g})"
