@@ -117,6 +117,8 @@ def test_sweep_equals_single_design_runs(vehicle, result):
         # zeta = -Re s/|s|: the same absolute error (relative to |s|), not relative to a small zeta.
         np.testing.assert_allclose(result.damping_ratio[idx], modes.damping_ratio, rtol=0, atol=rtol)
         assert list(result.label_of(idx)) == list(modes.label)
+        np.testing.assert_allclose(result.carbody_bending_share[idx], modes.carbody_bending_share, atol=1e-10)
+        np.testing.assert_array_equal(result.mixed[idx], modes.mixed)
         peak = carbody_bending_peak(system)
         assert result.peak_frequency_hz[idx] == pytest.approx(peak.frequency_hz, rel=1e-10)
         assert result.peak_magnitude[idx] == pytest.approx(peak.magnitude, rel=1e-9)

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from antibend.analysis.character import MIXED_THRESHOLD, characters, classify, energy_shares
+from antibend.analysis.character import MIXED_THRESHOLD, character_labels, characters, classify, energy_shares
 from antibend.analysis.modes import natural_modes, undamped_modes
 from antibend.analysis.peaks import carbody_bending_peak
 from antibend.analysis.tracking import MAC_MIN, follow_branches, track_mode
@@ -171,6 +171,33 @@ def test_energy_shares_are_doubly_stochastic_and_labels_unique(vehicle, design, 
     dominant = s.max(axis=1) > MIXED_THRESHOLD
     assert np.all(modes.mixed == ~dominant)
     assert all((" + " in lab) == mixed for lab, mixed in zip(modes.label, modes.mixed))
+
+
+def test_classify_names_mixed_modes_uniquely():
+    """Two modes mixed between the same two characters, a third dominated: the threshold is one half,
+    the mixed pair get distinct primaries (the assignment with the larger sum of shares)."""
+    shares = np.array(
+        [
+            [0.48, 0.46, 0.06],  # mixed, leads on 0
+            [0.47, 0.49, 0.04],  # mixed, leads on 1
+            [0.05, 0.05, 0.90],  # dominated by 2
+        ]
+    )
+    kind = classify(shares)
+    assert kind.mixed.tolist() == [True, True, False]
+    assert kind.primary.tolist() == [0, 1, 2] and kind.secondary[:2].tolist() == [1, 0]
+    # Both leading on character 0: the one with more of character 1 is named by it first.
+    tie = np.array([[0.49, 0.45, 0.06], [0.48, 0.47, 0.05], [0.03, 0.08, 0.89]])
+    kind = classify(tie)
+    assert kind.primary.tolist() == [0, 1, 2]
+    labels = character_labels(kind, ("carbody bending", "bars bounce", "bars pitch"))
+    assert labels.tolist() == ["carbody bending + bars bounce", "bars bounce + carbody bending", "bars pitch"]
+    # Exactly one half is mixed; just above it dominates.
+    assert classify(np.array([[0.5, 0.5], [0.5, 0.5]])).mixed.all()
+    assert not classify(np.array([[0.5 + 1e-9, 0.5 - 1e-9], [0.5 - 1e-9, 0.5 + 1e-9]])).mixed.any()
+    # A stack of designs is classified design by design.
+    stack = classify(np.stack([shares, tie]))
+    assert stack.primary.shape == (2, 3) and stack.primary.tolist() == [[0, 1, 2], [0, 1, 2]]
 
 
 def test_reduced_bodies_project_on_the_finite_element_shapes(vehicle):

@@ -4,14 +4,17 @@ The free coordinates obey :math:`M\ddot q + C\dot q + Kq = (K_u + sC_u)\,u`
 (:mod:`antibend.model.system`, ``K_u`` = ``input_stiffness``, ``C_u`` =
 ``input_damping``).  With the undamped modes :math:`K\Phi = M\Phi\Omega^2`,
 :math:`\Phi^T M \Phi = I`, and the balanced modal state
-:math:`z = [\Omega\eta;\ \dot\eta]`, :math:`q = \Phi\eta`,
+:math:`z = [S\eta;\ \dot\eta]`, :math:`q = \Phi\eta`, :math:`S = \Omega` (floored at
+1e-6 of the largest frequency, so that a free mode keeps its displacement in the state:
+:func:`antibend.analysis.modes.state_scale`),
 
 .. math::
 
     \dot z = A z + B f, \qquad
-    A = \begin{bmatrix} 0 & \Omega \\ -\Omega & -\Phi^T C \Phi \end{bmatrix}, \qquad
-    B = \begin{bmatrix} 0 \\ \Phi^T \end{bmatrix}.
+    A = \begin{bmatrix} 0 & S \\ -\Omega^2 S^{-1} & -\Phi^T C \Phi \end{bmatrix}, \qquad
+    B = \begin{bmatrix} 0 \\ \Phi^T \end{bmatrix}
 
+(:func:`antibend.analysis.modes.balanced_state_matrix`, the one state matrix of the package).
 With :math:`A = V \Lambda V^{-1}` and the force :math:`f = b_0 + s\,b_1`
 (:math:`b_0 = K_u u`, :math:`b_1 = C_u u`), the output :math:`y = c^T q` is
 
@@ -52,7 +55,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from antibend.analysis.modes import balanced_state_matrix, undamped_modes
+from antibend.analysis.modes import balanced_state_matrix, state_scale, undamped_modes
 from antibend.model.system import System
 
 __all__ = ["PoleResidue", "modal_transfer", "pole_residue"]
@@ -233,15 +236,6 @@ class PoleResidue:
         return h, dh, d2h
 
 
-def _balanced_state(m, c, k):
-    """Undamped modes and the balanced modal state matrix; None if a mode has zero frequency."""
-    omega, phi = undamped_modes(m[None], k[None])
-    omega, phi = omega[0], phi[0]
-    if omega.min() ** 2 <= 1e-12 * max(omega.max() ** 2, 1.0):
-        return None
-    return omega, phi, balanced_state_matrix(omega[None], (phi.T @ c @ phi)[None])[0]
-
-
 def pole_residue(system: System, rows: np.ndarray, u: np.ndarray) -> PoleResidue:
     """Pole–residue form of the displacement outputs ``rows`` per unit input ``u``.
 
@@ -275,28 +269,14 @@ def pole_residue(system: System, rows: np.ndarray, u: np.ndarray) -> PoleResidue
         with np.errstate(divide="ignore", invalid="ignore"):
             r = gain / (2j * omega_n[:, None])
         return PoleResidue(poles, np.concatenate([r, -r]), True, omega_n, gain)
-    state = _balanced_state(m, c, k)
-    if state is not None:
-        omega_n, phi, a = state
-        n = len(omega_n)
-        lam, v = np.linalg.eig(a)
-        w = np.linalg.inv(v)
-        out = (rows @ phi / omega_n[None, :]) @ v[:n]  # (n_out, 2n)
-        force0 = w[:, n:] @ (phi.T @ b0)
-        force1 = w[:, n:] @ (phi.T @ b1)
-    else:  # a free (zero-frequency) mode: the plain first-order form
-        n = system.n_dof
-        minv = np.linalg.inv(m)
-        a = np.zeros((2 * n, 2 * n))
-        a[:n, n:] = np.eye(n)
-        a[n:, :n] = -minv @ k
-        a[n:, n:] = -minv @ c
-        lam, v = np.linalg.eig(a)
-        w = np.linalg.inv(v)
-        out = rows @ v[:n]
-        force0 = w[:, n:] @ (minv @ b0)
-        force1 = w[:, n:] @ (minv @ b1)
-        omega_n = undamped_modes(m[None], k[None])[0][0]
+    omega_n, phi = undamped_modes(m[None], k[None])
+    omega_n, phi = omega_n[0], phi[0]
+    n = len(omega_n)
+    lam, v = np.linalg.eig(balanced_state_matrix(omega_n[None], (phi.T @ c @ phi)[None])[0])
+    w = np.linalg.inv(v)
+    out = (rows @ phi / state_scale(omega_n)[None, :]) @ v[:n]  # (n_out, 2n)
+    force0 = w[:, n:] @ (phi.T @ b0)
+    force1 = w[:, n:] @ (phi.T @ b1)
     residues = (out * (force0 + lam * force1)[None, :]).T
     error = float(np.abs(v @ w - np.eye(2 * n)).max())
     return PoleResidue(lam, residues, False, omega_n, np.zeros((n, rows.shape[0])), error)

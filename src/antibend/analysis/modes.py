@@ -15,7 +15,8 @@ The damped poles are the eigenvalues of the balanced modal state matrix
     A = \begin{bmatrix} 0 & \Omega \\ -\Omega & -\Phi^T C \Phi \end{bmatrix},
     \qquad z = [\Omega\eta;\ \dot\eta],
 
-and each undamped mode is paired with the pole whose modal velocity part
+(:func:`balanced_state_matrix`; at a free mode :math:`\Omega` in the upper block is floored,
+:func:`state_scale`), and each undamped mode is paired with the pole whose modal velocity part
 :math:`\dot\eta = \lambda\eta` it dominates (optimal assignment where two modes lead
 on one pole).  An overdamped mode has two real poles, :math:`s_1 s_2 = \omega^2`,
 :math:`s_1 + s_2 = -2\zeta\omega`: the second is the best-matching unassigned real pole.
@@ -55,6 +56,7 @@ __all__ = [
     "natural_modes",
     "pair_poles",
     "refined_modes",
+    "state_scale",
     "undamped_modes",
 ]
 
@@ -102,8 +104,22 @@ def undamped_modes(m: np.ndarray, k: np.ndarray) -> tuple[np.ndarray, np.ndarray
     return omega, phi
 
 
+def state_scale(omega: np.ndarray) -> np.ndarray:
+    """The scale ``S`` of the modal state ``z = [S η; η̇]``: ``ω``, floored at 1e-6 of the largest (..., n) [rad/s].
+
+    With ``S = Ω`` the state matrix is balanced (its blocks are of one size); the floor keeps
+    a free (zero-frequency) mode's displacement in the state.
+    """
+    omega = np.asarray(omega, float)
+    return np.maximum(omega, 1e-6 * np.maximum(omega.max(axis=-1, keepdims=True), 1.0))
+
+
 def balanced_state_matrix(omega: np.ndarray, modal_damping: np.ndarray) -> np.ndarray:
-    """The balanced modal state matrix ``[[0, Ω], [-Ω, -C̃]]`` (..., 2n, 2n).
+    """The modal state matrix ``[[0, S], [-Ω² S⁻¹, -C̃]]`` of ``z = [S η; η̇]`` (..., 2n, 2n).
+
+    ``S`` is :func:`state_scale`: ``Ω`` (the balanced form ``[[0, Ω], [-Ω, -C̃]]``) except at
+    a free mode.  Every first-order model of the package (:func:`natural_modes`, the
+    pole–residue form of :mod:`antibend.analysis.modal`, the sweeps) is this matrix.
 
     Parameters
     ----------
@@ -113,10 +129,11 @@ def balanced_state_matrix(omega: np.ndarray, modal_damping: np.ndarray) -> np.nd
         ``C̃ = Φᵀ C Φ`` (..., n, n) [1/s].
     """
     n = omega.shape[-1]
+    scale = state_scale(omega)
     a = np.zeros((*omega.shape[:-1], 2 * n, 2 * n))
     idx = np.arange(n)
-    a[..., idx, n + idx] = omega
-    a[..., n + idx, idx] = -omega
+    a[..., idx, n + idx] = scale
+    a[..., n + idx, idx] = -(omega**2) / scale
     a[..., n:, n:] = -modal_damping
     return a
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from antibend.analysis.character import MIXED_THRESHOLD, classify, energy_shares
-from antibend.analysis.modes import damped_poles, damping_ratios, pair_poles, refined_modes
+from antibend.analysis.modes import damped_poles, damping_ratios, pair_poles, refined_modes, state_scale
 from antibend.analysis.peaks import mode_peaks
 from antibend.analysis.sweep.plan import Block, SweepPlan
 from antibend.parameters import ParameterError
@@ -82,7 +82,7 @@ def _solve_block(block: Block, cu: np.ndarray, damped: bool) -> dict[str, np.nda
     lam, v, paired = damped_poles(omega, ct)
     s, partner, _ = pair_poles(lam, v)
     out.update(s=s, partner=partner)
-    x = v[:, :n, :] / omega[:, :, None]  # modal displacements of each pole
+    x = v[:, :n, :] / state_scale(omega)[:, :, None]  # modal displacements of each pole
     out_modal = (block.output @ t)[:, None, :] @ y
     f0 = ((cu[:, sel_k] @ block.forcing[1])[:, None, :] @ t) @ y
     f1 = ((cu[:, sel_c] @ block.forcing[0])[:, None, :] @ t) @ y
