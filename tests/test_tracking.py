@@ -291,3 +291,8 @@ def test_sweep_track_must_be_a_grid_key(tmp_path, capsys):
     err = capsys.readouterr().err
     assert code == 2 and "--track" in err and err.count("\n") == 1
     assert not list(tmp_path.iterdir())
+
+
+def test_natural_modes_needs_a_system(vehicle):
+    with pytest.raises(ParameterError, match="system.*build_system"):
+        natural_modes(vehicle)
