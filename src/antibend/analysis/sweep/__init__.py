@@ -3,11 +3,34 @@
 * :mod:`~antibend.analysis.sweep.grid` — the grid axes;
 * :mod:`~antibend.analysis.sweep.plan` — parts, factors and blocks, planned once (the method);
 * :mod:`~antibend.analysis.sweep.solve` — one chunk of designs: assembly, eigensolves, peaks;
-* :mod:`~antibend.analysis.sweep.run` — chunks on threads or a cluster, the labelled result.
+* :mod:`~antibend.analysis.sweep.run` — chunks on threads or a cluster, the labelled result;
+* :mod:`~antibend.analysis.sweep.designs` — scattered designs (optimiser generations, samples).
 """
 
+from antibend.analysis.sweep.designs import (
+    DesignParts,
+    DesignResult,
+    FactorModel,
+    design_parts,
+    evaluate_designs,
+    fit_factor_model,
+)
 from antibend.analysis.sweep.grid import GridAxis, parse_grid
 from antibend.analysis.sweep.plan import SweepPlan, plan_sweep
 from antibend.analysis.sweep.run import SweepResult, run_sweep, sweep
 
-__all__ = ["GridAxis", "SweepPlan", "SweepResult", "parse_grid", "plan_sweep", "run_sweep", "sweep"]
+__all__ = [
+    "DesignParts",
+    "DesignResult",
+    "FactorModel",
+    "GridAxis",
+    "SweepPlan",
+    "SweepResult",
+    "design_parts",
+    "evaluate_designs",
+    "fit_factor_model",
+    "parse_grid",
+    "plan_sweep",
+    "run_sweep",
+    "sweep",
+]

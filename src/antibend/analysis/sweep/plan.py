@@ -43,7 +43,7 @@ from antibend.model.arrangements import ModelChoice
 from antibend.parameters import ParameterError, Vehicle
 from antibend.parameters.config import update_vehicle
 
-__all__ = ["DEFAULT_CHUNK", "Block", "SweepPlan", "plan_sweep"]
+__all__ = ["DEFAULT_CHUNK", "Block", "SweepPlan", "plan_scattered", "plan_sweep", "system_builder"]
 
 #: Designs per chunk of the batched solve (bounds memory to ~ a few hundred MB).
 DEFAULT_CHUNK = 20_000
@@ -289,21 +289,44 @@ def _labelling(system):
 
 
 # Planning ------------------------------------------------------------------------------
-def _builder(vehicle: Vehicle, bars: str, model: ModelChoice, damped: bool):
+def _builder(vehicle: Vehicle, bars: str, model: ModelChoice, damped: bool, full_vehicle: bool = False):
+    if full_vehicle:
+        from antibend.model.vehicle import build_vehicle_system
+
+        def make(v):
+            return build_vehicle_system(
+                v, bars, model.fidelity, modes=model.modes, elements=model.elements, damped=damped
+            )
+    else:
+
+        def make(v):
+            return model.build(v, bars, damped)
+
     counts = None
     if model.fidelity == "fe":  # every design keeps the base design's fixed-interface mode counts
         from antibend.model.reduction import fixed_interface_counts, reduce_system
 
-        counts = fixed_interface_counts(reduce_system(model.build(vehicle, bars, damped)))
+        counts = fixed_interface_counts(reduce_system(make(vehicle)))
 
     def build(values: dict):
         v = update_vehicle(vehicle, values) if values else vehicle
-        system = model.build(v, bars, damped)
+        system = make(v)
         if counts is not None:
             system = reduce_system(system, n_modes=counts)
         return system
 
     return build
+
+
+def system_builder(vehicle: Vehicle, bars: str, model: ModelChoice, damped: bool = True, *, full_vehicle: bool = False):
+    """``build(values: dict) -> System``: ``vehicle`` updated with ``values``, as the sweeps build it.
+
+    ``fe`` models are the Craig–Bampton reductions of :mod:`antibend.model.reduction` with the
+    base design's fixed-interface mode counts (every design has the same size);
+    ``full_vehicle`` builds :func:`antibend.model.vehicle.build_vehicle_system` instead of
+    the carbody–bars system.
+    """
+    return _builder(vehicle, bars, model, damped, full_vehicle)
 
 
 def plan_sweep(
@@ -455,3 +478,63 @@ def _check_products(plan: SweepPlan, build, n_checks: int) -> None:
                     ", ".join(plan.axes[i].key for i in plan.scaling_axes),
                     "these keys do not combine as products of per-key factors; sweep them one at a time",
                 )
+
+
+def plan_scattered(
+    system, coefficients: np.ndarray, *, n_modes: int | None = None, fidelity: str = "paper", damped: bool = True
+) -> SweepPlan:
+    """A plan whose one axis is a list of scattered designs of one shape (see :mod:`.designs`).
+
+    Parameters
+    ----------
+    system : System
+        The designs' common shape, built with the scaling keys at the base values.
+    coefficients : numpy.ndarray
+        Factor of each of ``system.terms()`` for every design (n, n_parts).
+    n_modes : int, optional
+        Lowest modes to report (default as :func:`plan_sweep`).
+    fidelity : str
+        Model fidelity (sets the default ``n_modes``).
+    damped : bool
+        Keep damping.
+    """
+    sig0, parts0 = _parts(system)
+    coefficients = np.asarray(coefficients, dtype=float)
+    axis = GridAxis("design", np.arange(len(coefficients)))
+    kinds = np.array([_KINDS.index(k) for k in sig0[0]])
+    lab = _labelling(system)
+    if lab is None:
+        raise ParameterError("--fidelity", fidelity, "mode labels cannot be computed for this model")
+    projector, bodies, labs = lab
+    vocab = tuple(dict.fromkeys(labs))
+    mass_part = {src: j for j, (kind, src) in enumerate(zip(sig0[0], sig0[1])) if kind == "mass"}
+    body_names = [b.name for b in system.free_bodies]
+    n_dof = sig0[2]
+    default_modes = 12 if fidelity == "fe" else n_dof
+    n_modes = min(n_dof, n_modes or default_modes)
+    group = _group_parts(kinds, [coefficients])
+    first = np.array([np.flatnonzero(group == i)[0] for i in range(group.max() + 1)])
+    parts = np.zeros((1, len(first), *parts0.shape[1:]))
+    np.add.at(parts[0], group, parts0)
+    factors, kinds = [coefficients[:, first]], kinds[first]
+    comp_mass = group[np.array([mass_part[body_names[ib]] for ib in bodies])]
+    output_row = system.output_rows([system.metadata["points"]["carbody centre"]])[0]
+    blocks = (_blocks(parts[0], kinds, factors, n_dof, output_row, projector),)
+    return SweepPlan(
+        axes=(axis,),
+        scaling_axes=(0,),
+        shape_axes=(),
+        factors=tuple(factors),
+        parts=parts,
+        kinds=kinds,
+        n_dof=n_dof,
+        component_body=np.asarray(bodies)[None],
+        component_label=np.array([vocab.index(x) for x in labs])[None],
+        component_mass_part=comp_mass[None],
+        labels=vocab,
+        bending_label=vocab.index("carbody bending") if "carbody bending" in vocab else -1,
+        n_modes=n_modes,
+        damped=damped,
+        blocks=blocks,
+        description={"bars": system.metadata.get("bars", ""), "damped": str(damped)},
+    )
