@@ -1,0 +1,27 @@
+"""Designing the bars: which length, diameter, lever arm and fastening give the best ride for their mass.
+
+* :mod:`~antibend.design.problem` — variables, objectives, constraints, the batched evaluation;
+* :mod:`~antibend.design.optimise` — NSGA-II (pymoo, the ``design`` extra), the result.
+"""
+
+from antibend.design.optimise import DesignRun, non_dominated, optimise
+from antibend.design.problem import (
+    OBJECTIVES,
+    DesignEvaluation,
+    DesignProblem,
+    DesignVariable,
+    parse_speeds,
+    parse_vary,
+)
+
+__all__ = [
+    "OBJECTIVES",
+    "DesignEvaluation",
+    "DesignProblem",
+    "DesignRun",
+    "DesignVariable",
+    "non_dominated",
+    "optimise",
+    "parse_speeds",
+    "parse_vary",
+]

@@ -1,0 +1,228 @@
+"""NSGA-II on the design problem: each generation one batch through the batched engine.
+
+The optimiser is pymoo's NSGA-II (Deb, Pratap, Agarwal & Meyarivan, "A fast and elitist
+multiobjective genetic algorithm: NSGA-II", IEEE Trans. Evol. Comput. 6(2), 2002,
+182–197; Blank & Deb, "pymoo: Multi-objective optimization in Python", IEEE Access 8,
+2020), constraints as inequality constraints ``G = -margin <= 0`` (constrained
+domination).  A generation's designs are evaluated together by
+:meth:`~antibend.design.problem.DesignProblem.evaluate`; with a dask.distributed
+``scheduler`` the generation is split into one batch per worker.
+
+The reported front is the non-dominated set of every feasible design evaluated
+(all generations), so no design found on the way is lost.  The *knee* is the
+front's design nearest the ideal point once each objective is scaled to [0, 1]
+over the front.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from antibend.design.problem import OBJECTIVES, DesignEvaluation, DesignProblem
+from antibend.parameters import ParameterError, require
+
+__all__ = ["DesignRun", "non_dominated", "objective_columns", "optimise"]
+
+#: Least-violating designs reported when no design meets the constraints.
+N_LEAST_VIOLATING = 5
+
+
+def non_dominated(objectives: np.ndarray) -> np.ndarray:
+    """Indices of the non-dominated rows of ``objectives`` (all minimised), first of duplicates."""
+    f = np.asarray(objectives, float)
+    _, first = np.unique(f, axis=0, return_index=True)
+    f_u = f[first]
+    le = np.all(f_u[:, None, :] <= f_u[None, :, :], axis=2)
+    lt = np.any(f_u[:, None, :] < f_u[None, :, :], axis=2)
+    dominated = np.any(le & lt, axis=0)
+    return np.sort(first[~dominated])
+
+
+def _concat(parts: list[DesignEvaluation]) -> DesignEvaluation:
+    return DesignEvaluation(
+        values={k: np.concatenate([p.values[k] for p in parts]) for k in parts[0].values},
+        columns={k: np.concatenate([p.columns[k] for p in parts]) for k in parts[0].columns},
+        objectives=np.concatenate([p.objectives for p in parts]),
+        margins=np.concatenate([p.margins for p in parts]),
+        comfort=np.concatenate([p.comfort for p in parts]),
+    )
+
+
+@dataclass
+class DesignRun:
+    """Result of :func:`optimise`.
+
+    Attributes
+    ----------
+    problem : DesignProblem
+        The problem solved.
+    history : DesignEvaluation
+        Every design evaluated, in order.
+    generation : numpy.ndarray
+        Generation of each design of ``history`` (1 = initial population).
+    front : numpy.ndarray
+        Indices into ``history`` of the reported designs: the non-dominated feasible ones,
+        sorted by the first objective; or, if none is feasible, the least-violating ones.
+    feasible_found : bool
+        Whether some design met every constraint.
+    knee : int
+        Index into ``history`` of the knee design (see the module docstring).
+    settings : dict
+        Population, generations, seed.
+    """
+
+    problem: DesignProblem
+    history: DesignEvaluation
+    generation: np.ndarray
+    front: np.ndarray
+    feasible_found: bool
+    knee: int
+    settings: dict = field(default_factory=dict)
+
+    def history_frame(self):
+        """Every evaluated design: generation, the keys as typed, the quantities and margins."""
+        import pandas as pd
+
+        frame = pd.DataFrame({"generation": self.generation})
+        for k, v in self.history.values.items():
+            frame[k] = v
+        for k, v in self.history.columns.items():
+            frame[k] = v
+        frame["feasible"] = self.history.feasible
+        return frame
+
+    def to_pandas(self):
+        """The reported designs (one row each), as in ``pareto.csv``."""
+        frame = self.history_frame().iloc[self.front].drop(columns=["generation", "feasible"])
+        return frame.reset_index(drop=True)
+
+    def vehicle(self, i: int):
+        """The complete vehicle of history design ``i``."""
+        return self.problem.vehicle_of([self.history.values[k][i] for k in self.problem.keys])
+
+
+def optimise(
+    problem: DesignProblem,
+    *,
+    population: int = 40,
+    generations: int = 30,
+    seed: int = 1,
+    scheduler: str | None = None,
+    progress=None,
+    workers: int | None = None,
+) -> DesignRun:
+    """Run NSGA-II on ``problem``.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        Variables, objectives, constraints.
+    population : int
+        Designs per generation (≥ 4: NSGA-II's binary tournaments pair its members).
+    generations : int
+        Generations (≥ 1; the first is the random initial population).
+    seed : int
+        Seed of the optimiser's random generator: the same seed gives the same run.
+    scheduler : str, optional
+        Address of a dask.distributed scheduler that evaluates the batches.
+    progress : callable, optional
+        Called with ``(generation, generations)`` after each generation.
+    workers : int, optional
+        Local threads per batch (default one per core).
+
+    Returns
+    -------
+    DesignRun
+    """
+    if int(population) != population or population < 4:
+        raise ParameterError("--population", population, "must be a whole number >= 4 (NSGA-II pairs its members)")
+    if int(generations) != generations or generations < 1:
+        raise ParameterError("--generations", generations, "must be a whole number >= 1")
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.config import Config
+    from pymoo.core.problem import Problem
+    from pymoo.core.repair import Repair
+    from pymoo.optimize import minimize
+
+    Config.warnings["not_compiled"] = False
+    client = None
+    if scheduler is not None:
+        distributed = require("distributed", "--scheduler", "sweep")
+        try:
+            client = distributed.Client(scheduler, timeout="4s")
+        except (OSError, TimeoutError, ValueError) as err:
+            raise ParameterError("--scheduler", scheduler, f"no dask scheduler answers there ({err})") from None
+
+    batches: list[DesignEvaluation] = []
+
+    def evaluate(x):
+        if client is None:
+            return problem.evaluate(x, workers=workers)
+        n_workers = max(1, len(client.scheduler_info().get("workers", {})))
+        slices = [s for s in np.array_split(x, n_workers) if len(s)]
+        futures = client.map(problem.evaluate, slices, pure=False)
+        return _concat(client.gather(futures))
+
+    class _Lattice(Repair):
+        def _do(self, _problem, X, **kwargs):
+            return problem.on_lattice(X)
+
+    class _Problem(Problem):
+        def __init__(self):
+            super().__init__(
+                n_var=len(problem.variables),
+                n_obj=len(problem.objectives),
+                n_ieq_constr=len(problem.constraint_names),
+                xl=problem.lower,
+                xu=problem.upper,
+            )
+
+        def _evaluate(self, X, out, *args, **kwargs):
+            ev = evaluate(problem.on_lattice(X))
+            batches.append(ev)
+            out["F"] = np.where(np.isfinite(ev.objectives), ev.objectives, np.nanmax(np.abs(ev.objectives)) * 10 + 1)
+            out["G"] = -ev.margins
+            if progress is not None:
+                progress(len(batches), generations)
+
+    from threadpoolctl import threadpool_limits
+
+    algorithm = NSGA2(pop_size=int(population), repair=_Lattice(), eliminate_duplicates=True)
+    try:
+        # Small dense matrices: BLAS threads would only contend (the batches thread themselves).
+        with threadpool_limits(limits=1, user_api="blas"):
+            minimize(_Problem(), algorithm, ("n_gen", int(generations)), seed=int(seed), verbose=False)
+    finally:
+        if client is not None:
+            client.close()
+    history = _concat(batches)
+    generation = np.concatenate([np.full(len(b.objectives), i + 1) for i, b in enumerate(batches)])
+    feasible = history.feasible & np.all(np.isfinite(history.objectives), axis=1)
+    if np.any(feasible):
+        idx = np.flatnonzero(feasible)
+        front = idx[non_dominated(history.objectives[idx])]
+        front = front[np.argsort(history.objectives[front, 0], kind="stable")]
+        f = history.objectives[front]
+        span = np.where(np.ptp(f, axis=0) > 0, np.ptp(f, axis=0), 1.0)
+        knee = int(front[np.argmin(np.linalg.norm((f - f.min(axis=0)) / span, axis=1))])
+    else:
+        order = np.argsort(history.violation, kind="stable")
+        _, first = np.unique(np.column_stack(list(history.values.values()))[order], axis=0, return_index=True)
+        front = order[np.sort(first)][:N_LEAST_VIOLATING]
+        knee = int(front[0])
+    return DesignRun(
+        problem=problem,
+        history=history,
+        generation=generation,
+        front=front,
+        feasible_found=bool(np.any(feasible)),
+        knee=knee,
+        settings={"population": int(population), "generations": int(generations), "seed": int(seed)},
+    )
+
+
+def objective_columns(problem: DesignProblem) -> list[str]:
+    """Output columns of the problem's objectives."""
+    return [OBJECTIVES[o][0] for o in problem.objectives]

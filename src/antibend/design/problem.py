@@ -1,0 +1,453 @@
+r"""The bars' design problem: variables, objectives, constraints, batched evaluation.
+
+Which bars give the best ride for their mass?  A design is a value of each varied
+key (any parameter key, e.g. ``bars.length``, ``bars.diameter``, ``bars.lever_arm``,
+``bars.centre_position``, ``fastening.vertical_stiffness``,
+``fastening.longitudinal_factor``) on top of a base vehicle.  Every objective is
+minimised:
+
+* ``comfort`` — the largest Wb-weighted rms acceleration :math:`a_w` (ISO 2631-1;
+  EN 12299's Wb by default) over the given speeds at the given position
+  (``worst``: the largest over ``centre``, ``front`` and ``rear`` too), from the
+  full vehicle's random response on the track (:mod:`antibend.ride.batched`) [m/s²];
+* ``mass`` — the two bars' mass :math:`2 \rho_s A l` [kg] (:attr:`antibend.parameters.sections.Bars.mass`);
+* ``bending`` — the carbody bending frequency of the carbody–bars model
+  (:func:`antibend.analysis.sweep.designs.evaluate_designs`), maximised (its negative is minimised) [Hz].
+
+Constraints, as margins that are ≥ 0 when met (pymoo's ``G = -margin ≤ 0``):
+
+* ``bending_margin_hz`` = :math:`f_b - f_{b,\min}` (only with ``min_bending_hz > 0``);
+* ``octave_margin_hz`` = :math:`f_\mathrm{bars} - 2 f_b` with ``octave_rule``: the bars'
+  own bending mode at least an octave above the carbody's, the length limit of the
+  article's group's earlier spring-model work (Apostol, Mazilu & Dumitriu, Technologies
+  2025, 13(1), 31, §1);
+* ``geometry_margin_m`` = :math:`\min(l_2,\ l_c - l_1)`: both supports on the carbody,
+  clear of its ends (always).
+
+Shape-changing keys (lengths, positions, the diameter at FE fidelity) are evaluated
+on a lattice of ``(high - low) / LATTICE_STEPS`` so that designs of a generation share
+model builds; scaling keys are continuous.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from antibend.analysis.sweep.designs import design_parts, evaluate_designs, fit_factor_model
+from antibend.analysis.sweep.plan import system_builder
+from antibend.model.arrangements import ModelChoice
+from antibend.model.vehicle import POSITIONS
+from antibend.parameters import ParameterError, Vehicle, check_choice, parameter_keys, unknown_key
+from antibend.parameters.config import update_vehicle
+from antibend.ride.batched import batched_comfort, comfort_frequencies
+from antibend.ride.comfort import get_weighting
+from antibend.ride.track import get_track
+
+__all__ = [
+    "LATTICE_STEPS",
+    "OBJECTIVES",
+    "DesignEvaluation",
+    "DesignProblem",
+    "DesignVariable",
+    "parse_speeds",
+    "parse_vary",
+]
+
+#: Objectives, with their column in the outputs and unit.
+OBJECTIVES = {
+    "comfort": ("comfort_aw", "m/s²"),
+    "mass": ("bars_mass_kg", "kg"),
+    "bending": ("carbody_bending_hz", "Hz"),
+}
+#: Lattice steps over the bounds of a shape-changing key.
+LATTICE_STEPS = 500
+
+
+@dataclass(frozen=True)
+class DesignVariable:
+    """One varied key with its bounds.
+
+    Attributes
+    ----------
+    key : str
+        Parameter key ``section.field``.
+    low, high : float
+        Bounds, ``low < high`` [unit of the key].
+    step : float or None
+        Lattice step of a shape-changing key (None: continuous) [unit of the key].
+    """
+
+    key: str
+    low: float
+    high: float
+    step: float | None = None
+
+
+def parse_vary(text: str, option: str = "--vary") -> DesignVariable:
+    """Parse ``KEY=LOW:HIGH`` and check the bounds against the key's allowed range."""
+    form = "must be KEY=LOW:HIGH, e.g. bars.length=4:9"
+    if "=" not in text:
+        raise ParameterError(option, text, form)
+    key, spec = (p.strip() for p in text.split("=", 1))
+    keys = parameter_keys()
+    if key not in keys:
+        raise unknown_key(key, keys, option)
+    parts = [p.strip() for p in spec.split(":")]
+    if len(parts) != 2:
+        raise ParameterError(option, text, form)
+    try:
+        low, high = float(parts[0]), float(parts[1])
+    except ValueError:
+        raise ParameterError(option, text, "LOW and HIGH must be numbers") from None
+    if not (math.isfinite(low) and math.isfinite(high)):
+        raise ParameterError(option, text, "LOW and HIGH must be finite numbers")
+    if not low < high:
+        raise ParameterError(option, text, "needs LOW < HIGH")
+    allowed = keys[key]["allowed"]
+    if ("positive" in allowed and low <= 0) or ("non-negative" in allowed and low < 0):
+        raise ParameterError(option, text, f"both bounds must be in the range of {key}: {allowed}")
+    return DesignVariable(key, low, high)
+
+
+def parse_speeds(text: str, option: str = "--speeds") -> np.ndarray:
+    """``V1,V2,...`` or ``START:STOP:N`` (N ≥ 1 equally spaced, both ends included) [km/h]."""
+    try:
+        if ":" in text:
+            parts = text.split(":")
+            if len(parts) != 3:
+                raise ValueError
+            start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
+            if n < 1:
+                raise ParameterError(option, text, "START:STOP:N needs N >= 1")
+            speeds = np.array([start]) if n == 1 else np.linspace(start, stop, n)
+        else:
+            speeds = np.array([float(v) for v in text.split(",")])
+    except ValueError:
+        raise ParameterError(option, text, "must be V1,V2,... or START:STOP:N [km/h]") from None
+    if not np.all(np.isfinite(speeds) & (speeds > 0)):
+        raise ParameterError(option, text, "speeds must be positive, finite [km/h]")
+    return speeds
+
+
+@dataclass(frozen=True)
+class DesignEvaluation:
+    """Objectives, derived quantities and constraint margins of a batch of designs.
+
+    Attributes
+    ----------
+    values : dict of str to numpy.ndarray
+        The designs (n,) per varied key.
+    columns : dict of str to numpy.ndarray
+        ``bars_mass_kg``, ``comfort_aw``, ``carbody_bending_hz``, ``bars_bending_hz`` and the
+        margins (``*_margin_*``), (n,) each; NaN where the geometry could not be built.
+    objectives : numpy.ndarray
+        (n, n_objectives), every objective minimised.
+    margins : numpy.ndarray
+        (n, n_constraints), met where ≥ 0.
+    comfort : numpy.ndarray
+        :math:`a_w` (n, n_speeds, n_positions) [m/s²].
+    """
+
+    values: dict
+    columns: dict
+    objectives: np.ndarray
+    margins: np.ndarray
+    comfort: np.ndarray
+
+    @property
+    def feasible(self) -> np.ndarray:
+        return np.all(self.margins >= 0, axis=1)
+
+    @property
+    def violation(self) -> np.ndarray:
+        """Sum of the unmet margins' magnitudes (0 for a feasible design)."""
+        return np.clip(-self.margins, 0, None).sum(axis=1)
+
+
+@dataclass
+class DesignProblem:
+    """Which values of ``variables`` give the best ride for the bars' mass (see the module docstring).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Base vehicle.
+    variables : sequence of DesignVariable
+        Varied keys and bounds (each key once).
+    objectives : sequence of str
+        Among ``comfort``, ``mass``, ``bending``; two or three.
+    track : str
+        Track spectrum (``antibend.ride.track.TRACKS``).
+    speeds_kmh : array_like
+        Running speeds [km/h].
+    position : str
+        ``centre``, ``front``, ``rear`` or ``worst``.
+    weighting : str
+        Frequency weighting (``wb-en12299`` default).
+    min_bending_hz : float
+        Lowest carbody bending frequency allowed [Hz] (0: no constraint).
+    octave_rule : bool
+        Require the bars' bending mode at least twice the carbody's.
+    bars : str
+        ``spring`` or ``beam``.
+    model : ModelChoice
+        Beam model (default: converged FE, through the reduced model).
+    """
+
+    vehicle: Vehicle
+    variables: tuple
+    objectives: tuple = ("comfort", "mass")
+    track: str = "ore-low"
+    speeds_kmh: np.ndarray = field(default_factory=lambda: np.linspace(80, 200, 7))
+    position: str = "worst"
+    weighting: str = "wb-en12299"
+    min_bending_hz: float = 0.0
+    octave_rule: bool = False
+    bars: str = "beam"
+    model: ModelChoice = field(default_factory=lambda: ModelChoice("fe"))
+    frequency_hz: np.ndarray = field(default_factory=comfort_frequencies)
+
+    def __post_init__(self):
+        self.variables = tuple(self.variables)
+        keys = [v.key for v in self.variables]
+        if not keys:
+            raise ParameterError("--vary", "(none)", "give at least one KEY=LOW:HIGH")
+        dup = [k for k in keys if keys.count(k) > 1]
+        if dup:
+            raise ParameterError("--vary", dup[0], "each key may be varied once")
+        self.objectives = tuple(check_choice("--objective", o, tuple(OBJECTIVES)) for o in self.objectives)
+        if len(set(self.objectives)) != len(self.objectives):
+            raise ParameterError("--objective", ",".join(self.objectives), "each objective once")
+        if not 2 <= len(self.objectives) <= 3:
+            raise ParameterError("--objective", ",".join(self.objectives), "NSGA-II here needs two or three objectives")
+        get_track(self.track)
+        get_weighting(self.weighting)
+        check_choice("--position", self.position, (*POSITIONS, "worst"))
+        check_choice("--bars", self.bars, ("spring", "beam"))
+        if not (math.isfinite(self.min_bending_hz) and self.min_bending_hz >= 0):
+            raise ParameterError("--min-bending-frequency", self.min_bending_hz, "must be >= 0 [Hz]")
+        if self.octave_rule and self.bars != "beam":
+            raise ParameterError("--octave-rule", self.bars, "needs --bars beam (springs have no bending mode)")
+        self.speeds_kmh = np.atleast_1d(np.asarray(self.speeds_kmh, float))
+        # Each key's variables at both bounds must make a vehicle (ranges, geometry of a lone key).
+        for v in self.variables:
+            for bound in (v.low, v.high):
+                try:
+                    update_vehicle(self.vehicle, {v.key: bound})
+                except ParameterError as err:
+                    raise ParameterError(
+                        "--vary", f"{v.key}={v.low:g}:{v.high:g}", f"a bound is not allowed: {err}"
+                    ) from None
+        self._builders = {
+            "carbody": system_builder(self.vehicle, self.bars, self.model),
+            "vehicle": system_builder(self.vehicle, self.bars, self.model, full_vehicle=True),
+        }
+        self._models = {name: {} for name in self._builders}
+        shape = set()
+        for v in self.variables:
+            for name, build in self._builders.items():
+                model = fit_factor_model(build, v.key, (v.low, v.high))
+                if model is None:
+                    shape.add(v.key)
+                else:
+                    self._models[name][v.key] = model
+        self._shape = shape
+        self.variables = tuple(
+            DesignVariable(v.key, v.low, v.high, (v.high - v.low) / LATTICE_STEPS if v.key in shape else None)
+            for v in self.variables
+        )
+
+    # ---------------------------------------------------------------------------------
+    @property
+    def keys(self) -> tuple[str, ...]:
+        return tuple(v.key for v in self.variables)
+
+    @property
+    def lower(self) -> np.ndarray:
+        return np.array([v.low for v in self.variables])
+
+    @property
+    def upper(self) -> np.ndarray:
+        return np.array([v.high for v in self.variables])
+
+    @property
+    def constraint_names(self) -> tuple[str, ...]:
+        names = []
+        if self.min_bending_hz > 0:
+            names.append("bending_margin_hz")
+        if self.octave_rule:
+            names.append("octave_margin_hz")
+        names.append("geometry_margin_m")
+        return tuple(names)
+
+    def on_lattice(self, x: np.ndarray) -> np.ndarray:
+        """``x`` (n, n_var) with the shape-changing keys rounded to their lattice."""
+        x = np.array(x, dtype=float, copy=True)
+        for i, v in enumerate(self.variables):
+            if v.step is not None:
+                on = np.clip(v.low + np.round((x[:, i] - v.low) / v.step) * v.step, v.low, v.high)
+                # Printed as typed: rounded to two digits below the step (0.01 m → 4 decimals).
+                x[:, i] = np.round(on, max(0, 2 - math.floor(math.log10(v.step))))
+        return x
+
+    def _array(self, values, key, n):
+        if key in values:
+            return values[key]
+        section, name = key.split(".")
+        return np.full(n, getattr(getattr(self.vehicle, section), name), dtype=float)
+
+    def geometry_margin(self, values: dict, n: int) -> np.ndarray:
+        """``min(l_2, l_c - l_1)`` of every design [m] (supports on the carbody when ≥ 0)."""
+        lc = self._array(values, "carbody.length", n)
+        length = self._array(values, "bars.length", n)
+        if "bars.centre_position" in values:
+            centre = values["bars.centre_position"]
+        else:
+            c = self.vehicle.bars.centre_position
+            centre = lc / 2 if c is None else np.full(n, c)
+        return np.minimum(centre - length / 2, lc - (centre + length / 2))
+
+    def bars_mass(self, values: dict, n: int) -> np.ndarray:
+        """Mass of the two bars ``2 rho_s (pi d²/4) l`` [kg] of every design."""
+        if self.bars == "none":
+            return np.zeros(n)
+        d = self._array(values, "bars.diameter", n)
+        return 2 * self._array(values, "bars.density", n) * (np.pi * d**2 / 4) * self._array(values, "bars.length", n)
+
+    def evaluate(self, x, *, scheduler: str | None = None, workers: int | None = None) -> DesignEvaluation:
+        """Objectives and margins of the designs ``x`` (n, n_var), as one batch."""
+        x = np.atleast_2d(np.asarray(x, dtype=float))
+        n = len(x)
+        values = {k: x[:, i] for i, k in enumerate(self.keys)}
+        geometry = self.geometry_margin(values, n)
+        ok = geometry >= 0  # the others cannot be built: only their geometry margin is known
+        cols = {
+            "bars_mass_kg": self.bars_mass(values, n),
+            "comfort_aw": np.full(n, np.nan),
+            "carbody_bending_hz": np.full(n, np.nan),
+            "bars_bending_hz": np.full(n, np.nan),
+        }
+        a_w = np.full((n, len(self.speeds_kmh), 3 if self.position == "worst" else 1), np.nan)
+        if np.any(ok):
+            sub = {k: v[ok] for k, v in values.items()}
+            bounds = {v.key: (v.low, v.high) for v in self.variables}
+            modes = evaluate_designs(
+                self.vehicle,
+                sub,
+                self.bars,
+                self.model,
+                n_modes=1_000_000,  # all: the bars' bending lies above the lowest twelve at FE fidelity
+                scheduler=scheduler,
+                workers=workers,
+                parts=design_parts(
+                    self._builders["carbody"],
+                    sub,
+                    bounds=bounds,
+                    shape_keys=self._shape,
+                    factor_models=self._models["carbody"],
+                    n_checks=2,
+                ),
+            )
+            cols["carbody_bending_hz"][ok] = modes.frequency_of("carbody bending")
+            cols["bars_bending_hz"][ok] = modes.frequency_of("bars bending")
+            positions = ("centre", "front", "rear") if self.position == "worst" else (self.position,)
+            ride = batched_comfort(
+                self.vehicle,
+                sub,
+                track=self.track,
+                speeds_kmh=self.speeds_kmh,
+                bars=self.bars,
+                model=self.model,
+                weighting=self.weighting,
+                positions=positions,
+                frequency_hz=self.frequency_hz,
+                workers=workers,
+                parts=design_parts(
+                    self._builders["vehicle"],
+                    sub,
+                    bounds=bounds,
+                    shape_keys=self._shape,
+                    factor_models=self._models["vehicle"],
+                    n_checks=2,
+                ),
+            )
+            a_w[ok] = ride.weighted_rms
+            cols["comfort_aw"][ok] = ride.worst("worst")
+        margins = []
+        if self.min_bending_hz > 0:
+            cols["bending_margin_hz"] = cols["carbody_bending_hz"] - self.min_bending_hz
+            margins.append(cols["bending_margin_hz"])
+        if self.octave_rule:
+            cols["octave_margin_hz"] = cols["bars_bending_hz"] - 2 * cols["carbody_bending_hz"]
+            margins.append(cols["octave_margin_hz"])
+        cols["geometry_margin_m"] = geometry
+        margins.append(geometry)
+        margins = np.column_stack(margins)
+        # Unbuilt designs: every other margin unknown, counted as unmet by their geometry's.
+        margins = np.where(np.isnan(margins), np.minimum(geometry, -1.0)[:, None], margins)
+        sign = {"comfort": 1.0, "mass": 1.0, "bending": -1.0}
+        obj = np.column_stack([sign[o] * cols[OBJECTIVES[o][0]] for o in self.objectives])
+        return DesignEvaluation(values, cols, obj, margins, a_w)
+
+    def vehicle_of(self, design) -> Vehicle:
+        """The complete vehicle of one design (a row of ``x``)."""
+        values = {k: float(v) for k, v in zip(self.keys, design)}
+        return update_vehicle(self.vehicle, values)
+
+    def base_design(self) -> np.ndarray:
+        """The base vehicle's values of the varied keys (1, n_var) (the article's reference bars)."""
+        values = {k: self._array({}, k, 1)[0] for k in self.keys}
+        if "bars.centre_position" in values and np.isnan(values["bars.centre_position"]):
+            values["bars.centre_position"] = self.vehicle.bars_centre
+        return np.array([[values[k] for k in self.keys]])
+
+    def reference(self) -> dict:
+        """Columns and comfort (per speed and position) of the base vehicle's bars."""
+        ev = self.evaluate(self.base_design())
+        out = {k: float(v[0]) for k, v in ev.columns.items()}
+        out["comfort"] = ev.comfort[0]
+        return out
+
+    def no_bars(self) -> dict:
+        """Comfort (per speed and position) and carbody bending frequency of the vehicle without bars."""
+        key = self.keys[0]
+        value = {key: self.base_design()[:, 0]}
+        positions = ("centre", "front", "rear") if self.position == "worst" else (self.position,)
+        ride = batched_comfort(
+            self.vehicle,
+            value,
+            track=self.track,
+            speeds_kmh=self.speeds_kmh,
+            bars="none",
+            model=self.model,
+            weighting=self.weighting,
+            positions=positions,
+            frequency_hz=self.frequency_hz,
+        )
+        modes = evaluate_designs(self.vehicle, value, "none", self.model)
+        return {
+            "bars_mass_kg": 0.0,
+            "comfort_aw": float(ride.worst("worst")[0]),
+            "carbody_bending_hz": float(modes.frequency_of("carbody bending")[0]),
+            "comfort": ride.weighted_rms[0],
+        }
+
+    def describe(self) -> dict:
+        """Which vehicle, model, track, weighting and position: for every output."""
+        track, weighting = get_track(self.track), get_weighting(self.weighting)
+        return {
+            "vehicle": self.vehicle.name,
+            "bars": self.bars,
+            "model": self.model.description + (" (Craig–Bampton reduced)" if self.model.fidelity == "fe" else ""),
+            "fidelity": self.model.fidelity,
+            "track": f"{track.name}: {track.description}",
+            "weighting": f"{weighting.name}: {weighting.description}",
+            "position": self.position,
+            "speeds_kmh": ", ".join(f"{v:g}" for v in self.speeds_kmh),
+            "objectives": ", ".join(self.objectives),
+            "min_bending_hz": f"{self.min_bending_hz:g}",
+            "octave_rule": str(self.octave_rule),
+        }
