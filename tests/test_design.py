@@ -33,6 +33,7 @@ def test_scattered_designs_equal_the_grid_sweep():
     np.testing.assert_array_equal(labels, grid.label_of(...).reshape(kz.size, -1)[order])
 
 
+@pytest.mark.slow
 def test_scattered_fe_designs_equal_the_single_design_modes():
     rng = np.random.default_rng(5)
     n = 8
@@ -72,3 +73,157 @@ def test_bad_design_values_are_refused():
         evaluate_designs(reference_vehicle(), {"bars.lenght": [5.0]})
     with pytest.raises(ParameterError, match="same length"):
         evaluate_designs(reference_vehicle(), {"bars.length": [5.0, 6.0], "bars.lever_arm": [1.0]})
+
+
+# The design problem and optimiser -------------------------------------------------------
+from antibend.cli import main  # noqa: E402
+from antibend.design import DesignProblem, non_dominated, optimise, parse_vary  # noqa: E402
+
+PAPER = ModelChoice("paper")
+
+
+def _problem(**kw):
+    args = dict(
+        objectives=("comfort", "mass"),
+        track="ore-low",
+        speeds_kmh=[100.0, 160.0],
+        position="centre",
+        model=PAPER,
+    )
+    args.update(kw)
+    variables = args.pop("variables", [parse_vary("bars.length=4:9"), parse_vary("bars.diameter=0.08:0.25")])
+    return DesignProblem(reference_vehicle(), variables, **args)
+
+
+def test_non_dominated_against_a_pairwise_definition():
+    f = np.random.default_rng(2).uniform(size=(60, 2))
+    got = set(non_dominated(f).tolist())
+    want = {i for i in range(60) if not any(np.all(f[j] <= f[i]) and np.any(f[j] < f[i]) for j in range(60))}
+    assert got == want
+
+
+@pytest.mark.slow
+def test_front_matches_the_brute_force_grid_within_its_resolution():
+    problem = _problem()
+    n = 25
+    lg, dg = np.meshgrid(np.linspace(4, 9, n), np.linspace(0.08, 0.25, n), indexing="ij")
+    grid = problem.evaluate(np.column_stack([lg.ravel(), dg.ravel()]))
+    f_grid = grid.objectives
+    # Resolution: the largest change of each objective between neighbouring grid designs.
+    cube = f_grid.reshape(n, n, 2)
+    delta = np.maximum(np.abs(np.diff(cube, axis=0)).max(axis=(0, 1)), np.abs(np.diff(cube, axis=1)).max(axis=(0, 1)))
+    grid_front = f_grid[non_dominated(f_grid)]
+    run = optimise(problem, population=24, generations=25, seed=3)
+    front = run.history.objectives[run.front]
+    # No grid design beats a reported one by more than the resolution in both objectives...
+    for p in front:
+        assert not np.any(np.all(grid_front < p - delta, axis=1))
+    # ...and every grid front design is matched by a reported one within the resolution.
+    for g in grid_front:
+        assert np.any(np.all(front <= g + delta, axis=1))
+
+
+def test_same_seed_same_front_and_another_seed_differs():
+    problem = _problem(speeds_kmh=[120.0])
+    a = optimise(problem, population=8, generations=3, seed=11).to_pandas()
+    b = optimise(problem, population=8, generations=3, seed=11).to_pandas()
+    c = optimise(problem, population=8, generations=3, seed=12).to_pandas()
+    assert a.equals(b)
+    assert not a.equals(c)
+
+
+def _read_csv(path):
+    import pandas as pd
+
+    return pd.read_csv(path, comment="#")
+
+
+@pytest.mark.slow
+def test_default_run_is_fe_and_every_design_rechecks_one_by_one(tmp_path):
+    from antibend.parameters.config import load_vehicle
+    from antibend.ride.batched import comfort_frequencies
+    from antibend.ride.comfort import weighted_rms
+    from antibend.ride.random_response import random_response, wheelset_transfer
+    from antibend.ride.track import get_track
+
+    out = tmp_path / "d"
+    argv = ["design", "--vary", "bars.length=4:9", "--vary", "bars.diameter=0.08:0.25", "--track", "ore-low"]
+    argv += ["--speeds", "100,180", "--population", "6", "--generations", "2", "--quiet", "--out", str(out)]
+    assert main(argv) == 0
+    header = (out / "pareto.csv").read_text().splitlines()
+    assert "# fidelity: fe" in header
+    assert any(line.startswith("# model: finite elements") and "reduced" in line for line in header)
+    front = _read_csv(out / "pareto.csv")
+    assert {"bars_mass_kg", "comfort_aw", "carbody_bending_hz", "bars_bending_hz", "geometry_margin_m"} <= set(front)
+    assert len(_read_csv(out / "history.csv")) >= len(front)
+    assert (out / "pareto.png").stat().st_size > 0 and "Comfort against speed" in (out / "report.md").read_text()
+    base = reference_vehicle()
+    fe = ModelChoice("fe")
+    vehicle_build = system_builder(base, "beam", fe, full_vehicle=True)
+    carbody_build = system_builder(base, "beam", fe)
+    f, track = comfort_frequencies(), get_track("ore-low")
+    outputs = ["carbody centre", "carbody above front bogie", "carbody above rear bogie"]
+    for _, row in front.iterrows():
+        vehicle = load_vehicle(out / "designs" / f"{int(row['design']):03d}.toml")
+        values = {"bars.length": vehicle.bars.length, "bars.diameter": vehicle.bars.diameter}
+        assert values == {"bars.length": row["bars.length"], "bars.diameter": row["bars.diameter"]}
+        assert 2 * vehicle.bars.mass == pytest.approx(row["bars_mass_kg"], rel=1e-12)
+        transfer = wheelset_transfer(vehicle_build(values), f, outputs)
+        a_w = max(
+            weighted_rms(f, random_response(transfer, track, v / 3.6).psd, "wb-en12299").max() for v in (100, 180)
+        )
+        assert a_w == pytest.approx(row["comfort_aw"], rel=1e-9)
+        modes = natural_modes(carbody_build(values))
+        labels = list(modes.label)
+        bending = modes.natural_frequency_hz[labels.index("carbody bending")]
+        assert bending == pytest.approx(row["carbody_bending_hz"], rel=1e-9)
+        bars_bending = next(f for f, lab in zip(modes.natural_frequency_hz, labels) if lab.startswith("bars bending"))
+        assert bars_bending == pytest.approx(row["bars_bending_hz"], rel=1e-9)
+        assert row["geometry_margin_m"] >= 0
+
+
+def test_unmet_constraint_ends_normally_with_the_least_violating_designs(tmp_path, capsys):
+    out = tmp_path / "d"
+    argv = ["design", "--vary", "bars.diameter=0.08:0.25", "--vary", "bars.lever_arm=0.8:1.5", "--track", "ore-low"]
+    argv += ["--speeds", "120", "--fidelity", "paper", "--min-bending-frequency", "40", "--octave-rule"]
+    argv += ["--population", "6", "--generations", "2", "--quiet", "--out", str(out)]
+    assert main(argv) == 0
+    assert "meets the constraints" in capsys.readouterr().out
+    front = _read_csv(out / "pareto.csv")
+    assert 1 <= len(front) <= 5
+    assert np.all(front["bending_margin_hz"] < 0)
+    assert "least-violating" in (out / "report.md").read_text()
+    # The margins are the constraint's definition.
+    np.testing.assert_allclose(front["bending_margin_hz"], front["carbody_bending_hz"] - 40, rtol=1e-12)
+    np.testing.assert_allclose(
+        front["octave_margin_hz"], front["bars_bending_hz"] - 2 * front["carbody_bending_hz"], rtol=1e-12
+    )
+
+
+BASE = ["design", "--track", "ore-low", "--speeds", "80:200:7", "--fidelity", "paper"]
+
+
+@pytest.mark.parametrize(
+    ("extra", "flag", "hint"),
+    [
+        (["--vary", "bars.lenght=4:9"], "--vary", "bars.length"),
+        (["--vary", "bars.length=9:4"], "--vary", "LOW < HIGH"),
+        (["--vary", "bars.diameter=-0.1:0.2"], "--vary", "> 0"),
+        (["--vary", "bars.length=4:40"], "--vary", "not allowed"),
+        (["--vary", "bars.length=4:9", "--vary", "bars.length=5:6"], "--vary", "once"),
+        (["--vary", "bars.length=4:9", "--objective", "comfrt"], "--objective", "comfort"),
+        (["--vary", "bars.length=4:9", "--position", "middle"], "--position", "centre"),
+        (["--vary", "bars.length=4:9", "--track", "ore-lw"], "--track", "ore-low"),
+        (["--vary", "bars.length=4:9", "--weighting", "wb"], "--weighting", "wb-"),
+        (["--vary", "bars.length=4:9", "--speeds", "80:200:0"], "--speeds", "N >= 1"),
+        (["--vary", "bars.length=4:9", "--population", "2"], "--population", ">= 4"),
+        (["--vary", "bars.length=4:9", "--generations", "0"], "--generations", ">= 1"),
+        (["--vary", "bars.length=4:9", "--bars", "spring", "--octave-rule"], "--octave-rule", "beam"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2_before_computing(tmp_path, capsys, extra, flag, hint):
+    out = tmp_path / "d"
+    assert main([*BASE, *extra, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and flag in err and hint in err
+    assert not out.exists()

@@ -18,7 +18,9 @@ Constraints, as margins that are ≥ 0 when met (pymoo's ``G = -margin ≤ 0``):
 
 * ``bending_margin_hz`` = :math:`f_b - f_{b,\min}` (only with ``min_bending_hz > 0``);
 * ``octave_margin_hz`` = :math:`f_\mathrm{bars} - 2 f_b` with ``octave_rule``: the bars'
-  own bending mode at least an octave above the carbody's, the length limit of the
+  own bending mode (their lowest mode labelled ``bars bending`` or ``bars bending N``; on
+  stiff fastenings the first bending shapes of the bars move with the carbody's modes)
+  at least an octave above the carbody's, the length limit of the
   article's group's earlier spring-model work (Apostol, Mazilu & Dumitriu, Technologies
   2025, 13(1), 31, §1);
 * ``geometry_margin_m`` = :math:`\min(l_2,\ l_c - l_1)`: both supports on the carbody,
@@ -87,7 +89,7 @@ class DesignVariable:
 
 
 def parse_vary(text: str, option: str = "--vary") -> DesignVariable:
-    """Parse ``KEY=LOW:HIGH`` and check the bounds against the key's allowed range."""
+    """Parse ``KEY=LOW:HIGH`` (a known key, finite ``LOW < HIGH``)."""
     form = "must be KEY=LOW:HIGH, e.g. bars.length=4:9"
     if "=" not in text:
         raise ParameterError(option, text, form)
@@ -106,27 +108,27 @@ def parse_vary(text: str, option: str = "--vary") -> DesignVariable:
         raise ParameterError(option, text, "LOW and HIGH must be finite numbers")
     if not low < high:
         raise ParameterError(option, text, "needs LOW < HIGH")
-    allowed = keys[key]["allowed"]
-    if ("positive" in allowed and low <= 0) or ("non-negative" in allowed and low < 0):
-        raise ParameterError(option, text, f"both bounds must be in the range of {key}: {allowed}")
+    # Each bound against the key's range: DesignProblem builds the vehicle at both.
     return DesignVariable(key, low, high)
 
 
 def parse_speeds(text: str, option: str = "--speeds") -> np.ndarray:
     """``V1,V2,...`` or ``START:STOP:N`` (N ≥ 1 equally spaced, both ends included) [km/h]."""
+    n = None
     try:
         if ":" in text:
             parts = text.split(":")
             if len(parts) != 3:
                 raise ValueError
             start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
-            if n < 1:
-                raise ParameterError(option, text, "START:STOP:N needs N >= 1")
-            speeds = np.array([start]) if n == 1 else np.linspace(start, stop, n)
         else:
             speeds = np.array([float(v) for v in text.split(",")])
     except ValueError:
         raise ParameterError(option, text, "must be V1,V2,... or START:STOP:N [km/h]") from None
+    if n is not None:
+        if n < 1:
+            raise ParameterError(option, text, "START:STOP:N needs N >= 1")
+        speeds = np.array([start]) if n == 1 else np.linspace(start, stop, n)
     if not np.all(np.isfinite(speeds) & (speeds > 0)):
         raise ParameterError(option, text, "speeds must be positive, finite [km/h]")
     return speeds
@@ -352,7 +354,7 @@ class DesignProblem:
                 ),
             )
             cols["carbody_bending_hz"][ok] = modes.frequency_of("carbody bending")
-            cols["bars_bending_hz"][ok] = modes.frequency_of("bars bending")
+            cols["bars_bending_hz"][ok] = modes.frequency_of("bars bending", family=True)
             positions = ("centre", "front", "rear") if self.position == "worst" else (self.position,)
             ride = batched_comfort(
                 self.vehicle,

@@ -375,12 +375,18 @@ class DesignResult:
     peak_magnitude: np.ndarray
     attrs: dict = field(default_factory=dict)
 
-    def frequency_of(self, label: str, which: str = "natural") -> np.ndarray:
-        """Frequency [Hz] of the lowest mode labelled ``label`` per design (NaN where absent)."""
+    def frequency_of(self, label: str, which: str = "natural", *, family: bool = False) -> np.ndarray:
+        """Frequency [Hz] of the lowest mode labelled ``label`` per design (NaN where absent).
+
+        With ``family``, of the lowest mode whose label is ``label`` or ``label N`` (e.g. the
+        bars' lowest bending-shaped mode, ``bars bending 3`` when the first two are carried by
+        the carbody on stiff fastenings).
+        """
         freq = self.natural_frequency_hz if which == "natural" else self.damped_frequency_hz
-        if label not in self.labels:
+        members = [i for i, lab in enumerate(self.labels) if lab == label or (family and lab.startswith(label + " "))]
+        if not members:
             return np.full(len(freq), np.nan)
-        hit = self.mode_label == self.labels.index(label)
+        hit = np.isin(self.mode_label, members)
         first = hit.argmax(axis=1)
         return np.where(hit.any(axis=1), freq[np.arange(len(freq)), first], np.nan)
 
