@@ -49,7 +49,7 @@ def test_batched_comfort_matches_single_design_path(bars, fidelity):
 
 def test_shared_grid_converges_to_the_mode_crowded_grid():
     # The single-design default grid crowds 61 points around every mode; the shared log grid
-    # of 3000 points resolves the same integral (a tenth of a half-bandwidth at 2 % damping).
+    # of 2000 points resolves the same integral (a sixth of a half-bandwidth at 2 % damping).
     values = {"fastening.vertical_stiffness": np.array([1e7, 1e10])}
     track, speeds = get_track("ore-low"), [120.0]
     res = batched_comfort(reference_vehicle(), values, track=track, speeds_kmh=speeds)

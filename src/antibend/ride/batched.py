@@ -16,10 +16,10 @@ full-vehicle builder):
   form of :mod:`antibend.analysis.modal` (undamped modes by a stacked ``eigh``,
   then the stacked ``eig`` of the balanced modal state matrix), acceleration
   :math:`= -\omega^2` displacement;
-* :math:`|\sum_j H_j p_j|^2 = \sum_j |H_j|^2 + 2\,\mathrm{Re}\sum_{j<l} H_j \bar H_l\,
-  e^{-i\omega (d_j - d_l)/V}`: the ten wheelset products are formed once per design
-  and every speed's track PSD, weighting, phase and trapezoid weights make one
-  kernel, so all speeds and positions are one real matrix product per chunk.
+* the wheelset phases of every speed are applied at once, per frequency one matrix
+  product ``(designs × positions, wheelsets) @ (wheelsets, speeds)``, and each speed's
+  track PSD, weighting and trapezoid weights make one weight array, so the integrals
+  of all designs, speeds and positions are one weighted sum over frequency.
 
 All designs share one frequency grid (:func:`comfort_frequencies`, or the
 caller's), as the trapezoidal integral of the single-design path does when
@@ -53,14 +53,16 @@ __all__ = [
 ]
 
 #: Points of the shared frequency grid (log-spaced over the band), see :func:`comfort_frequencies`.
-DEFAULT_POINTS = 3000
+DEFAULT_POINTS = 2000
 
 
 def comfort_frequencies(band_hz=DEFAULT_BAND_HZ, n: int = DEFAULT_POINTS) -> np.ndarray:
     """The frequency grid shared by all designs [Hz]: ``n`` log-spaced points over ``band_hz``.
 
-    With 3000 points over 0.1–100 Hz the spacing is 0.23 % of the frequency, a tenth of
-    the half-bandwidth of a 2 %-damped mode (the carbody bending).
+    With 2000 points over 0.1–100 Hz the spacing is 0.35 % of the frequency, a sixth of
+    the half-bandwidth of a 2 %-damped mode (the carbody bending); against the single-design
+    grid crowded around every mode (:func:`antibend.ride.random_response.response_frequencies`)
+    a_w agrees within 1e-3 (tested).
     """
     f_lo, f_hi = band_hz
     if not (0 < f_lo < f_hi and np.isfinite(f_hi)):
@@ -181,19 +183,26 @@ class BatchedComfort:
 
 
 def _kernel(f, delays, speeds_ms, gain2, track: TrackSpectrum):
-    """``(F·10, S)`` real and imaginary parts of the per-pair, per-speed integration kernel."""
-    tau = trapezoid_weights(f) * gain2
+    """Wheelset phases ``exp(-i omega d_j / V)`` (F, J, S) and integration weights (F, S):
+    trapezoid weight × ``|W|²`` × the track's temporal PSD at each speed."""
     omega = 2 * np.pi * f
-    pairs = [(j, j) for j in range(4)] + [(j, l) for j in range(4) for l in range(j + 1, 4)]
-    ker = np.empty((len(f), len(pairs), len(speeds_ms)), complex)
-    for s, v in enumerate(speeds_ms):
-        g = track.temporal_psd_hz(f, v) * tau
-        for p, (j, l) in enumerate(pairs):
-            ker[:, p, s] = g if j == l else 2 * g * np.exp(-1j * omega * (delays[j] - delays[l]) / v)
-    return pairs, ker.reshape(-1, len(speeds_ms))
+    phase = np.exp(-1j * omega[:, None, None] * np.asarray(delays)[None, :, None] / speeds_ms[None, None, :])
+    tau = trapezoid_weights(f) * gain2
+    weights = np.column_stack([track.temporal_psd_hz(f, v) * tau for v in speeds_ms])
+    return phase, weights
 
 
-def _chunk_rms(dp: DesignParts, rows, f, point_rows, pairs, ker_re, ker_im):
+def _resolvent(omega, lam):
+    """``1 / (i omega - lambda)`` (B, F, P): one fused pass with numexpr (the ``fast`` extra)."""
+    s = (1j * omega)[None, :, None]
+    try:
+        import numexpr
+    except ImportError:
+        return 1.0 / (s - lam[:, None, :])
+    return numexpr.evaluate("1 / (s - lam)", local_dict={"s": s, "lam": lam[:, None, :]})
+
+
+def _chunk_rms(dp: DesignParts, rows, f, point_rows, phase, weights):
     m, c, k = dp.matrices(rows)
     n = dp.n_dof
     lam, res = wheelset_pole_residues(
@@ -206,14 +215,13 @@ def _chunk_rms(dp: DesignParts, rows, f, point_rows, pairs, ker_re, ker_im):
     )
     omega = 2 * np.pi * f
     b, p2, r, j = res.shape
-    d = 1.0 / (1j * omega[None, :, None] - lam[:, None, :])  # (B, F, 2n)
-    h = (d @ res.reshape(b, p2, r * j)).reshape(b, len(f), r, j) * (-(omega**2))[None, :, None, None]
-    jj = np.array([p[0] for p in pairs])
-    ll = np.array([p[1] for p in pairs])
-    q = h[..., jj] * h[..., ll].conj()  # (B, F, R, 10)
-    q = q.transpose(0, 2, 1, 3).reshape(b * r, -1)
-    a2 = q.real @ ker_re - q.imag @ ker_im  # (B·R, S)
-    return np.sqrt(np.clip(a2, 0.0, None)).reshape(b, r, -1).transpose(0, 2, 1)
+    h = _resolvent(omega, lam) @ res.reshape(b, p2, r * j)  # displacement (B, F, R·J)
+    h *= -(omega**2)[None, :, None]  # acceleration
+    # Every speed at once: per frequency, (B·R, J) @ (J, S), then |.|² weighted and summed.
+    hf = np.ascontiguousarray(h.transpose(1, 0, 2)).reshape(len(f), b * r, j)
+    combined = hf @ phase
+    a2 = np.einsum("fbs,fs->bs", combined.real**2 + combined.imag**2, weights)
+    return np.sqrt(a2).reshape(b, r, -1).transpose(0, 2, 1)
 
 
 def batched_comfort(
@@ -286,14 +294,14 @@ def batched_comfort(
         delays = np.asarray(system.metadata["wheelset_delays"], float)
         if tuple(delays) not in kernels:  # the wheelsets' delays change only with the bogies' layout
             kernels[tuple(delays)] = _kernel(f, delays, speeds_ms, gain2, track)
-        pairs, ker = kernels[tuple(delays)]
+        phase, weights = kernels[tuple(delays)]
         point_rows = system.output_rows([system.metadata["points"][POSITIONS[p]] for p in positions])
         for a in range(0, len(rows_g), chunk):
-            tasks.append((rows_g[a : a + chunk], point_rows, pairs, ker.real.copy(), ker.imag.copy()))
+            tasks.append((rows_g[a : a + chunk], point_rows, phase, weights))
 
     def run(task):
-        rows, point_rows, pairs, kr, ki = task
-        return rows, _chunk_rms(parts, rows, f, point_rows, pairs, kr, ki)
+        rows, point_rows, phase, weights = task
+        return rows, _chunk_rms(parts, rows, f, point_rows, phase, weights)
 
     workers = max(1, min(workers or os.cpu_count() or 1, len(tasks)))
     from threadpoolctl import threadpool_limits
