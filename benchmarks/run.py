@@ -27,6 +27,14 @@ Comparisons
     Craig–Bampton model), against the same loop on the full FE model (on 5
     designs, scaled).
 
+(e) Batched comfort: 10^4 designs (k_z, K, h scattered) × 13 speeds × 3 positions at the
+    converged FE fidelity (Craig–Bampton), ORE B176 low, EN 12299 Wb, against a loop of
+    the single-design path (``wheelset_transfer`` + ``random_response`` +
+    ``weighted_rms`` on the same frequency grid) on a subset, scaled; the largest
+    relative difference of the two on the subset is printed.
+(f) ``antibend design --vary bars.length=4:9 --vary bars.diameter=0.08:0.25
+    --track ore-low --speeds 80:200:7`` at its defaults (FE fidelity, 40 × 30).
+
 Time is wall-clock (best of the repeats for the short runs); peak memory is the
 peak of Python-traced allocations (``tracemalloc``, which numpy reports to) in a
 separate run of the same size.
@@ -279,6 +287,75 @@ def bench_sweep(quick, fe):
     print(f"  target: ≤ {60 if fe else 10} s (got {t:.1f} s for {n} designs, best of 2 runs)")
 
 
+def bench_comfort(quick):
+    print("\n(e) batched comfort, 10^4 designs × 13 speeds × 3 positions, converged FE (Craig–Bampton)")
+    from threadpoolctl import threadpool_limits
+
+    from antibend.analysis.sweep.designs import design_parts
+    from antibend.analysis.sweep.plan import system_builder
+    from antibend.model.arrangements import ModelChoice
+    from antibend.ride.batched import batched_comfort, comfort_frequencies
+    from antibend.ride.comfort import weighted_rms
+    from antibend.ride.random_response import random_response, wheelset_transfer
+    from antibend.ride.track import get_track
+
+    vehicle = reference_vehicle()
+    n = 1000 if quick else 10**4
+    rng = np.random.default_rng(0)
+    values = {
+        "fastening.vertical_stiffness": 10 ** rng.uniform(6, 10, n),
+        "fastening.longitudinal_factor": rng.uniform(0.5, 5, n),
+        "bars.lever_arm": rng.uniform(0.8, 1.5, n),
+    }
+    speeds = np.linspace(80, 200, 13)
+    track, f = get_track("ore-low"), comfort_frequencies()
+    build = system_builder(vehicle, "beam", ModelChoice("fe"), full_vehicle=True)
+
+    def ours():
+        with threadpool_limits(1):
+            parts = design_parts(build, values)
+            return batched_comfort(vehicle, values, track=track, speeds_kmh=speeds, parts=parts)
+
+    t, mem, res = measure(ours)
+    n_loop = 5 if quick else 20
+    outputs = ["carbody centre", "carbody above front bogie", "carbody above rear bogie"]
+
+    def loop():
+        out = []
+        with threadpool_limits(1):
+            for i in range(n_loop):
+                system = build({k: float(v[i]) for k, v in values.items()})
+                transfer = wheelset_transfer(system, f, outputs)
+                out.append(
+                    [weighted_rms(f, random_response(transfer, track, v / 3.6).psd, "wb-en12299") for v in speeds]
+                )
+        return np.array(out)
+
+    t_loop, mem_loop, ref = measure(loop)
+    diff = np.abs(res.weighted_rms[:n_loop] / ref - 1).max()
+    header()
+    row("ours: batched_comfort", n, t, mem, t / n, "13 speeds × 3 positions per design")
+    row("loop single-design comfort", n_loop, t_loop, mem_loop, t / n, f"subset, scaled; max rel. diff {diff:.1e}")
+    print(f"  target: ≤ 30 s and ≥ 100× (got {t:.1f} s for {n} designs)")
+
+
+def bench_design(quick):
+    print("\n(f) antibend design, default problem (FE fidelity)")
+    import tempfile
+
+    from antibend.cli import main as cli_main
+
+    argv = ["design", "--vary", "bars.length=4:9", "--vary", "bars.diameter=0.08:0.25", "--track", "ore-low"]
+    argv += ["--speeds", "80:200:7", "--quiet"]
+    if quick:
+        argv += ["--population", "12", "--generations", "4"]
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        status = cli_main([*argv, "--out", os.path.join(tmp, "d")])
+        t = time.perf_counter() - t0
+    print(f"  exit {status}; {t:.1f} s (target ≤ 120 s at the defaults)")
+
+
 def machine():
     print("antibend benchmarks")
     print(
@@ -308,7 +385,7 @@ def machine():
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run)")
-    parser.add_argument("--only", default="a,b,c,d", help="comparisons to run, e.g. a,b")
+    parser.add_argument("--only", default="a,b,c,d,e,f", help="comparisons to run, e.g. a,b")
     args = parser.parse_args(argv)
     which = set(args.only.split(","))
     machine()
@@ -320,6 +397,10 @@ def main(argv=None):
         bench_sweep(args.quick, fe=False)
     if "d" in which:
         bench_sweep(args.quick, fe=True)
+    if "e" in which:
+        bench_comfort(args.quick)
+    if "f" in which:
+        bench_design(args.quick)
     return 0
 
 

@@ -227,3 +227,13 @@ def test_bad_input_is_one_line_and_exit_2_before_computing(tmp_path, capsys, ext
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and flag in err and hint in err
     assert not out.exists()
+
+
+@pytest.mark.slow
+def test_scheduler_run_equals_the_local_run():
+    distributed = pytest.importorskip("distributed")
+    problem = _problem(speeds_kmh=[120.0])
+    local = optimise(problem, population=8, generations=2, seed=5).to_pandas()
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as c:
+        remote = optimise(problem, population=8, generations=2, seed=5, scheduler=c.scheduler_address).to_pandas()
+    assert local.equals(remote)
