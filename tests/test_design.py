@@ -237,3 +237,17 @@ def test_scheduler_run_equals_the_local_run():
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as c:
         remote = optimise(problem, population=8, generations=2, seed=5, scheduler=c.scheduler_address).to_pandas()
     assert local.equals(remote)
+
+
+def test_designs_off_the_carbody_are_infeasible_not_errors():
+    problem = _problem(
+        variables=[parse_vary("bars.length=4:20"), parse_vary("bars.centre_position=3:23")], speeds_kmh=[120.0]
+    )
+    x = np.array([[20.0, 3.0], [5.0, 13.2], [4.0, 22.5]])
+    ev = problem.evaluate(x)
+    # Supports at centre ± l/2 on a 26.4 m carbody: margins min(l_2, l_c - l_1).
+    np.testing.assert_allclose(ev.columns["geometry_margin_m"], [-7.0, 10.7, 1.9], rtol=1e-12)
+    assert ev.feasible.tolist() == [False, True, True]
+    assert np.isnan(ev.columns["comfort_aw"][0]) and np.all(np.isfinite(ev.columns["comfort_aw"][1:]))
+    run = optimise(problem, population=8, generations=2, seed=2)
+    assert run.feasible_found and np.all(run.to_pandas()["geometry_margin_m"] >= 0)

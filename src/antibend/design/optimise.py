@@ -182,7 +182,12 @@ def optimise(
         def _evaluate(self, X, out, *args, **kwargs):
             ev = evaluate(problem.on_lattice(X))
             batches.append(ev)
-            out["F"] = np.where(np.isfinite(ev.objectives), ev.objectives, np.nanmax(np.abs(ev.objectives)) * 10 + 1)
+            # Unbuilt designs (geometry unmet) carry no objectives: a finite stand-in worse than
+            # any evaluated one, which constrained domination ranks by their violation anyway.
+            obj = ev.objectives
+            finite = np.isfinite(obj)
+            worst = np.abs(obj[finite]).max() if finite.any() else 0.0
+            out["F"] = np.where(finite, obj, 10 * worst + 1)
             out["G"] = -ev.margins
             if progress is not None:
                 progress(len(batches), generations)
