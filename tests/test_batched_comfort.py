@@ -22,7 +22,7 @@ def _single(vehicle, bars, model, values, i, track, speeds, f, weighting="wb-en1
 
 @pytest.mark.parametrize(
     ("bars", "fidelity"),
-    [("beam", "fe"), ("spring", "paper"), ("beam", "modal")],
+    [pytest.param("beam", "fe", marks=pytest.mark.slow), ("spring", "paper"), ("beam", "modal")],
 )
 def test_batched_comfort_matches_single_design_path(bars, fidelity):
     # Second method: wheelset_transfer (frequency_response, one input at a time) + random_response
@@ -47,6 +47,7 @@ def test_batched_comfort_matches_single_design_path(bars, fidelity):
     assert "ore-high" in res.attrs["track"] and "wb-en12299" in res.attrs["weighting"]
 
 
+@pytest.mark.slow
 def test_shared_grid_converges_to_the_mode_crowded_grid():
     # The single-design default grid crowds 61 points around every mode; the shared log grid
     # of 2000 points resolves the same integral (a sixth of a half-bandwidth at 2 % damping).
