@@ -251,3 +251,24 @@ def test_designs_off_the_carbody_are_infeasible_not_errors():
     assert np.isnan(ev.columns["comfort_aw"][0]) and np.all(np.isfinite(ev.columns["comfort_aw"][1:]))
     run = optimise(problem, population=8, generations=2, seed=2)
     assert run.feasible_found and np.all(run.to_pandas()["geometry_margin_m"] >= 0)
+
+
+@pytest.mark.slow
+def test_design_files_are_accepted_by_comfort_and_reproduce(tmp_path):
+    out = tmp_path / "d"
+    argv = ["design", "--vary", "bars.length=4:9", "--vary", "fastening.vertical_stiffness=1e6:1e10"]
+    argv += ["--track", "ore-low", "--speeds", "120", "--fidelity", "paper", "--population", "4"]
+    argv += ["--generations", "1", "--quiet", "--out", str(out)]
+    assert main(argv) == 0
+    toml = sorted((out / "designs").glob("*.toml"))[0]
+    row = _read_csv(out / "pareto.csv").iloc[0]
+    from antibend.parameters.config import load_vehicle
+
+    vehicle = load_vehicle(toml)
+    assert vehicle.bars.length == row["bars.length"]
+    assert vehicle.fastening.vertical_stiffness == row["fastening.vertical_stiffness"]
+    assert (
+        main(["comfort", "--config", str(toml), "--speeds", "120", "--track", "ore-low", "--out", str(tmp_path / "c")])
+        == 0
+    )
+    assert main(["reproduce", "--config", str(toml), "--out", str(tmp_path / "r")]) == 0
