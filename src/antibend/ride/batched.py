@@ -1,8 +1,8 @@
 r"""Ride comfort of many designs at once: random response and weighted rms, batched.
 
 The quantity of :func:`antibend.ride.random_response.random_response` followed by
-:func:`antibend.ride.comfort.weighted_rms` (vehicle.md §3–4 of the project's
-specification, ISO 2631-1 for :math:`a_w`), for every design of a set of
+:func:`antibend.ride.comfort.weighted_rms` (ISO 2631-1 for :math:`a_w`; the
+weightings of ISO 8041-1 and EN 12299), for every design of a set of
 scattered designs (:func:`antibend.analysis.sweep.designs.design_parts` with the
 full-vehicle builder):
 
