@@ -52,7 +52,9 @@ def test_frf_writes_csv_and_png(capsys, tmp_path):
     )
     assert code == 0, err
     with out.open() as fh:
-        rows = list(csv.reader(fh))
+        lines = fh.read().splitlines()
+    assert lines[0] == "# vehicle: apostol-mazilu-dumitriu" and lines[1].startswith("# model: bars=beam")
+    rows = list(csv.reader(line for line in lines if not line.startswith("#")))
     assert rows[0] == [
         "frequency_hz",
         "abs carbody centre",
@@ -87,6 +89,28 @@ def test_reproduce_writes_every_output(capsys, tmp_path):
     report = (tmp_path / "report.md").read_text()
     assert "8.058" in report and "14.05" in report
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
+    doc = json.loads((tmp_path / "reproduce.json").read_text())
+    assert doc["vehicle"] == {"name": "apostol-mazilu-dumitriu", "preset": "apostol-mazilu-dumitriu", "changed": {}}
+    assert {v["identifier"] for v in doc["verdicts"]} >= {"F6", "U2", "(a)", "(f)"}
+    assert {v["model"] for v in doc["verdicts"]} == {"paper", "fe"}
+
+
+def test_a_modified_vehicle_is_named_in_every_output(capsys, tmp_path):
+    change = ("--set", "bars.length=6.08")
+    code, out, _ = run(capsys, "modes", *change)
+    assert code == 0 and out.splitlines()[0].startswith(
+        "apostol-mazilu-dumitriu, modified: bars.length = 6.08 (preset 5.28)"
+    )
+    doc = json.loads(run(capsys, "modes", "--json", *change)[1])
+    assert doc["vehicle"]["changed"] == {"bars.length": [6.08, 5.28]}
+    assert run(capsys, "frf", *change, "--n", "5", "--out", str(tmp_path / "h.csv"))[0] == 0
+    assert "bars.length = 6.08 (preset 5.28)" in (tmp_path / "h.csv").read_text().splitlines()[0]
+    # params --save keeps the changes, and a run from the saved file names them again
+    path = tmp_path / "v.toml"
+    assert run(capsys, "params", *change, "--save", str(path))[0] == 0
+    assert "#   bars.length = 6.08 (preset 5.28)" in path.read_text()
+    doc = json.loads(run(capsys, "modes", "--json", "--config", str(path))[1])
+    assert doc["vehicle"]["changed"] == {"bars.length": [6.08, 5.28]}
 
 
 ERRORS = [

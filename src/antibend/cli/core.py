@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 import time
 from dataclasses import replace
 
@@ -14,7 +15,7 @@ from antibend.analysis.frf import frequency_response
 from antibend.analysis.modes import natural_modes
 from antibend.model.bodies import Point
 from antibend.output.files import atomic_write, check_output_folder, ensure_writable_file, staged_folder
-from antibend.parameters import ParameterError, parameter_keys
+from antibend.parameters import ParameterError, parameter_keys, vehicle_record, vehicle_summary
 
 from .common import bars_option, cli, fidelity_options, parameter_options
 
@@ -33,7 +34,7 @@ def modes(vehicle, bars, model, as_json, undamped):
     result = natural_modes(system)
     if as_json:
         doc = {
-            "vehicle": vehicle.name,
+            "vehicle": vehicle_record(vehicle),
             "bars": bars,
             "fidelity": model.fidelity,
             "model": model.description,
@@ -42,7 +43,7 @@ def modes(vehicle, bars, model, as_json, undamped):
         }
         click.echo(json.dumps(doc, indent=2))
     else:
-        click.echo(f"{vehicle.name}: bars={bars}, {model.description}")
+        click.echo(f"{vehicle_summary(vehicle)}: bars={bars}, {model.description}")
         click.echo(result.table())
 
 
@@ -104,7 +105,11 @@ def _parse_excitation(text: str):
 @click.option("--out", "out", type=click.Path(dir_okay=False), required=True, help="CSV file to write.")
 @click.option("--png", type=click.Path(dir_okay=False), help="Also plot |H| to this PNG.")
 def frf(vehicle, bars, model, points, f_min, f_max, n_points, spacing, excitation, quantity, undamped, out, png):
-    """Frequency response at chosen points, to CSV (and optionally PNG)."""
+    """Frequency response at chosen points, to CSV (and optionally PNG).
+
+    The CSV starts with two ``#`` comment lines naming the vehicle (and what it changes
+    against its preset) and the model; read it with ``pandas.read_csv(path, comment="#")``.
+    """
     if not (math.isfinite(f_min) and math.isfinite(f_max) and f_min >= 0):
         raise ParameterError("--f-min/--f-max", (f_min, f_max), "must be finite and >= 0")
     if not f_min < f_max:
@@ -125,7 +130,11 @@ def frf(vehicle, bars, model, points, f_min, f_max, n_points, spacing, excitatio
     result = frequency_response(system, f, pts, _parse_excitation(excitation), quantity)
     result = replace(result, outputs=tuple(names))  # as the user typed them
     df = result.to_pandas()
-    atomic_write(out, df.to_csv(float_format="%.12g"))
+    header = (
+        f"# vehicle: {vehicle_summary(vehicle)}\n# model: bars={bars}, {model.description}, "
+        f"{'undamped' if undamped else 'damped'}; excitation: {result.excitation}; quantity: {quantity}\n"
+    )
+    atomic_write(out, header + df.to_csv(float_format="%.12g"))
     if png:
         from matplotlib.figure import Figure
 
@@ -134,7 +143,7 @@ def frf(vehicle, bars, model, points, f_min, f_max, n_points, spacing, excitatio
         fig = Figure(figsize=(7, 4), layout="constrained")
         ax = fig.subplots()
         result.plot(ax)
-        ax.set_title(f"{vehicle.name}: bars={bars}, {model.fidelity}, {result.excitation}", fontsize=9)
+        ax.set_title(f"{vehicle_summary(vehicle)}\nbars={bars}, {model.description}, {result.excitation}", fontsize=8)
         ax.grid(True, which="both", alpha=0.3)
         save_png(fig, png)
     click.echo(f"wrote {out}" + (f" and {png}" if png else ""))
@@ -147,13 +156,29 @@ def frf(vehicle, bars, model, points, f_min, f_max, n_points, spacing, excitatio
     "--out", "out", type=click.Path(file_okay=False), default="reproduce", show_default=True, help="Output folder."
 )
 def reproduce(vehicle, model, out):
-    """Run every study of the article and write figures, tables and report.md."""
+    """Run every study of the article, judge its numbers and statements, write figures, tables and report.md."""
+    from tqdm import tqdm
+
     from antibend.output.report import reproduce as run
 
     check_output_folder(out)
     start = time.perf_counter()
-    with staged_folder(out) as folder:
-        run(vehicle, folder, model, progress=lambda m: click.echo(f"  {m}", err=True))
+    steps = 5 * (2 if model.fidelity != "fe" else 1) + 3
+    with tqdm(total=steps, desc="reproduce", unit="step", file=sys.stderr, disable=None, leave=False) as bar:
+
+        def progress(message: str) -> None:
+            bar.set_postfix_str(message, refresh=False)
+            bar.update()
+
+        with staged_folder(out) as folder:
+            result = run(vehicle, folder, model, progress=progress)
+    held = {
+        m.fidelity: sum(v.verdict == "holds" for v in result.verdicts if v.model == m.fidelity) for m in result.models
+    }
+    click.echo(f"vehicle: {vehicle_summary(vehicle)}")
+    click.echo(
+        "statements holding: " + ", ".join(f"{n} of {len(result.verdicts) // len(held)} ({f})" for f, n in held.items())
+    )
     click.echo(f"wrote {out}/report.md and the figures in {time.perf_counter() - start:.1f} s")
 
 

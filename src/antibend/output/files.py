@@ -83,10 +83,22 @@ def atomic_write(path, data: str | bytes) -> Path:
 
 
 def save_vehicle(vehicle: Vehicle, path) -> Path:
-    """Write ``vehicle`` to a TOML file (atomically); loading it back gives an equal vehicle."""
+    """Write ``vehicle`` to a TOML file (atomically); loading it back gives an equal vehicle.
+
+    The file's comment header names the preset it was compared with and lists every value that
+    differs from it (:func:`~antibend.parameters.vehicle_changes`), each with the preset's value.
+    """
     import tomli_w
 
+    from antibend.parameters import base_preset, vehicle_changes
+
     text = "# antibend parameter file: SI units (m, kg, s, N, Pa); inf allowed for K\n"
+    changes = vehicle_changes(vehicle)
+    text += f"# preset: {base_preset(vehicle)}; " + (
+        "changed against it:\n" + "".join(f"#   {k} = {v!r} (preset {r!r})\n" for k, (v, r) in changes.items())
+        if changes
+        else "nothing changed against it\n"
+    )
     text += tomli_w.dumps(dump_vehicle(vehicle))
     return atomic_write(path, text)
 

@@ -1,52 +1,31 @@
-"""``antibend reproduce``: run every study of the article and write its outputs.
+"""``antibend reproduce``: run every study of the article, judge it, write its outputs.
 
-Writes, into one folder, a PNG per figure of the article (Figs. 6–13), the data
-behind each as CSV, ``table3.csv``, ``bar_length.csv`` and ``report.md`` with
-every computed value beside the article's published one where it is known.
-Each file is written atomically.
+Writes, into one folder, a PNG per figure of the article (Figs. 6–13) with the data
+behind each as CSV, ``table3.csv``, ``bar_length.csv`` (and the converged model's
+``*_fe.csv``), ``reproduce.json`` (the vehicle, the models, every comparison and
+verdict) and ``report.md``, which sets every number the article prints beside the
+computed one and judges each of its statements by identifier in both models
+(:mod:`antibend.studies.claims`).
 """
 
 from __future__ import annotations
 
+import json
+import math
 from collections.abc import Callable
-
-import numpy as np
 
 from antibend.analysis.modes import natural_modes
 from antibend.model.arrangements import ModelChoice
 from antibend.output.files import atomic_write, ensure_writable_dir
 from antibend.output.tables import csv_text, figure_csv, md_table
-from antibend.parameters import Vehicle
-from antibend.studies.article import (
-    BARELY_SHARE,
-    SATURATION_GAP,
-    STRONG_LOSS_SHARE,
-    Figure,
-    evaluate_conclusions,
-    run_studies,
-)
+from antibend.parameters import Vehicle, base_preset, vehicle_record
+from antibend.studies.article import run_studies
+from antibend.studies.claims import STATEMENTS, ReproduceResult, judge_all
 
 #: The converged model every run is compared with: finite elements, default mesh.
 CONVERGED = ModelChoice("fe")
 
-__all__ = ["report_markdown", "reproduce"]
-
-
-def overlay_figure(fig: Figure, other: Figure, other_label: str):
-    """Draw ``fig`` and, dashed in the same colours, the curves of ``other`` (same panels)."""
-    from antibend.output.plots import plot_study_figure
-
-    mfig = plot_study_figure(fig)
-    for ax, (title, curves) in zip(mfig.axes, fig.panels.items()):
-        colours = {c.label: line.get_color() for c, line in zip(curves, ax.get_lines())}
-        for curve in other.panels.get(title, []):
-            r = curve.response
-            ax.semilogy(
-                r.frequency_hz, np.abs(r.values[:, 0]), "--", lw=0.9, color=colours.get(curve.label, "grey"), alpha=0.9
-            )
-        ax.plot([], [], "k--", lw=0.9, label=other_label)
-        ax.legend(fontsize=7)
-    return mfig
+__all__ = ["CONVERGED", "report_json", "report_markdown", "reproduce"]
 
 
 def _table_csv(rows, keys) -> str:
@@ -59,8 +38,8 @@ def reproduce(
     model: ModelChoice = ModelChoice(),
     progress: Callable[[str], None] | None = None,
     converged: ModelChoice | None = CONVERGED,
-) -> dict:
-    """Run the studies of ``shared/spec/model.md`` §7 and write every output into ``out_dir``.
+) -> ReproduceResult:
+    """Run the article's studies, judge its numbers and statements, write every output into ``out_dir``.
 
     Parameters
     ----------
@@ -73,17 +52,14 @@ def reproduce(
     progress : callable, optional
         Called with a short message per step.
     converged : ModelChoice or None
-        The converged model run beside it (default: finite elements, default
-        mesh); None, or the same as ``model``, skips it.  Its tables go to
-        ``*_fe.csv``, its curves are drawn dashed over the figures, and the
-        article's conclusions are judged in both.
+        The converged model run beside it (default: finite elements, default mesh);
+        None, or the same as ``model``, skips it.  Its tables go to ``*_fe.csv``, its
+        curves are drawn dashed in the figures, and every statement is judged in it too.
 
     Returns
     -------
-    dict
-        ``checks``, ``figures``, ``fourth_resonance``, ``table3``, ``bar_length``,
-        ``conclusion_data`` of ``model``; ``converged`` (the same for the
-        converged model, or None) and ``conclusions``.
+    ReproduceResult
+        The studies, comparisons and verdicts.
     """
     from threadpoolctl import threadpool_limits
 
@@ -94,49 +70,229 @@ def reproduce(
     if converged == model:
         converged = None
     with threadpool_limits(1):  # small dense matrices: BLAS threads only contend
-        result = run_studies(vehicle, model, say)
-        result["converged"] = run_studies(vehicle, converged, say) if converged else None
+        runs = {}
+        for m in filter(None, (model, converged)):
+            runs[m.fidelity] = run_studies(vehicle, m, say)
+        say("the article's statements, judged")
+        result = judge_all(vehicle, runs)
         say("modes of the built-in vehicle")
-        result["modes"] = {
-            (m, bars): natural_modes(m.build(vehicle, bars))
-            for m in filter(None, (model, converged))
+        modes = {
+            (m.fidelity, bars): natural_modes(m.build(vehicle, bars))
+            for m in runs_models(runs)
             for bars in ("none", "spring", "beam")
         }
-    models = {model.description: result["conclusion_data"]}
-    if converged:
-        models[converged.description] = result["converged"]["conclusion_data"]
-    result["conclusions"] = evaluate_conclusions(models)
 
     say("writing figures")
-    conv = result["converged"]
+    main, conv = runs[model.fidelity], runs.get(converged.fidelity) if converged else None
     other = {f.name: f for f in conv["figures"]} if conv else {}
     suffix = f"_{converged.fidelity}" if converged else ""
-    for fig in result["figures"]:
+    names = {m.fidelity: _model_name(m) for m in runs_models(runs)}
+    subtitle = result.vehicle_summary
+    for fig in main["figures"]:
         atomic_write(out / f"{fig.name}.csv", figure_csv(fig))
         if fig.name in other:
             atomic_write(out / f"{fig.name}{suffix}.csv", figure_csv(other[fig.name]))
-        if fig.name in other and fig.name != "fig08":
-            mfig = overlay_figure(fig, other[fig.name], f"dashed: {converged.description}")
-        else:
-            mfig = plot_study_figure(fig)
+        overlay = other.get(fig.name) if fig.name != "fig08" else None
+        mfig = plot_study_figure(
+            fig,
+            other=overlay,
+            names=(names[model.fidelity], names[converged.fidelity] if converged else ""),
+            subtitle=subtitle,
+        )
         save_png(mfig, out / f"{fig.name}.png")
     if "fig08" in other:  # a µHz zoom about the article model's pole: the FE pole lies elsewhere
-        save_png(plot_study_figure(other["fig08"]), out / f"fig08{suffix}.png")
-    runs = [("", result)] + ([(suffix, conv)] if conv else [])
-    for sfx, run in runs:
+        save_png(
+            plot_study_figure(other["fig08"], subtitle=subtitle, title_model=names[converged.fidelity]),
+            out / f"fig08{suffix}.png",
+        )
+    for fid, run in runs.items():
+        sfx = "" if fid == model.fidelity else suffix
         atomic_write(
             out / f"table3{sfx}.csv", _table_csv(run["table3"], ("vertical_stiffness", "K", "peak_frequency_hz"))
         )
         atomic_write(
             out / f"bar_length{sfx}.csv", _table_csv(run["bar_length"], ("K", "bar_length", "peak_frequency_hz"))
         )
-    atomic_write(out / "report.md", report_markdown(vehicle, model, result))
+    atomic_write(out / "reproduce.json", json.dumps(report_json(result), indent=2) + "\n")
+    atomic_write(out / "report.md", report_markdown(result, modes))
     return result
 
 
-def _pct(a: float, b: float) -> str:
-    """Relative difference ``b / a - 1`` as a signed percentage."""
-    return f"{b / a - 1:+.2%}"
+def runs_models(runs: dict) -> list[ModelChoice]:
+    """The models of ``runs``, main model first."""
+    return [run["model"] for run in runs.values()]
+
+
+def _model_name(m: ModelChoice) -> str:
+    return (
+        "article's model"
+        if m.fidelity == "paper"
+        else f"converged {m.fidelity.upper()} model"
+        if m.fidelity == "fe"
+        else m.description
+    )
+
+
+def _json_number(x):
+    if isinstance(x, float) and not math.isfinite(x):
+        return str(x)
+    if isinstance(x, tuple):
+        return [_json_number(v) for v in x]
+    if isinstance(x, dict):
+        return {str(k): _json_number(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [_json_number(v) for v in x]
+    return x
+
+
+def report_json(result: ReproduceResult) -> dict:
+    """The machine-readable record of a run: vehicle, models, comparisons and verdicts."""
+    return {
+        "vehicle": vehicle_record(result.vehicle),
+        "models": {m.fidelity: m.description for m in result.models},
+        "comparisons": [
+            {
+                "quantity": c.quantity,
+                "source": c.source,
+                "case": c.case,
+                "model": c.model,
+                "article": _json_number(c.article),
+                "computed": c.computed,
+                "difference": c.difference,
+                "within_precision": c.within,
+                "note": c.note,
+            }
+            for c in result.comparisons
+        ],
+        "verdicts": [
+            {
+                "identifier": v.identifier,
+                "model": v.model,
+                "verdict": v.verdict,
+                "reading": v.reading,
+                "parts": [{"test": p.test, "passed": p.passed, "numbers": _json_number(p.numbers)} for p in v.parts],
+            }
+            for v in result.verdicts
+        ],
+    }
+
+
+def _fmt(x) -> str:
+    """Numbers of a verdict as short text."""
+    if isinstance(x, bool) or x is None:
+        return {True: "yes", False: "no", None: "–"}[x]
+    if isinstance(x, float):
+        if not math.isfinite(x):
+            return str(x)
+        if 0 < abs(x) < 1e-3:
+            return f"{x:.3g}"
+        return f"{x:.4g}" if abs(x) < 1 else f"{x:.5g}"
+    if isinstance(x, tuple | list):
+        return "(" + ", ".join(_fmt(v) for v in x) + ")"
+    if isinstance(x, dict):
+        return "; ".join(f"{k}: {_fmt(v)}" for k, v in x.items())
+    return str(x)
+
+
+def _yes_no(within) -> str:
+    return "n/a (reference vehicle's number)" if within is None else ("yes" if within else "no")
+
+
+def _comparison_section(result: ReproduceResult) -> list[str]:
+    parts = [
+        "## Every number the article prints, beside the computed one",
+        "",
+        "The article's values are those it prints; a value is *within printed precision* when it differs "
+        "by at most half a unit of the last printed digit (for a bracket: lies inside it). The peaks are "
+        "exact maxima of |H_c(l_c/2)| (roots of d|H|/df), the natural frequencies exact eigenvalues.",
+        "",
+    ]
+    if result.changes:
+        parts += [
+            f"**These numbers belong to the article's reference vehicle** (preset `{base_preset(result.vehicle)}`); "
+            "this run's vehicle differs from it, so they are shown for orientation and not judged.",
+            "",
+        ]
+    for m in result.models:
+        rows = [c for c in result.comparisons if c.model == m.fidelity]
+        parts += [f"### In the {_model_name(m)} ({m.description})", ""]
+        table = []
+        for c in rows:
+            art = (
+                f"{c.article[0]:.{c.decimals}f} – {c.article[1]:.{c.decimals}f}"
+                if isinstance(c.article, tuple)
+                else f"{c.article:.{c.decimals}f}"
+            )
+            table.append(
+                (
+                    c.quantity,
+                    c.source,
+                    c.case,
+                    f"{c.computed:.{c.decimals + 2}f}",
+                    art,
+                    f"{c.difference:+.{c.decimals + 1}f}",
+                    _yes_no(c.within),
+                    c.note,
+                )
+            )
+        parts += [
+            md_table(
+                (
+                    "quantity",
+                    "source",
+                    "case",
+                    "computed [Hz]",
+                    "article [Hz]",
+                    "difference [Hz]",
+                    "within printed precision",
+                    "note",
+                ),
+                table,
+            ),
+            "",
+        ]
+        n_in = sum(bool(c.within) for c in rows)
+        parts += [f"{n_in} of {len(rows)} within the printed precision.", ""]
+    return parts
+
+
+def _statements_section(result: ReproduceResult) -> list[str]:
+    models = result.models
+    parts = [
+        "## The article's statements, judged",
+        "",
+        "Each statement of the article's Section 4 (F6–F13, U1, U2) and each of its numbered conclusions "
+        "(Section 5, (a)–(f)) is given in paraphrase under its identifier, turned into tests on this run's "
+        "numbers (one sentence says how), and judged in "
+        + " and in ".join(f"the {_model_name(m)}" for m in models)
+        + ". *holds*: every test passes; *partly*: some do; *does not hold*: none does. The words' readings "
+        "are explained in the package's `docs/article.md`.",
+        "",
+        md_table(
+            ("", "statement (paraphrase of the article)", *(_model_name(m) for m in models)),
+            [(i, STATEMENTS[i], *(result.verdict(i, m.fidelity).verdict for m in models)) for i in STATEMENTS],
+        ),
+        "",
+    ]
+    for i in STATEMENTS:
+        first = result.verdict(i, models[0].fidelity)
+        parts += [f"### {i}", "", f"*The article:* {STATEMENTS[i]}", "", f"*Tested as:* {first.reading}", ""]
+        for m in models:
+            v = result.verdict(i, m.fidelity)
+            parts.append(f"* **{_model_name(m)}: {v.verdict}.**")
+            for p in v.parts:
+                mark = {True: "passes", False: "fails", None: "not judged"}[p.passed]
+                parts.append(f"  * {p.test} — {mark}" + (f": {_fmt(p.numbers)}" if p.numbers else "") + ".")
+        parts.append("")
+    if len(models) == 2:
+        a, b = (m.fidelity for m in models)
+        same = [i for i in STATEMENTS if result.verdict(i, a).verdict == result.verdict(i, b).verdict]
+        differ = [i for i in STATEMENTS if i not in same]
+        parts += [
+            f"Same verdict in both models: {', '.join(same) or 'none'}; different: {', '.join(differ) or 'none'}.",
+            "",
+        ]
+    return parts
 
 
 def _modes_table(modes, f_max: float | None) -> str:
@@ -147,156 +303,113 @@ def _modes_table(modes, f_max: float | None) -> str:
     return "\n".join(lines[: 2 + keep] + [f"({len(modes) - keep} modes above {f_max:g} Hz not listed)"])
 
 
-def _conclusions_section(result: dict) -> list[str]:
-    names = list(result["conclusions"][0]["models"]) if result["conclusions"] else []
-    parts = [
-        "## The article's conclusions, model by model",
-        "",
-        "Each conclusion below is the article's conclusion *as restated here* from its studies (the "
-        "article does not number them). Each is judged, with the numbers of this run, in "
-        + " and in ".join(f"*{n}*" for n in names)
-        + ". Peak frequencies are the damped carbody bending peaks of |H_c(l_c/2)| (Table 3 and the "
-        "length study); (b) uses undamped natural frequencies and resonances (Figs. 7 and 9). Words are "
-        f'turned into tests as follows: "barely stiffens" = a rise below {BARELY_SHARE:.0%} of the spring '
-        f'model\'s; "strongly lowers" = the bars keep less than {STRONG_LOSS_SHARE:.0%} of their K = inf rise '
-        f'at K = 0.5; "saturating toward the spring model" = increasing, with shrinking steps, ending within '
-        f"{SATURATION_GAP:.0%} of it. *partly* means the test passes for some but not all of the cases.",
-        "",
-        md_table(("", "conclusion (as restated here)", *names), []).split("\n")[0],
-        "|" + "|".join("---" for _ in range(2 + len(names))) + "|",
-    ]
-    for c in result["conclusions"]:
-        parts.append(
-            f"| ({c['letter']}) | {c['statement']} | " + " | ".join(c["models"][n]["verdict"] for n in names) + " |"
-        )
-    parts.append("")
-    for c in result["conclusions"]:
-        parts += [f"### ({c['letter']}) {c['statement']}", ""]
-        for n in names:
-            m = c["models"][n]
-            parts.append(f"* **{n}: {m['verdict']}.** {m['evidence']}.")
-        parts.append("")
-    if len(names) == 2:
-        same = [c["letter"] for c in result["conclusions"] if len({m["verdict"] for m in c["models"].values()}) == 1]
-        differ = [c["letter"] for c in result["conclusions"] if c["letter"] not in same]
-        parts += [
-            f"Same verdict in both models: {', '.join(f'({x})' for x in same) or 'none'}; "
-            f"different: {', '.join(f'({x})' for x in differ) or 'none'}.",
-            "",
-        ]
-    return parts
+def _pct(a: float, b: float) -> str:
+    return f"{b / a - 1:+.2%}"
 
 
-def report_markdown(vehicle: Vehicle, model: ModelChoice, result: dict) -> str:
+def report_markdown(result: ReproduceResult, modes: dict | None = None) -> str:
     """The Markdown report of a :func:`reproduce` run."""
-    conv = result.get("converged")
-    cname = conv["model"].description if conv else None
+    models = result.models
+    runs = result.runs
+    main = runs[models[0].fidelity]
+    conv = runs[models[1].fidelity] if len(models) > 1 else None
     parts = [
         "# antibend reproduce: the carbody – anti-bending bars studies",
         "",
-        f"Vehicle: `{vehicle.name}`. Beam model: {model.description}."
-        + (f" Converged model beside it: {cname}." if conv else ""),
-        "Source: Apostol, Mazilu & Dumitriu, *Study on the dynamic response of the "
-        "carbody–anti-bending bars system*. Article values are those it prints; an empty "
-        "article cell means the article gives no number for it here. Every other number was "
-        "computed in this run.",
+        f"Vehicle: `{result.vehicle_summary}`.",
         "",
-        "## Published natural frequencies (undamped)",
+        "Models: " + "; ".join(f"{_model_name(m)} — {m.description}" for m in models) + ".",
+        "",
+        "Source: Apostol, Mazilu & Dumitriu, *Study on the dynamic response of the carbody–anti-bending bars "
+        "system*, Technologies 2025, 13(1), 31. Article values are the numbers it prints; every other number "
+        "was computed in this run.",
         "",
     ]
-    rows = []
-    conv_checks = conv["checks"] if conv else [None] * len(result["checks"])
-    for r, rc in zip(result["checks"], conv_checks):
-        diff = r["computed_hz"] - r["published_hz"]
-        tol = 0.5 * 10.0 ** -r["decimals"]
-        row = [
-            r["case"],
-            r["mode"],
-            f"{r['computed_hz']:.{r['decimals'] + 2}f}",
-            f"{r['published_hz']:.{r['decimals']}f}",
-            f"{diff:+.2g}",
-            "yes" if abs(diff) <= tol else "no",
+    if result.changes:
+        parts += [
+            "**Modified vehicle.** The article's numbers belong to its reference vehicle; this vehicle changes "
+            + ", ".join(f"`{k}` = {_fmt(v)} (preset {_fmt(r)})" for k, (v, r) in result.changes.items())
+            + ". The comparisons are shown, not judged; the statements are judged on this vehicle's numbers.",
+            "",
         ]
+    parts += _comparison_section(result)
+    parts += _statements_section(result)
+    parts += [
+        "## Table 3: carbody bending peak of |H_c(l_c/2)| (with damping)",
+        "",
+        "Peak frequencies are roots of d|H|/df, not grid values; the article's value is beside each.",
+        "",
+    ]
+    pub = {(c.case, c.model): c for c in result.comparisons if c.source == "Table 3"}
+    tail = [f"{_model_name(models[1])} [Hz]", "vs article's model"] if conv else []
+    rows = []
+    for i, r in enumerate(main["table3"]):
+        case = f"k_z = {r['vertical_stiffness']:g} N/m, K = {'inf' if math.isinf(r['K']) else format(r['K'], 'g')}"
+        c = pub.get((case, models[0].fidelity))
+        row = [r["vertical_stiffness"], r["K"], f"{r['peak_frequency_hz']:.4f}"]
         if conv:
-            row += [f"{rc['computed_hz']:.{r['decimals'] + 2}f}", _pct(r["computed_hz"], rc["computed_hz"])]
-        rows.append(row)
-    header = ["case", "mode", "computed [Hz]", "article [Hz]", "difference [Hz]", "within printed precision"]
-    if conv:
-        header += ["converged [Hz]", "converged vs computed"]
-    parts += [md_table(header, rows), "", "## Modes of the built-in vehicle", ""]
-    for m in filter(None, (model, conv["model"] if conv else None)):
-        for bars in ("none", "spring", "beam"):
-            modes = result["modes"][(m, bars)]
-            f_max = 100.0 if m.fidelity == "fe" else None
-            parts += [f"`--bars {bars}`, {m.description}:", "", "```", _modes_table(modes, f_max), "```", ""]
+            rc = conv["table3"][i]
+            row += [f"{rc['peak_frequency_hz']:.4f}", _pct(r["peak_frequency_hz"], rc["peak_frequency_hz"])]
+        rows.append(row + [f"{c.article:.2f}" if c else ""])
+    parts += [md_table(("k_z [N/m]", "K", f"{_model_name(models[0])} [Hz]", *tail, "article [Hz]"), rows), ""]
+    parts += ["## Bar length study (k_z = 10 GN/m, with damping)", ""]
+    ends = {(c.case, c.model): c for c in result.comparisons if c.source == "text with Fig. 13"}
+    rows = []
+    for i, r in enumerate(main["bar_length"]):
+        case = f"k_z = 1e+10 N/m, K = {r['K']:g}, l = {r['bar_length']:g} m"
+        c = ends.get((case, models[0].fidelity))
+        row = [r["K"], r["bar_length"], f"{r['peak_frequency_hz']:.4f}"]
+        if conv:
+            rc = conv["bar_length"][i]
+            row += [f"{rc['peak_frequency_hz']:.4f}", _pct(r["peak_frequency_hz"], rc["peak_frequency_hz"])]
+        rows.append(row + [f"{c.article:.2f}" if c else "(only plotted)"])
+    parts += [md_table(("K", "bar length [m]", f"{_model_name(models[0])} [Hz]", *tail, "article [Hz]"), rows), ""]
     parts += [
         "## Fig. 8: the fourth resonance for weak fastenings",
         "",
-        "The carbody-centre FRF has a zero within micro-hertz of the fourth resonance (the bars' "
-        "bending barely moves the carbody), so a grid scan needs a sub-µHz step to see the peak. "
-        "Here the pole is the exact natural frequency and the zero is found by root-finding.",
+        "The carbody-centre FRF has a zero within micro-hertz of the fourth resonance (the bars' bending barely "
+        "moves the carbody), so a grid scan needs a fine step to see the peak. Here the pole is the exact "
+        "natural frequency and the zero is found by root-finding.",
         "",
-    ]
-    fourth = [(model.description, r) for r in result["fourth_resonance"]]
-    fourth += [(cname, r) for r in conv["fourth_resonance"]] if conv else []
-    parts += [
         md_table(
             ("model", "k_z [N/m]", "pole [Hz]", "zero [Hz]", "pole–zero gap [µHz]"),
             [
                 (
-                    name,
+                    _model_name(m),
                     r["vertical_stiffness"],
                     f"{r['pole_hz']:.9f}",
                     "" if r["zero_hz"] is None else f"{r['zero_hz']:.9f}",
                     r["pole_zero_gap_hz"] * 1e6,
                 )
-                for name, r in fourth
+                for m in models
+                for r in runs[m.fidelity]["fourth_resonance"]
             ],
         ),
         "",
-        "## Table 3: carbody bending peak of |H_c(l_c/2)| (with damping)",
-        "",
-        "Peak frequencies are roots of d|H|/df (exact to ~1e-12), not grid values. Where the "
-        "carbody bending and the bars' bounce mix (k_z = 100 MN/m) the peak taken is the one of "
-        "the mode whose kinetic energy is mostly the carbody's.",
-        "",
     ]
-
-    def side_by_side(rows, conv_rows, keys):
-        out = []
-        for i, r in enumerate(rows):
-            row = [r[k] for k in keys] + [f"{r['peak_frequency_hz']:.4f}"]
-            if conv_rows:
-                c = conv_rows[i]
-                row += [f"{c['peak_frequency_hz']:.4f}", _pct(r["peak_frequency_hz"], c["peak_frequency_hz"])]
-            out.append(row + [""])
-        return out
-
-    tail = ["converged [Hz]", "converged vs computed"] if conv else []
-    parts += [
-        md_table(
-            ("k_z [N/m]", "K", "computed [Hz]", *tail, "article [Hz]"),
-            side_by_side(result["table3"], conv["table3"] if conv else None, ("vertical_stiffness", "K")),
-        ),
-        "",
-        "## Bar length study (k_z = 10 GN/m, with damping)",
-        "",
-        md_table(
-            ("K", "bar length [m]", "computed [Hz]", *tail, "article [Hz]"),
-            side_by_side(result["bar_length"], conv["bar_length"] if conv else None, ("K", "bar_length")),
-        ),
-        "",
-    ]
-    parts += _conclusions_section(result)
+    if modes:
+        parts += ["## Modes of this run's vehicle", ""]
+        for m in models:
+            for bars in ("none", "spring", "beam"):
+                f_max = 100.0 if m.fidelity == "fe" else None
+                parts += [
+                    f"`--bars {bars}`, {m.description}:",
+                    "",
+                    "```",
+                    _modes_table(modes[(m.fidelity, bars)], f_max),
+                    "```",
+                    "",
+                ]
     parts += ["## Figures", ""]
-    suffix = f"_{conv['model'].fidelity}" if conv else ""
-    for f in result["figures"]:
+    suffix = f"_{models[1].fidelity}" if conv else ""
+    for f in main["figures"]:
         extra = ""
         if conv and f.name == "fig08":
-            extra = f"; the converged model's zoom: `fig08{suffix}.png` (fig08{suffix}.csv)"
+            extra = f"; the {_model_name(models[1])}'s zoom: `fig08{suffix}.png` (fig08{suffix}.csv)"
         elif conv:
-            extra = f"; dashed: {cname} (fig{f.name[3:]}{suffix}.csv)"
+            extra = f"; dashed: {_model_name(models[1])} ({f.name}{suffix}.csv)"
         parts.append(f"* `{f.name}.png` ({f.name}.csv): {f.title}{extra}")
     if conv:
-        parts += ["", f"Tables of the converged model: `table3{suffix}.csv`, `bar_length{suffix}.csv`."]
+        parts += ["", f"Tables of the {_model_name(models[1])}: `table3{suffix}.csv`, `bar_length{suffix}.csv`."]
+    parts += ["", "Everything above, machine-readable: `reproduce.json`."]
     return "\n".join(parts) + "\n"

@@ -6,9 +6,11 @@ The lowest layer: it imports nothing else of antibend.
   :class:`Suspension`, :class:`Bars`, :class:`Fastening`, :class:`Bogie`) and the
   :class:`Vehicle`, each field with its unit and allowed range, checked once when built;
 * :mod:`~antibend.parameters.presets` — named presets, one module per source;
-* :mod:`~antibend.parameters.config` — dotted-key updates and TOML files.
+* :mod:`~antibend.parameters.config` — dotted-key updates and TOML files;
+* :mod:`~antibend.parameters.changes` — what a vehicle changes against its preset.
 """
 
+from antibend.parameters.changes import base_preset, vehicle_changes, vehicle_record, vehicle_summary
 from antibend.parameters.config import apply_overrides, dump_vehicle, load_vehicle, parse_override, update_vehicle
 from antibend.parameters.presets import PRESETS, get_preset, manchester_benchmark_bogie, reference_vehicle
 from antibend.parameters.sections import (
@@ -39,6 +41,7 @@ __all__ = [
     "Suspension",
     "Vehicle",
     "apply_overrides",
+    "base_preset",
     "check_choice",
     "check_positive",
     "dump_vehicle",
@@ -52,4 +55,7 @@ __all__ = [
     "sections",
     "unknown_key",
     "update_vehicle",
+    "vehicle_changes",
+    "vehicle_record",
+    "vehicle_summary",
 ]

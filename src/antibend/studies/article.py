@@ -1,8 +1,9 @@
-"""The studies of the article (``shared/spec/model.md`` §7), at any fidelity.
+"""The studies of the article (Apostol, Mazilu & Dumitriu 2025, its Section 4), at any fidelity.
 
 Each function returns plain data — :class:`Figure` objects holding labelled
 :class:`~antibend.analysis.results.FrequencyResponse` curves, and table rows — that
-:mod:`antibend.output.plots` draws and :mod:`antibend.output.report` writes.  Nothing here
+:mod:`antibend.output.plots` draws and :mod:`antibend.output.report` writes; the
+article's statements are judged on them in :mod:`antibend.studies.claims`.  Nothing here
 plots or writes files.
 """
 
@@ -25,22 +26,21 @@ from antibend.studies.published import PUBLISHED_FREQUENCIES
 
 __all__ = [
     "BAR_LENGTHS",
-    "CONCLUSIONS",
+    "BAR_LENGTH_FACTORS",
+    "BAR_LENGTH_FASTENING",
     "Curve",
     "Figure",
     "LONGITUDINAL_FACTORS",
     "STIFF_FASTENINGS",
     "WEAK_FASTENINGS",
     "bar_length_study",
-    "bending_frequency",
-    "conclusion_data",
-    "evaluate_conclusions",
     "fastening_series",
     "fourth_resonance_zoom",
     "longitudinal_study",
     "natural_frequency_checks",
     "reference_figure",
     "run_studies",
+    "with_bar_length",
     "with_fastening",
 ]
 
@@ -88,6 +88,11 @@ def with_fastening(vehicle: Vehicle, **changes) -> Vehicle:
     return replace(vehicle, fastening=replace(vehicle.fastening, **changes))
 
 
+def with_bar_length(vehicle: Vehicle, length: float) -> Vehicle:
+    """``vehicle`` with centred bars of ``length`` [m] (the article's study 5)."""
+    return replace(vehicle, bars=replace(vehicle.bars, length=length, centre_position=None))
+
+
 def _format_stiffness(k: float) -> str:
     for unit, scale in (("GN/m", 1e9), ("MN/m", 1e6), ("kN/m", 1e3)):
         if k >= scale:
@@ -133,7 +138,7 @@ def reference_figure(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> Fi
     f = resonance_grid(systems.values(), 0.1, 100.0)
     return Figure(
         "fig06",
-        "Reference cases without damping: |H_c(l_c/2)|",
+        "Fig. 6: reference cases without damping: |H_c(l_c/2)|",
         {"carbody centre": _curves(systems, f, "carbody centre", {})},
     )
 
@@ -141,24 +146,30 @@ def reference_figure(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> Fi
 def fastening_series(
     vehicle: Vehicle, stiffnesses, *, damped: bool, name: str, model: ModelChoice = ModelChoice()
 ) -> Figure:
-    """Studies 2 and 3 (Figs. 7, 9, 10, 11): bars as beams, ``K = inf``, over ``k_z``."""
+    """Studies 2 and 3 (Figs. 7, 9, 10, 11): bars as beams, ``K = inf``, over ``k_z``.
+
+    Laid out as the article's figures: one panel per ``k_z``, each with the carbody-centre
+    and the bars-middle FRF (and, with damping, the reference cases' carbody-centre FRFs).
+    """
     base = with_fastening(vehicle, longitudinal_factor=math.inf)
-    systems = {
-        f"k_z = {_format_stiffness(k)}": model.build(with_fastening(base, vertical_stiffness=k), "beam", damped)
-        for k in stiffnesses
-    }
-    params = {label: {"vertical_stiffness": k} for label, k in zip(systems, stiffnesses)}
+    systems = {k: model.build(with_fastening(base, vertical_stiffness=k), "beam", damped) for k in stiffnesses}
     refs = reference_systems(vehicle, model, damped) if damped else {}
     f = resonance_grid([*systems.values(), *refs.values()], 0.1, 100.0) if not damped else np.geomspace(0.1, 100, 6000)
+    ref_curves = {label: frequency_response(s, f, ["carbody centre"]) for label, s in refs.items()}
+    panels = {}
+    for k, system in systems.items():
+        both = frequency_response(system, f, ["carbody centre", "bars middle"])
+        params = {"vertical_stiffness": k}
+        curves = [Curve(label, r, {}) for label, r in ref_curves.items()]
+        for i, point in enumerate(("carbody centre", "bars middle")):
+            one = FrequencyResponse(
+                both.frequency_hz, both.values[:, i : i + 1], (point,), both.quantity, both.excitation
+            )
+            curves.append(Curve(point, one, params))
+        panels[f"k_z = {_format_stiffness(k)}"] = curves
     state = "with" if damped else "without"
-    return Figure(
-        name,
-        f"Bars as beams, K = inf, {state} damping",
-        {
-            "carbody centre": _curves(refs, f, "carbody centre", {}) + _curves(systems, f, "carbody centre", params),
-            "bars middle": _curves(systems, f, "bars middle", params),
-        },
-    )
+    number = {"fig07": "Fig. 7", "fig09": "Fig. 9", "fig10": "Fig. 10", "fig11": "Fig. 11"}.get(name, name)
+    return Figure(name, f"{number}: bars as beams, K = inf, {state} damping: |H_c(l_c/2)| and |H(l/2)|", panels)
 
 
 def antiresonance_near(system: System, f_pole: float, point: str = "carbody centre") -> float | None:
@@ -212,7 +223,7 @@ def fourth_resonance_zoom(vehicle: Vehicle, model: ModelChoice = ModelChoice()) 
         label = f"k_z = {_format_stiffness(k)}"
         panels[label] = [Curve(label, frequency_response(system, f, ["carbody centre"]), {"vertical_stiffness": k})]
         rows.append({"vertical_stiffness": k, "pole_hz": pole, "zero_hz": zero, "pole_zero_gap_hz": gap})
-    return Figure("fig08", "Fourth resonance of |H_c(l_c/2)|, weak fastenings, no damping", panels), rows
+    return Figure("fig08", "Fig. 8: fourth resonance of |H_c(l_c/2)|, weak fastenings, no damping", panels), rows
 
 
 def longitudinal_study(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> tuple[Figure, list[dict]]:
@@ -231,7 +242,7 @@ def longitudinal_study(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> 
                 {"vertical_stiffness": k, "K": factor, "peak_frequency_hz": carbody_bending_peak(system).frequency_hz}
             )
         panels[f"k_z = {_format_stiffness(k)}"] = curves
-    return Figure("fig12", "Longitudinal fastening elasticity, with damping: |H_c(l_c/2)|", panels), rows
+    return Figure("fig12", "Fig. 12: longitudinal fastening elasticity, with damping: |H_c(l_c/2)|", panels), rows
 
 
 def bar_length_study(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> tuple[Figure, list[dict]]:
@@ -242,7 +253,7 @@ def bar_length_study(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> tu
         curves = []
         for length in BAR_LENGTHS:
             v = with_fastening(vehicle, vertical_stiffness=BAR_LENGTH_FASTENING, longitudinal_factor=factor)
-            v = replace(v, bars=replace(v.bars, length=length, centre_position=None))
+            v = with_bar_length(v, length)
             system = model.build(v, "beam")
             params = {"K": factor, "bar_length": length}
             curves.append(Curve(f"l = {length:g} m", frequency_response(system, f, ["carbody centre"]), params))
@@ -250,7 +261,7 @@ def bar_length_study(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> tu
                 {"K": factor, "bar_length": length, "peak_frequency_hz": carbody_bending_peak(system).frequency_hz}
             )
         panels[f"K = {_format_factor(factor)}"] = curves
-    return Figure("fig13", "Bar length, k_z = 10 GN/m, with damping: |H_c(l_c/2)|", panels), rows
+    return Figure("fig13", "Fig. 13: bar length, k_z = 10 GN/m, with damping: |H_c(l_c/2)|", panels), rows
 
 
 def natural_frequency_checks(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> list[dict]:
@@ -275,205 +286,8 @@ def natural_frequency_checks(vehicle: Vehicle, model: ModelChoice = ModelChoice(
     return rows
 
 
-# The article's conclusions ------------------------------------------------------------
-#: The article's conclusions (a)–(f), as restated here from its studies (the article
-#: does not number them; ``shared/spec/model.md`` §7 lists the studies they rest on).
-CONCLUSIONS = {
-    "a": "The bars raise the carbody bending frequency (they stiffen the carbody).",
-    "b": "With weak vertical fastening (k_z <= 10 MN/m) the bars act as dynamic absorbers and add "
-    "resonances, but barely stiffen the carbody.",
-    "c": "Stiffer vertical fastening increases the bending frequency, saturating toward the spring model.",
-    "d": "The bars-as-beams model predicts a lower bending frequency than the spring model (the bars' own "
-    "elasticity and inertia).",
-    "e": "Longitudinal fastening elasticity (smaller K) strongly lowers the bending frequency, i.e. the bars' "
-    "effectiveness.",
-    "f": "Longer bars raise the bending frequency.",
-}
-#: Thresholds that turn the words of the conclusions into tests: "barely stiffens" is a
-#: rise below this share of the spring model's rise; "strongly lowers" leaves the bars
-#: less than this share of their K = inf rise at the softest K; "toward the spring model"
-#: ends within this relative distance of it.
-BARELY_SHARE = 0.1
-STRONG_LOSS_SHARE = 0.5
-SATURATION_GAP = 0.05
-
-
-def bending_frequency(system: System) -> float:
-    """Undamped natural frequency of the lowest mode labelled ``carbody bending`` [Hz]."""
-    modes = natural_modes(system.with_damping(False))
-    return float(modes.natural_frequency_hz[modes.find("carbody bending")])
-
-
-def conclusion_data(vehicle: Vehicle, model: ModelChoice, table3: list[dict], bar_length: list[dict]) -> dict:
-    """The numbers the conclusions (a)–(f) are judged on, for one model.
-
-    Parameters
-    ----------
-    vehicle : Vehicle
-        Parameters.
-    model : ModelChoice
-        Beam model.
-    table3, bar_length : list of dict
-        The rows of :func:`longitudinal_study` and :func:`bar_length_study` for ``model``.
-
-    Returns
-    -------
-    dict
-        ``none_peak_hz``, ``spring_peak_hz`` (damped carbody bending peaks of the
-        reference cases), ``none_hz``, ``spring_hz`` (their undamped natural
-        frequencies), ``spring_resonances`` (undamped peaks of ``|H_c(l_c/2)|`` in
-        0.1–100 Hz), ``series`` (per ``k_z`` at ``K = inf``: ``bending_hz``,
-        ``resonances``), and the two tables.
-    """
-    refs = {bars: model.build(vehicle, bars) for bars in ("none", "spring")}
-    data = {
-        "model": model.description,
-        "none_peak_hz": carbody_bending_peak(refs["none"]).frequency_hz,
-        "spring_peak_hz": carbody_bending_peak(refs["spring"]).frequency_hz,
-        "none_hz": bending_frequency(refs["none"]),
-        "spring_hz": bending_frequency(refs["spring"]),
-        "spring_resonances": len(response_peaks(refs["spring"].with_damping(False), "carbody centre", f_min=0.1)),
-        "series": [],
-        "table3": table3,
-        "bar_length": bar_length,
-    }
-    for k in WEAK_FASTENINGS + STIFF_FASTENINGS:
-        s = model.build(with_fastening(vehicle, vertical_stiffness=k, longitudinal_factor=math.inf), "beam", False)
-        data["series"].append(
-            {
-                "vertical_stiffness": k,
-                "bending_hz": bending_frequency(s),
-                "resonances": len(response_peaks(s, "carbody centre", f_min=0.1)),
-            }
-        )
-    return data
-
-
-def _hz(x: float) -> str:
-    return f"{x:.3f} Hz"
-
-
-def _verdict(passed: list[bool]) -> str:
-    return "holds" if all(passed) else ("partly" if any(passed) else "does not hold")
-
-
-def _conclusion(letter: str, d: dict) -> tuple[str, str]:
-    """(verdict, evidence) of one conclusion for one model's data ``d``."""
-    none, spring = d["none_peak_hz"], d["spring_peak_hz"]
-    t3 = d["table3"]
-    kinf = sorted((r for r in t3 if math.isinf(r["K"])), key=lambda r: r["vertical_stiffness"])
-    if letter == "a":
-        rows = t3 + d["bar_length"]
-        low = min(rows, key=lambda r: r["peak_frequency_hz"])
-        passed = [r["peak_frequency_hz"] > none for r in rows]
-        ref = [r for r in kinf if r["vertical_stiffness"] == BAR_LENGTH_FASTENING]
-        text = f"no bars {_hz(none)}; "
-        if ref:
-            f = ref[0]["peak_frequency_hz"]
-            text += f"bars as beams, k_z = 10 GN/m, K = inf: {_hz(f)} ({f / none - 1:+.1%}); "
-        text += (
-            f"lowest of the {len(rows)} bar cases (Table 3, length study) {_hz(low['peak_frequency_hz'])} "
-            f"({low['peak_frequency_hz'] / none - 1:+.1%}); above the no-bars value in {sum(passed)} of {len(rows)}"
-        )
-        return _verdict(passed), text
-    if letter == "b":
-        weak = [r for r in d["series"] if r["vertical_stiffness"] in WEAK_FASTENINGS]
-        rise = d["spring_hz"] - d["none_hz"]
-        share = [(r["bending_hz"] - d["none_hz"]) / rise for r in weak]
-        adds = [r["resonances"] > d["spring_resonances"] for r in weak]
-        barely = [s < BARELY_SHARE for s in share]
-        text = (
-            f"resonances of |H_c(l_c/2)| in 0.1–100 Hz (undamped): spring model {d['spring_resonances']}, "
-            + ", ".join(f"k_z = {_format_stiffness(r['vertical_stiffness'])}: {r['resonances']}" for r in weak)
-            + f"; rise of the bending frequency as a share of the spring model's ({_hz(d['none_hz'])} → "
-            f"{_hz(d['spring_hz'])}): "
-            + ", ".join(f"{s:.0%}" for s in share)
-            + f' ("barely" read as < {BARELY_SHARE:.0%}; the absorber action is judged by the added '
-            "resonances only)"
-        )
-        return _verdict([a and b for a, b in zip(adds, barely)]), text
-    if letter == "c":
-        f = [r["peak_frequency_hz"] for r in kinf]
-        steps = np.diff(f)
-        increasing = bool(np.all(steps > 0))
-        saturating = bool(len(steps) >= 2 and abs(steps[-1]) < abs(steps[0]))
-        gap = f[-1] / spring - 1
-        text = (
-            "Table 3, K = inf: "
-            + ", ".join(f"{_format_stiffness(r['vertical_stiffness'])}: {r['peak_frequency_hz']:.3f}" for r in kinf)
-            + f" Hz; increasing: {'yes' if increasing else 'no'}; steps "
-            + ", ".join(f"{s:+.3f}" for s in steps)
-            + f" Hz; stiffest {gap:+.1%} from the spring model ({_hz(spring)})"
-        )
-        passed = [increasing, saturating, abs(gap) < SATURATION_GAP]
-        return ("holds" if all(passed) else "partly" if increasing else "does not hold"), text
-    if letter == "d":
-        below = [r["peak_frequency_hz"] < spring for r in kinf]
-        text = (
-            f"spring model {_hz(spring)}; bars as beams, K = inf: "
-            + ", ".join(
-                f"{_format_stiffness(r['vertical_stiffness'])}: {r['peak_frequency_hz'] / spring - 1:+.1%}"
-                for r in kinf
-            )
-            + f"; below the spring model in {sum(below)} of {len(below)}"
-        )
-        return _verdict(below), text
-    if letter == "e":
-        passed, parts = [], []
-        for k in sorted({r["vertical_stiffness"] for r in t3}):
-            rows = sorted((r for r in t3 if r["vertical_stiffness"] == k), key=lambda r: -r["K"])
-            f = np.array([r["peak_frequency_hz"] for r in rows])
-            kept = (f[-1] - none) / (f[0] - none)
-            monotone = bool(np.all(np.diff(f) < 0))
-            passed.append(monotone and kept < STRONG_LOSS_SHARE)
-            parts.append(
-                f"{_format_stiffness(k)}: {f[0]:.3f} → {f[-1]:.3f} Hz (K = inf → {rows[-1]['K']:g}), keeps {kept:.0%} "
-                f"of the rise{'' if monotone else ', not monotone in K'}"
-            )
-        text = "; ".join(parts) + f' ("strongly" read as keeping < {STRONG_LOSS_SHARE:.0%})'
-        return _verdict(passed), text
-    if letter == "f":
-        passed, parts = [], []
-        for factor in sorted({r["K"] for r in d["bar_length"]}):
-            rows = sorted((r for r in d["bar_length"] if r["K"] == factor), key=lambda r: r["bar_length"])
-            f = np.array([r["peak_frequency_hz"] for r in rows])
-            passed.append(bool(np.all(np.diff(f) > 0)))
-            parts.append(
-                f"K = {factor:g}: "
-                + ", ".join(f"{r['bar_length']:g} m {r['peak_frequency_hz']:.3f}" for r in rows)
-                + " Hz"
-            )
-        return _verdict(passed), "; ".join(parts)
-    raise KeyError(letter)
-
-
-def evaluate_conclusions(data: dict[str, dict]) -> list[dict]:
-    """Judge the conclusions (a)–(f) on each model's :func:`conclusion_data`.
-
-    Parameters
-    ----------
-    data : dict
-        Model name → :func:`conclusion_data` of that model.
-
-    Returns
-    -------
-    list of dict
-        Per conclusion: ``letter``, ``statement``, and per model name a dict with
-        ``verdict`` (``"holds"``, ``"partly"``, ``"does not hold"``) and ``evidence``
-        (the numbers, as text).
-    """
-    out = []
-    for letter, statement in CONCLUSIONS.items():
-        row = {"letter": letter, "statement": statement, "models": {}}
-        for name, d in data.items():
-            verdict, evidence = _conclusion(letter, d)
-            row["models"][name] = {"verdict": verdict, "evidence": evidence}
-        out.append(row)
-    return out
-
-
 def run_studies(vehicle: Vehicle, model: ModelChoice, say=lambda message: None) -> dict:
-    """Every study of ``shared/spec/model.md`` §7 for one model (no files)."""
+    """Every study of the article (its Figs. 6–13 and Table 3) for one model (no files)."""
     result: dict = {"model": model}
     say(f"natural frequencies ({model.fidelity})")
     result["checks"] = natural_frequency_checks(vehicle, model)
@@ -494,5 +308,4 @@ def run_studies(vehicle: Vehicle, model: ModelChoice, say=lambda message: None) 
     figures += [fig8, fig12, fig13]
     figures.sort(key=lambda f: f.name)
     result["figures"] = figures
-    result["conclusion_data"] = conclusion_data(vehicle, model, result["table3"], result["bar_length"])
     return result

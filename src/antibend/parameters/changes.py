@@ -1,0 +1,110 @@
+"""What a vehicle changes against the preset it was built from.
+
+Every output names its vehicle through these functions, so that a result of a
+modified vehicle never reads as the preset's: :func:`vehicle_changes` lists the
+keys whose values differ, :func:`vehicle_record` is the JSON form and
+:func:`vehicle_summary` the one-line form used in headers, titles and reports.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from antibend.parameters.presets import PRESETS, get_preset
+from antibend.parameters.sections import Vehicle, parameter_keys
+
+__all__ = ["DEFAULT_PRESET", "base_preset", "vehicle_changes", "vehicle_record", "vehicle_summary"]
+
+#: The preset a vehicle not named after one is compared with (the CLI's default ``--preset``).
+DEFAULT_PRESET = "apostol-mazilu-dumitriu"
+
+
+def base_preset(vehicle: Vehicle, preset: str | None = None) -> str:
+    """The name of the preset ``vehicle`` is compared with.
+
+    ``preset`` if given; else the vehicle's own name when it is a preset's (``--set`` keeps
+    the preset's name); else :data:`DEFAULT_PRESET` (a parameter file may rename a vehicle).
+    """
+    if preset is not None:
+        return preset
+    return vehicle.name if vehicle.name in PRESETS else DEFAULT_PRESET
+
+
+def _same(a: Any, b: Any) -> bool:
+    if a is None or b is None:
+        return a is b
+    if isinstance(a, float) and isinstance(b, float) and math.isinf(a) and math.isinf(b):
+        return (a > 0) == (b > 0)
+    return a == b
+
+
+def vehicle_changes(vehicle: Vehicle, preset: str | None = None) -> dict[str, tuple[Any, Any]]:
+    """The parameters of ``vehicle`` that differ from its preset.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    preset : str, optional
+        Preset name to compare with (default: :func:`base_preset`).
+
+    Returns
+    -------
+    dict
+        ``section.field`` → ``(value, preset value)``, in the order of
+        :func:`~antibend.parameters.parameter_keys`; empty when nothing differs
+        (the name is not a parameter).
+
+    Examples
+    --------
+    >>> from antibend.parameters import reference_vehicle, update_vehicle
+    >>> vehicle_changes(update_vehicle(reference_vehicle(), {"bars.length": 6.88}))
+    {'bars.length': (6.88, 5.28)}
+    """
+    ref = get_preset(base_preset(vehicle, preset))
+    out = {}
+    for key in parameter_keys():
+        section, name = key.split(".")
+        value, ref_value = getattr(getattr(vehicle, section), name), getattr(getattr(ref, section), name)
+        if not _same(value, ref_value):
+            out[key] = (value, ref_value)
+    return out
+
+
+def _json_value(x: Any) -> Any:
+    if isinstance(x, float) and math.isinf(x):
+        return "inf" if x > 0 else "-inf"
+    return x
+
+
+def vehicle_record(vehicle: Vehicle, preset: str | None = None) -> dict[str, Any]:
+    """The vehicle for a JSON document: ``{"name", "preset", "changed": {key: [value, preset value]}}``.
+
+    Infinite values are written as the string ``"inf"`` (JSON has no infinity).
+    """
+    return {
+        "name": vehicle.name,
+        "preset": base_preset(vehicle, preset),
+        "changed": {k: [_json_value(v), _json_value(r)] for k, (v, r) in vehicle_changes(vehicle, preset).items()},
+    }
+
+
+def vehicle_summary(vehicle: Vehicle, preset: str | None = None) -> str:
+    """One line naming the vehicle and, if any, what it changes against its preset.
+
+    Examples
+    --------
+    >>> from antibend.parameters import reference_vehicle, update_vehicle
+    >>> vehicle_summary(update_vehicle(reference_vehicle(), {"bars.length": 6.88}))
+    'apostol-mazilu-dumitriu, modified: bars.length = 6.88 (preset 5.28)'
+    """
+    base = base_preset(vehicle, preset)
+    name = vehicle.name if vehicle.name == base else f"{vehicle.name} (on preset {base})"
+    changes = vehicle_changes(vehicle, preset)
+    if not changes:
+        return name
+    return f"{name}, modified: " + ", ".join(
+        f"{k} = {v:g} (preset {r:g})" if isinstance(v, float) and isinstance(r, float) else f"{k} = {v} (preset {r})"
+        for k, (v, r) in changes.items()
+    )

@@ -1,0 +1,185 @@
+"""The article's printed numbers and statements, judged on computed data (antibend.studies.claims).
+
+Every verdict is checked through the data of a ReproduceResult (its parts' numbers and the
+study tables), never through report text.  The converged model runs on a coarse mesh here
+(8 carbody elements) to keep the suite fast; ``antibend reproduce`` uses the default mesh.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from antibend.analysis.frf import frequency_response
+from antibend.model.arrangements import ModelChoice
+from antibend.parameters import reference_vehicle, update_vehicle
+from antibend.studies.article import run_studies, with_fastening
+from antibend.studies.claims import (
+    STATEMENTS,
+    Part,
+    Verdict,
+    bars_between_supports_bending,
+    judge,
+    judge_all,
+)
+from antibend.studies.published import BAR_LENGTH_ENDS, TABLE3, TABLE3_NOTES
+
+IDENTIFIERS = ["F6", "F7", "F7cd", "F9", "U1", "U2", "F10ab", "F10cd", "F11ab", "F11cd", "F12", "F13"] + [
+    f"({c})" for c in "abcdef"
+]
+
+
+@pytest.fixture(scope="module")
+def result():
+    from threadpoolctl import threadpool_limits
+
+    v = reference_vehicle()
+    with threadpool_limits(1):
+        runs = {m.fidelity: run_studies(v, m) for m in (ModelChoice(), ModelChoice("fe", elements=8))}
+        return judge_all(v, runs)
+
+
+def test_every_identifier_is_judged_in_both_models(result):
+    assert list(STATEMENTS) == IDENTIFIERS
+    for i in IDENTIFIERS:
+        for model in ("paper", "fe"):
+            v = result.verdict(i, model)
+            assert v.parts and v.reading
+            judged = [p.passed for p in v.parts if p.passed is not None]
+            expected = "holds" if all(judged) else "partly" if any(judged) else "does not hold"
+            assert v.verdict == expected
+    df = result.to_pandas()
+    assert len(df) == 2 * len(IDENTIFIERS) and set(df["model"]) == {"paper", "fe"}
+
+
+def test_verdict_rule():
+    parts = (Part("a", True), Part("b", False), Part("c", None))
+    assert Verdict("F6", "paper", parts, "").verdict == "partly"
+    assert Verdict("F6", "paper", parts[:1], "").verdict == "holds"
+    assert Verdict("F6", "paper", parts[1:], "").verdict == "does not hold"
+    assert Verdict("F6", "paper", parts[2:], "").verdict == "not tested"
+
+
+# Apostol, Mazilu & Dumitriu 2025, Table 3 (damped carbody bending peak [Hz], printed to 0.01 Hz).
+# Tolerance: half a unit of the last printed digit.
+def test_table3_cells_at_their_printed_precision(result):
+    rows = {(r["vertical_stiffness"], r["K"]): r["peak_frequency_hz"] for r in result.runs["paper"]["table3"]}
+    unexplained = {(1e9, math.inf), (1e9, 5.0), (1e9, 1.0), (1e10, 5.0)}
+    for pub in TABLE3:
+        key = (pub.parameters["vertical_stiffness"], pub.parameters["K"])
+        if key in TABLE3_NOTES or key in unexplained:
+            continue
+        assert rows[key] == pytest.approx(pub.value, abs=pub.tolerance_hz), key
+    # Printed 10.07; the article's model gives 10.70: the two digits swapped (TABLE3_NOTES).
+    assert rows[(1e8, 2.0)] == pytest.approx(10.70, abs=0.005)
+    # Beyond the printed precision by 0.006–0.014 Hz, not explained (report notes say so); they are
+    # certified maxima: a 0.1 mHz scan around each finds no higher value.
+    for key in unexplained:
+        v = update_vehicle(
+            reference_vehicle(), {"fastening.vertical_stiffness": key[0], "fastening.longitudinal_factor": key[1]}
+        )
+        s = ModelChoice().build(v, "beam")
+        f = rows[key] + np.arange(-0.05, 0.05, 1e-4)
+        h = np.abs(frequency_response(s, np.r_[f, rows[key]], ["carbody centre"]).values[:, 0])
+        assert h[-1] >= h[:-1].max()
+        assert (
+            abs(
+                rows[key] - next(p.value for p in TABLE3 if p.parameters == {"vertical_stiffness": key[0], "K": key[1]})
+            )
+            < 0.02
+        )
+
+
+def test_bar_length_end_values(result):
+    rows = {(r["K"], r["bar_length"]): r["peak_frequency_hz"] for r in result.runs["paper"]["bar_length"]}
+    # The text with Fig. 13: 11.04 → 11.84 Hz (K = 2), 12.16 → 13.14 Hz (K = 5), 0.01 Hz printed.
+    for pub in BAR_LENGTH_ENDS:
+        key = (pub.parameters["K"], pub.parameters["bar_length"])
+        if key == (5.0, 5.28):  # the Table 3 cell (10 GN/m, K = 5), beyond precision as there
+            continue
+        assert rows[key] == pytest.approx(pub.value, abs=pub.tolerance_hz)
+
+
+def test_comparisons_flag_and_explain_every_mismatch(result):
+    for c in result.comparisons:
+        if c.model == "paper":
+            assert c.within is (abs(c.difference) <= 0.5 * 10.0**-c.decimals * (1 + 1e-9))
+            if not c.within:
+                assert c.note, c
+    paper = [c for c in result.comparisons if c.model == "paper"]
+    # 8 natural frequencies, 2 brackets, 20 Table 3 cells, 4 length ends, 13.51 Hz and 14.05 Hz.
+    assert len(paper) == 36
+
+
+def test_verdicts_follow_the_study_tables(result):
+    """Re-derive decisive parts from the tables themselves."""
+    for model in ("paper", "fe"):
+        t3 = result.runs[model]["table3"]
+        falls = all(
+            all(np.diff([r["peak_frequency_hz"] for r in t3 if r["vertical_stiffness"] == k]) < 0)
+            for k in {r["vertical_stiffness"] for r in t3}
+        )
+        assert result.verdict("F12", model).parts[0].passed is falls
+        assert result.verdict("(e)", model).parts[0].passed is falls
+        bl = result.runs[model]["bar_length"]
+        rises = all(all(np.diff([r["peak_frequency_hz"] for r in bl if r["K"] == k]) > 0) for k in (2.0, 5.0))
+        assert result.verdict("(f)", model).parts[0].passed is rises
+        assert result.verdict("F13", model).parts[1].passed is rises
+        # F6 printed parts = the comparisons of the same numbers
+        comps = {(c.quantity, c.case): c.within for c in result.comparisons if c.model == model}
+        want = comps[("carbody bounce (undamped)", "no bars")] and comps[("carbody bending (undamped)", "no bars")]
+        assert result.verdict("F6", model).parts[0].passed is want
+
+
+def test_octave_rule_judged_on_the_bars_bending_between_supports(result):
+    for model in ("paper", "fe"):
+        rows = result.data[model]["bar_length"]
+        forbidden = [r for r in rows if r["free_free_bars_bending_hz"] < 2 * r["carbody_bending_hz"]]
+        ok = all(r["bars_between_supports_hz"] >= 2 * r["carbody_bending_hz"] for r in forbidden)
+        assert result.verdict("U2", model).parts[1].passed is (ok if forbidden else None)
+
+
+def test_bars_between_supports_bending_limits():
+    """Weakly held bars: their free–free bending (analytic, ~28.08 Hz for the reference bars);
+    stiffly held bars in the converged model: near the clamped–clamped frequency, which for a
+    uniform beam equals the free–free one (the same roots of cos λ cosh λ = 1)."""
+    v = reference_vehicle()
+    br = v.bars
+    f_ff = 4.730041**2 / br.length**2 * math.sqrt(br.youngs_modulus * br.second_moment / (br.mass / br.length))
+    f_ff /= 2 * math.pi
+    weak = ModelChoice("fe").build(
+        with_fastening(v, vertical_stiffness=1e4, longitudinal_factor=math.inf), "beam", False
+    )
+    # The springs add 4 γ² k_z / (2 k_m) = 2.7e-3 to the modal stiffness (γ = −2.0356, k_m = 30.33 MN/m,
+    # k_z = 10 kN/m): +1.4e-3 in frequency; 5e-3 leaves room for the FE mesh.
+    assert bars_between_supports_bending(weak) == pytest.approx(f_ff, rel=5e-3)
+    stiff = ModelChoice("fe").build(
+        with_fastening(v, vertical_stiffness=1e12, longitudinal_factor=math.inf), "beam", False
+    )
+    # the carbody under the supports is not rigid, so only the order of magnitude is fixed
+    assert 0.8 * f_ff < bars_between_supports_bending(stiff) < 1.2 * f_ff
+
+
+def test_a_verdict_changes_with_its_data(result):
+    d = dict(result.data["paper"])
+    t3 = [dict(r) for r in d["table3"]]
+    for r in t3:
+        if r["vertical_stiffness"] == 1e9 and r["K"] == 1.0:
+            r["peak_frequency_hz"] = 20.0  # break the fall along K
+    d["table3"] = t3
+    comps = [c for c in result.comparisons if c.model == "paper"]
+    assert judge("F12", result.data["paper"], comps).parts[0].passed is True
+    assert judge("F12", d, comps).parts[0].passed is False
+
+
+def test_modified_vehicle_is_not_compared_with_the_article():
+    v = update_vehicle(reference_vehicle(), {"bars.length": 6.08})
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(1):
+        res = judge_all(v, {"paper": run_studies(v, ModelChoice())})
+    assert res.changes == {"bars.length": (6.08, 5.28)}
+    assert all(c.within is None for c in res.comparisons)
+    assert "modified" in res.vehicle_summary
