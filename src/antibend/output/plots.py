@@ -51,7 +51,7 @@ def plot_study_figure(
     names: tuple[str, str] = ("article's model", "converged model"),
     subtitle: str = "",
     title_model: str | None = None,
-    log_x: bool = False,
+    log_x: bool | None = None,
 ):
     """Draw a study :class:`~antibend.studies.article.Figure`, optionally with a second model over it.
 
@@ -67,8 +67,9 @@ def plot_study_figure(
         Second title line (the vehicle, see :func:`antibend.parameters.vehicle_summary`).
     title_model : str, optional
         For a figure of one model that is not the article's: its name, put in the title.
-    log_x : bool
-        Logarithmic frequency axis.
+    log_x : bool, optional
+        Logarithmic frequency axis (default: for curves spanning two decades up to 100 Hz or more,
+        as the article's 0.1–100 Hz figures; its 0–30 Hz figures are linear).
     """
     from matplotlib.figure import Figure as MplFigure
     from matplotlib.lines import Line2D
@@ -84,6 +85,7 @@ def plot_study_figure(
         centre = 0.5 * (f_all.min() + f_all.max())
         # A window narrower than 1e-4 of its centre is drawn in µHz about the centre.
         zoom = (f_all.max() - f_all.min()) < 1e-4 * centre
+        log = log_x if log_x is not None else 0 < f_all.min() <= 0.01 * f_all.max() and f_all.max() >= 100
         layers = [(curves, MAIN_STYLE, 1.1)]
         if other is not None and title in other.panels:
             layers.append((other.panels[title], OVERLAY_STYLE, 1.0))
@@ -91,13 +93,13 @@ def plot_study_figure(
             for curve in layer:
                 r = curve.response
                 f = (r.frequency_hz - centre) * 1e6 if zoom else r.frequency_hz
-                (ax.loglog if log_x and not zoom else ax.semilogy)(
+                (ax.loglog if log and not zoom else ax.semilogy)(
                     f, np.abs(r.values[:, 0]), ls=style, lw=lw, color=colours.get(curve.label, "C7")
                 )
         ax.set_title(title, fontsize=10)
         ax.set_xlabel(f"frequency − {centre:.9f} Hz [µHz]" if zoom else "frequency [Hz]")
         ax.set_ylabel("|H| [m/m]")
-        ax.grid(True, which="both", alpha=0.3)
+        ax.grid(True, which="major", alpha=0.3)
     for ax in axes[n:]:
         ax.set_visible(False)
     handles = [Line2D([], [], color=c, lw=1.5, label=label) for label, c in colours.items()]

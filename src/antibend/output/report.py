@@ -184,9 +184,7 @@ def _fmt(x) -> str:
     if isinstance(x, float):
         if not math.isfinite(x):
             return str(x)
-        if 0 < abs(x) < 1e-3:
-            return f"{x:.3g}"
-        return f"{x:.4g}" if abs(x) < 1 else f"{x:.5g}"
+        return f"{x:.6g}"
     if isinstance(x, tuple | list):
         return "(" + ", ".join(_fmt(v) for v in x) + ")"
     if isinstance(x, dict):
@@ -215,7 +213,7 @@ def _comparison_section(result: ReproduceResult) -> list[str]:
         ]
     for m in result.models:
         rows = [c for c in result.comparisons if c.model == m.fidelity]
-        parts += [f"### In the {_model_name(m)} ({m.description})", ""]
+        parts += [f"### {m.description}", ""]
         table = []
         for c in rows:
             art = (

@@ -51,7 +51,13 @@ def figure_csv(fig: Figure) -> str:
     return pd.concat(frames).to_csv(index=False, float_format="%.12g", lineterminator="\n")
 
 
+def _cell(v) -> str:
+    """A Markdown table cell: a vertical bar inside the text (as in |H|) must not end the cell."""
+    return format_number(v).replace("|", "\\|")
+
+
 def md_table(header, rows) -> str:
-    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
-    lines += ["| " + " | ".join(format_number(v) for v in r) + " |" for r in rows]
+    """A Markdown table of ``rows`` under ``header``."""
+    lines = ["| " + " | ".join(_cell(h) for h in header) + " |", "|" + "|".join("---" for _ in header) + "|"]
+    lines += ["| " + " | ".join(_cell(v) for v in r) + " |" for r in rows]
     return "\n".join(lines)
