@@ -72,6 +72,9 @@ def test_table3_cells_at_their_printed_precision(result):
         if key in TABLE3_NOTES or key in unexplained:
             continue
         assert rows[key] == pytest.approx(pub.value, abs=pub.tolerance_hz), key
+    # Mixed carbody bending and bars' bounce: the article's 12.20 Hz is the lower peak, the one on the
+    # carbody-bending branch followed along K (TABLE3_NOTES); the table holds the tracked branch's peak.
+    assert rows[(1e8, math.inf)] == pytest.approx(12.20, abs=0.005)
     # Printed 10.07; the article's model gives 10.70: the two digits swapped (TABLE3_NOTES).
     assert rows[(1e8, 2.0)] == pytest.approx(10.70, abs=0.005)
     # Beyond the printed precision by 0.006–0.014 Hz, not explained (report notes say so); they are
@@ -83,7 +86,7 @@ def test_table3_cells_at_their_printed_precision(result):
         s = ModelChoice().build(v, "beam")
         f = rows[key] + np.arange(-0.05, 0.05, 1e-4)
         h = np.abs(frequency_response(s, np.r_[f, rows[key]], ["carbody centre"]).values[:, 0])
-        assert h[-1] >= h[:-1].max()
+        assert h[-1] >= h[:-1].max() * (1 - 1e-12)  # the grid holds the peak itself, to rounding
         assert (
             abs(
                 rows[key] - next(p.value for p in TABLE3 if p.parameters == {"vertical_stiffness": key[0], "K": key[1]})

@@ -301,6 +301,11 @@ def _modes_table(modes, f_max: float | None) -> str:
     return "\n".join(lines[: 2 + keep] + [f"({len(modes) - keep} modes above {f_max:g} Hz not listed)"])
 
 
+def _branch_cells(r: dict) -> list[str]:
+    other = r.get("other_peak_frequency_hz", math.nan)
+    return [f"{r.get('carbody_bending_share', math.nan):.3f}", "" if not math.isfinite(other) else f"{other:.4f}"]
+
+
 def _pct(a: float, b: float) -> str:
     return f"{b / a - 1:+.2%}"
 
@@ -335,7 +340,12 @@ def report_markdown(result: ReproduceResult, modes: dict | None = None) -> str:
     parts += [
         "## Table 3: carbody bending peak of |H_c(l_c/2)| (with damping)",
         "",
-        "Peak frequencies are roots of d|H|/df, not grid values; the article's value is beside each.",
+        "Each peak is the peak of the carbody-bending branch followed along K for each k_z by MAC "
+        "continuation (refined where the MAC drops), not the peak of whichever mode is mostly carbody "
+        "bending at that design: where the carbody bending and the bars' bounce veer (100 MN/m), the label "
+        "flips between neighbouring designs and the branch does not. Beside it: the branch's carbody-bending "
+        "kinetic-energy share and, where the mode is mixed, the other mixed mode's peak. Peak frequencies are "
+        "roots of d|H|/df, not grid values; the article's value is beside each.",
         "",
     ]
     pub = {(c.case, c.model): c for c in result.comparisons if c.source == "Table 3"}
@@ -344,24 +354,30 @@ def report_markdown(result: ReproduceResult, modes: dict | None = None) -> str:
     for i, r in enumerate(main["table3"]):
         case = f"k_z = {r['vertical_stiffness']:g} N/m, K = {'inf' if math.isinf(r['K']) else format(r['K'], 'g')}"
         c = pub.get((case, models[0].fidelity))
-        row = [r["vertical_stiffness"], r["K"], f"{r['peak_frequency_hz']:.4f}"]
+        row = [r["vertical_stiffness"], r["K"], f"{r['peak_frequency_hz']:.4f}", *_branch_cells(r)]
         if conv:
             rc = conv["table3"][i]
             row += [f"{rc['peak_frequency_hz']:.4f}", _pct(r["peak_frequency_hz"], rc["peak_frequency_hz"])]
         rows.append(row + [f"{c.article:.2f}" if c else ""])
-    parts += [md_table(("k_z [N/m]", "K", f"{_model_name(models[0])} [Hz]", *tail, "article [Hz]"), rows), ""]
-    parts += ["## Bar length study (k_z = 10 GN/m, with damping)", ""]
+    head = (f"{_model_name(models[0])} [Hz]", "carbody bending share", "other mixed peak [Hz]")
+    parts += [md_table(("k_z [N/m]", "K", *head, *tail, "article [Hz]"), rows), ""]
+    parts += [
+        "## Bar length study (k_z = 10 GN/m, with damping)",
+        "",
+        "The carbody-bending branch followed along the length for each K, as for Table 3.",
+        "",
+    ]
     ends = {(c.case, c.model): c for c in result.comparisons if c.source == "text with Fig. 13"}
     rows = []
     for i, r in enumerate(main["bar_length"]):
         case = f"k_z = 1e+10 N/m, K = {r['K']:g}, l = {r['bar_length']:g} m"
         c = ends.get((case, models[0].fidelity))
-        row = [r["K"], r["bar_length"], f"{r['peak_frequency_hz']:.4f}"]
+        row = [r["K"], r["bar_length"], f"{r['peak_frequency_hz']:.4f}", *_branch_cells(r)]
         if conv:
             rc = conv["bar_length"][i]
             row += [f"{rc['peak_frequency_hz']:.4f}", _pct(r["peak_frequency_hz"], rc["peak_frequency_hz"])]
         rows.append(row + [f"{c.article:.2f}" if c else "(only plotted)"])
-    parts += [md_table(("K", "bar length [m]", f"{_model_name(models[0])} [Hz]", *tail, "article [Hz]"), rows), ""]
+    parts += [md_table(("K", "bar length [m]", *head, *tail, "article [Hz]"), rows), ""]
     parts += [
         "## Fig. 8: the fourth resonance for weak fastenings",
         "",

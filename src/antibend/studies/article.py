@@ -17,8 +17,10 @@ from scipy.optimize import brentq
 
 from antibend.analysis.frf import frequency_response
 from antibend.analysis.modes import natural_modes
-from antibend.analysis.peaks import carbody_bending_peak, response_peaks
+from antibend.analysis.peaks import response_peaks
 from antibend.analysis.results import FrequencyResponse, ModeNotFound
+from antibend.analysis.sweep.grid import GridAxis
+from antibend.analysis.tracking import track_branches
 from antibend.model.arrangements import ModelChoice
 from antibend.model.system import System
 from antibend.parameters import Vehicle
@@ -26,6 +28,8 @@ from antibend.studies.published import PUBLISHED_FREQUENCIES
 
 __all__ = [
     "BAR_LENGTHS",
+    "BAR_LENGTH_COLUMNS",
+    "TABLE3_COLUMNS",
     "BAR_LENGTH_FACTORS",
     "BAR_LENGTH_FASTENING",
     "Curve",
@@ -226,10 +230,42 @@ def fourth_resonance_zoom(vehicle: Vehicle, model: ModelChoice = ModelChoice()) 
     return Figure("fig08", "Fig. 8: fourth resonance of |H_c(l_c/2)|, weak fastenings, no damping", panels), rows
 
 
+def _branch_rows(branches, key: str, other_key: str, other_values, names: tuple[str, str]) -> list[dict]:
+    """Table rows of tracked carbody-bending branches (one branch per value of ``other_key``)."""
+    rows = []
+    for other, branch in zip(other_values, branches):
+        for i, value in enumerate(branch.values):
+            rows.append(
+                {
+                    names[0]: float(other),
+                    names[1]: float(value),
+                    "peak_frequency_hz": float(branch.peak_frequency_hz[i]),
+                    "carbody_bending_share": float(branch.carbody_bending_share[i]),
+                    "other_peak_frequency_hz": float(branch.other_peak_frequency_hz[i]),
+                    "label": branch.label[i],
+                    "mixed": bool(branch.mixed[i]),
+                }
+            )
+    return rows
+
+
+#: Columns of ``table3.csv`` and ``bar_length.csv``.
+TABLE3_COLUMNS = ("vertical_stiffness", "K", "peak_frequency_hz", "carbody_bending_share", "other_peak_frequency_hz")
+BAR_LENGTH_COLUMNS = ("K", "bar_length", "peak_frequency_hz", "carbody_bending_share", "other_peak_frequency_hz")
+
+
 def longitudinal_study(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> tuple[Figure, list[dict]]:
-    """Study 4 (Fig. 12 and Table 3): ``k_z`` × ``K`` with damping, 0–30 Hz."""
+    """Study 4 (Fig. 12 and Table 3): ``k_z`` × ``K`` with damping, 0–30 Hz.
+
+    The Table 3 peak of each cell is the peak of the **tracked** carbody-bending branch
+    (:func:`antibend.analysis.tracking.track_branches`, continued along K for each k_z from
+    where the carbody bending is least mixed), as the article follows it: at 100 MN/m,
+    K = inf, where the carbody bending and the bars' bounce veer, the branch is the lower
+    of the two peaks.  Each row also has the branch's ``carbody_bending_share`` and, where
+    it is mixed, ``other_peak_frequency_hz`` (the other mixed mode's peak).
+    """
     f = np.linspace(0.05, 30.0, 3000)
-    panels, rows = {}, []
+    panels = {}
     for k in STIFF_FASTENINGS:
         curves = []
         for factor in LONGITUDINAL_FACTORS:
@@ -238,29 +274,42 @@ def longitudinal_study(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> 
             curves.append(
                 Curve(f"K = {_format_factor(factor)}", frequency_response(system, f, ["carbody centre"]), params)
             )
-            rows.append(
-                {"vertical_stiffness": k, "K": factor, "peak_frequency_hz": carbody_bending_peak(system).frequency_hz}
-            )
         panels[f"k_z = {_format_stiffness(k)}"] = curves
+    branches = track_branches(
+        vehicle,
+        "fastening.longitudinal_factor",
+        LONGITUDINAL_FACTORS,
+        [GridAxis("fastening.vertical_stiffness", np.array(STIFF_FASTENINGS))],
+        model=model,
+    )
+    rows = _branch_rows(branches, "K", "vertical_stiffness", STIFF_FASTENINGS, ("vertical_stiffness", "K"))
     return Figure("fig12", "Fig. 12: longitudinal fastening elasticity, with damping: |H_c(l_c/2)|", panels), rows
 
 
 def bar_length_study(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> tuple[Figure, list[dict]]:
-    """Study 5 (Fig. 13): centred bars of five lengths, ``k_z`` = 10 GN/m, ``K`` ∈ {2, 5}."""
+    """Study 5 (Fig. 13): centred bars of five lengths, ``k_z`` = 10 GN/m, ``K`` ∈ {2, 5}.
+
+    The peak of each length is the tracked carbody-bending branch's, continued along the
+    length for each K (see :func:`longitudinal_study`).
+    """
     f = np.linspace(0.05, 30.0, 3000)
-    panels, rows = {}, []
+    panels = {}
+    base = with_fastening(vehicle, vertical_stiffness=BAR_LENGTH_FASTENING)
     for factor in BAR_LENGTH_FACTORS:
         curves = []
         for length in BAR_LENGTHS:
-            v = with_fastening(vehicle, vertical_stiffness=BAR_LENGTH_FASTENING, longitudinal_factor=factor)
-            v = with_bar_length(v, length)
-            system = model.build(v, "beam")
+            system = model.build(with_bar_length(with_fastening(base, longitudinal_factor=factor), length), "beam")
             params = {"K": factor, "bar_length": length}
             curves.append(Curve(f"l = {length:g} m", frequency_response(system, f, ["carbody centre"]), params))
-            rows.append(
-                {"K": factor, "bar_length": length, "peak_frequency_hz": carbody_bending_peak(system).frequency_hz}
-            )
         panels[f"K = {_format_factor(factor)}"] = curves
+    branches = track_branches(
+        with_bar_length(base, BAR_LENGTHS[0]),
+        "bars.length",
+        BAR_LENGTHS,
+        [GridAxis("fastening.longitudinal_factor", np.array(BAR_LENGTH_FACTORS))],
+        model=model,
+    )
+    rows = _branch_rows(branches, "bar_length", "K", BAR_LENGTH_FACTORS, ("K", "bar_length"))
     return Figure("fig13", "Fig. 13: bar length, k_z = 10 GN/m, with damping: |H_c(l_c/2)|", panels), rows
 
 

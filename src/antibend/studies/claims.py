@@ -21,11 +21,16 @@ import numpy as np
 from antibend.analysis.frf import frequency_response
 from antibend.analysis.modes import natural_modes
 from antibend.analysis.peaks import carbody_bending_peak, response_peaks
+from antibend.analysis.sweep.grid import GridAxis
+from antibend.analysis.tracking import track_branches
 from antibend.model.arrangements import ModelChoice
 from antibend.model.system import System
 from antibend.parameters import Vehicle, vehicle_changes, vehicle_summary
 from antibend.studies.article import (
+    BAR_LENGTH_FACTORS,
     BAR_LENGTH_FASTENING,
+    BAR_LENGTHS,
+    LONGITUDINAL_FACTORS,
     STIFF_FASTENINGS,
     WEAK_FASTENINGS,
     with_bar_length,
@@ -457,17 +462,39 @@ def claim_data(vehicle: Vehicle, run: dict) -> dict:
             | {
                 "carbody_bending_hz": _freq(m, "carbody bending"),
                 "bars_between_supports_hz": bars_between_supports_bending(s, m),
-                "bars_bounce_hz": _bars_modes(m, 1)[0],
                 "free_free_bars_bending_hz": ff[r["bar_length"]],
             }
         )
-    table3 = []
-    for r in run["table3"]:
-        bars_bounce = math.nan
-        if r["vertical_stiffness"] in STIFF_FASTENINGS[:2]:  # F12 looks at the bars' bounce there only
-            v = with_fastening(vehicle, vertical_stiffness=r["vertical_stiffness"], longitudinal_factor=r["K"])
-            bars_bounce = _bars_modes(natural_modes(model.build(v, "beam", False)), 1)[0]
-        table3.append(r | {"bars_bounce_hz": bars_bounce})
+    # The bars' bounce followed as a branch too (F12 along K, F13 along the length), from where it is least mixed.
+    bb = track_branches(
+        vehicle,
+        "fastening.longitudinal_factor",
+        LONGITUDINAL_FACTORS,
+        [GridAxis("fastening.vertical_stiffness", np.array(STIFF_FASTENINGS[:2]))],
+        model=model,
+        start="bars bounce",
+    )
+    bars_bounce = {
+        (k, float(x)): float(f) for k, b in zip(STIFF_FASTENINGS, bb) for x, f in zip(b.values, b.natural_frequency_hz)
+    }
+    table3 = [
+        r | {"bars_bounce_hz": bars_bounce.get((r["vertical_stiffness"], r["K"]), math.nan)} for r in run["table3"]
+    ]
+    bb = track_branches(
+        with_fastening(with_bar_length(vehicle, BAR_LENGTHS[0]), vertical_stiffness=BAR_LENGTH_FASTENING),
+        "bars.length",
+        BAR_LENGTHS,
+        [GridAxis("fastening.longitudinal_factor", np.array(BAR_LENGTH_FACTORS))],
+        model=model,
+        start="bars bounce",
+    )
+    bars_bounce = {
+        (k, float(x)): float(f)
+        for k, b in zip(BAR_LENGTH_FACTORS, bb)
+        for x, f in zip(b.values, b.natural_frequency_hz)
+    }
+    for r in lengths:
+        r["bars_bounce_hz"] = bars_bounce[(r["K"], r["bar_length"])]
     return {"model": model, "refs": refs, "series": series, "table3": table3, "bar_length": lengths}
 
 
@@ -507,13 +534,16 @@ def compare_numbers(run: dict, data: dict, reference: bool) -> list[Comparison]:
     other = "" if paper else "the converged model differs from the article's one-mode model"
     out = []
 
-    def add(quantity, source, case, article, decimals, computed, note=""):
+    def add(quantity, source, case, article, decimals, computed, note="", always=False):
         if isinstance(article, tuple):
             unit = 0.5 * 10.0**-decimals
             within = article[0] - unit <= computed <= article[1] + unit
         else:
             within = abs(computed - article) <= 0.5 * 10.0**-decimals * (1 + 1e-9)
-        note = note if (not within and paper) else (other if not within else "")
+        if not paper:
+            note = other if not within else ""
+        elif within and not always:
+            note = ""
         out.append(
             Comparison(quantity, source, case, fid, article, decimals, computed, within if reference else None, note)
         )
@@ -536,7 +566,16 @@ def compare_numbers(run: dict, data: dict, reference: bool) -> list[Comparison]:
         r = _match(data["table3"], pub.parameters)
         key = (pub.parameters["vertical_stiffness"], pub.parameters["K"])
         note = TABLE3_NOTES.get(key, _unexplained(r["peak_frequency_hz"], pub))
-        add(pub.quantity, pub.source, _case(pub.parameters), pub.value, pub.decimals, r["peak_frequency_hz"], note)
+        add(
+            pub.quantity,
+            pub.source,
+            _case(pub.parameters),
+            pub.value,
+            pub.decimals,
+            r["peak_frequency_hz"],
+            note,
+            always=key in TABLE3_NOTES,
+        )
     for pub in BAR_LENGTH_ENDS:
         r = _match(data["bar_length"], {k: v for k, v in pub.parameters.items() if k != "vertical_stiffness"})
         add(
@@ -937,7 +976,7 @@ def judge(identifier: str, d: dict, comparisons: list[Comparison]) -> Verdict:
         bb = {_kz(k): [round(r["bars_bounce_hz"], 3) for r in rows[k]] for k in STIFF_FASTENINGS[:2]}
         P.append(
             Part(
-                "the bars' bounce (lowest bars' mode) falls with K at 100 MN/m and 1 GN/m",
+                "the bars' bounce (its tracked branch) falls with K at 100 MN/m and 1 GN/m",
                 all(_mono(v, increasing=False) for v in bb.values()),
                 {"bars' bounce [Hz], K = inf → 0.5": bb},
             )
@@ -958,7 +997,7 @@ def judge(identifier: str, d: dict, comparisons: list[Comparison]) -> Verdict:
                 {"largest relative difference": same},
             )
         )
-        reading = "'moves down' as a strict fall along K = inf, 5, 2, 1, 0.5, 'between 9.11 and 9.23 Hz' at the printed precision, 'almost the same' as within 1 %."
+        reading = "'moves down' as a strict fall along K = inf, 5, 2, 1, 0.5 of the branch tracked along K (MAC continuation, so a veering pair is not confused), 'between 9.11 and 9.23 Hz' at the printed precision, 'almost the same' as within 1 %."
     elif identifier == "F13":
         rows = d["bar_length"]
         byk = {
@@ -967,7 +1006,7 @@ def judge(identifier: str, d: dict, comparisons: list[Comparison]) -> Verdict:
         }
         P.append(
             Part(
-                "the bars' bounce (lowest bars' mode) falls with length",
+                "the bars' bounce (its tracked branch) falls with length",
                 all(_mono([r["bars_bounce_hz"] for r in rs], False) for rs in byk.values()),
                 {f"K = {k:g}": [round(r["bars_bounce_hz"], 3) for r in rs] for k, rs in byk.items()},
             )
@@ -980,7 +1019,7 @@ def judge(identifier: str, d: dict, comparisons: list[Comparison]) -> Verdict:
             )
         )
         P.append(printed([(p.quantity, _case(p.parameters)) for p in BAR_LENGTH_ENDS]))
-        reading = "'lower'/'raise' as a strict fall/rise over the five lengths, the bars' bounce as their lowest symmetric mode, the end values at their printed precision."
+        reading = "'lower'/'raise' as a strict fall/rise over the five lengths, the bars' bounce and the carbody bending as branches tracked along the length (MAC continuation), the end values at their printed precision."
     elif identifier == "(a)":
         rows = d["series"]
         seen = {}

@@ -125,7 +125,8 @@ TABLE3_NOTES = {
     (1e8, _INF): "the carbody bending and the bars' bounce are mixed here (two peaks of the carbody FRF "
     "between 10 and 20 Hz); the article's 12.20 Hz is the lower one, which continues the carbody-bending "
     "branch along K (11.51 Hz at K = 5) and along k_z (13.21 Hz at 1 GN/m), and it calls the other peak "
-    "the bars' bounce",
+    "the bars' bounce; the computed value is the tracked branch's peak (the energy label alone would "
+    "take the upper one)",
 }
 
 #: Bar length study (the text with its Fig. 13; k_z = 10 GN/m, bars centred): the end values only.
