@@ -1089,7 +1089,7 @@ def judge(identifier: str, d: dict, comparisons: list[Comparison]) -> Verdict:
         )
         raised = {_kz(k): rs[0]["peak_frequency_hz"] for k, rs in rows.items()}
         stopped = {
-            _kz(k): min(r["K"] for r in rs if r["peak_frequency_hz"] <= hi_band)
+            _kz(k): max(r["K"] for r in rs if r["peak_frequency_hz"] <= hi_band)
             if any(r["peak_frequency_hz"] <= hi_band for r in rs)
             else None
             for k, rs in rows.items()

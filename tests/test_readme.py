@@ -1,0 +1,59 @@
+"""The README's quoted numbers against a run of the commands it shows (docs/make_figures.py).
+
+The README's generated blocks (between ``<!-- generated: NAME -->`` and ``<!-- end generated -->``)
+are what ``python docs/make_figures.py`` writes from ``antibend reproduce`` and the README's
+``antibend comfort`` command; these tests run the same commands and fail when a block differs.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+from antibend.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _script():
+    spec = importlib.util.spec_from_file_location("make_figures", ROOT / "docs" / "make_figures.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_generated_blocks_round_trip():
+    mf = _script()
+    text = "a\n<!-- generated: x -->\nold\n<!-- end generated -->\nb\n<!-- generated: y -->\nkeep\n<!-- end generated -->\n"
+    new = mf.replace_blocks(text, {"x": "| new |"})
+    assert mf.readme_blocks(new) == {"x": "| new |", "y": "keep"}
+    assert new.startswith("a\n") and new.endswith("<!-- end generated -->\n")
+
+
+def test_readme_has_the_generated_blocks():
+    blocks = _script().readme_blocks((ROOT / "README.md").read_text(encoding="utf-8"))
+    assert set(blocks) == {"reproduce-numbers", "verdicts", "table3-excerpt", "comfort-table"}
+
+
+@pytest.mark.slow
+def test_readme_reproduce_numbers_match_a_run(tmp_path, capsys):
+    mf = _script()
+    assert main(["reproduce", "--out", str(tmp_path / "r")]) == 0
+    capsys.readouterr()
+    made = mf.reproduce_blocks(tmp_path / "r")
+    quoted = mf.readme_blocks((ROOT / "README.md").read_text(encoding="utf-8"))
+    for name, body in made.items():
+        assert quoted[name] == body, f"README block {name!r} is stale: run python docs/make_figures.py"
+
+
+@pytest.mark.slow
+def test_readme_comfort_table_matches_a_run(tmp_path, capsys):
+    mf = _script()
+    assert main([*mf.COMFORT_ARGS, "--out", str(tmp_path / "c")]) == 0
+    capsys.readouterr()
+    quoted = mf.readme_blocks((ROOT / "README.md").read_text(encoding="utf-8"))
+    assert quoted["comfort-table"] == mf.comfort_block(tmp_path / "c"), (
+        "README comfort table is stale: run python docs/make_figures.py"
+    )
