@@ -51,7 +51,11 @@ def test_readme_reproduce_numbers_match_a_run(tmp_path, capsys):
 @pytest.mark.slow
 def test_readme_comfort_table_matches_a_run(tmp_path, capsys):
     mf = _script()
-    assert main([*mf.COMFORT_ARGS, "--out", str(tmp_path / "c")]) == 0
+    # The README's command at the three speeds its table quotes: every speed is its own run on the
+    # same seeded profile, so these rows are those of the full 13-speed command (a quarter of its time).
+    args = list(mf.COMFORT_ARGS)
+    args[args.index("--speeds") + 1] = "80,160,200"
+    assert main([*args, "--out", str(tmp_path / "c")]) == 0
     capsys.readouterr()
     quoted = mf.readme_blocks((ROOT / "README.md").read_text(encoding="utf-8"))
     assert quoted["comfort-table"] == mf.comfort_block(tmp_path / "c"), (

@@ -77,7 +77,16 @@ def plot_study_figure(
     n = len(fig.panels)
     cols = 2 if n >= 4 else 1
     rows = -(-n // cols)
-    mfig = MplFigure(figsize=(6.0 * cols, 3.0 * rows + 1.0), layout="constrained")
+    height = 3.0 * rows + 1.0
+    mfig = MplFigure(figsize=(6.0 * cols, height))  # fixed margins: a constrained layout costs more than the drawing
+    mfig.subplots_adjust(
+        left=0.08 if cols == 2 else 0.12,
+        right=0.98,
+        top=1 - 0.75 / height,
+        bottom=1.15 / height,
+        hspace=0.45,
+        wspace=0.18,
+    )
     axes = mfig.subplots(rows, cols, squeeze=False).ravel()
     colours = _colours(fig)
     for ax, (title, curves) in zip(axes, fig.panels.items()):
@@ -109,7 +118,7 @@ def plot_study_figure(
             Line2D([], [], color="0.3", ls=OVERLAY_STYLE, label=names[1]),
         ]
     if len(handles) > 1:
-        mfig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), 5), fontsize=8)
+        mfig.legend(handles=handles, loc="lower center", ncols=min(len(handles), 5), fontsize=8, frameon=False)
     title = fig.title if title_model is None else f"{title_model} — {fig.title}"
     mfig.suptitle(title + (f"\n{subtitle}" if subtitle else ""), fontsize=10)
     return mfig
