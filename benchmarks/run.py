@@ -26,6 +26,9 @@ Comparisons
 (d) A 10^4-design sweep at converged FE accuracy (default mesh through the
     Craig–Bampton model), against the same loop on the full FE model (on 5
     designs, scaled).
+(e) ``antibend reproduce`` on the reference vehicle (the article's model and the
+    converged FE model, branch tracking, verdicts, figures and files): wall and CPU
+    time, target under a minute.
 
 Time is wall-clock (best of the repeats for the short runs); peak memory is the
 peak of Python-traced allocations (``tracemalloc``, which numpy reports to) in a
@@ -279,6 +282,22 @@ def bench_sweep(quick, fe):
     print(f"  target: ≤ {60 if fe else 10} s (got {t:.1f} s for {n} designs, best of 2 runs)")
 
 
+def bench_reproduce(quick: bool):
+    """(e) The README's main job, end to end (no peer)."""
+    import tempfile
+
+    from antibend.model.arrangements import ModelChoice
+    from antibend.output.report import reproduce
+
+    converged = ModelChoice("fe", elements=8) if quick else ModelChoice("fe")
+    print(f"\n(e) antibend reproduce, reference vehicle, article's model + {converged.description}")
+    with tempfile.TemporaryDirectory() as tmp:
+        cpu0, wall0 = time.process_time(), time.perf_counter()
+        reproduce(reference_vehicle(), tmp, converged=converged)
+        cpu, wall = time.process_time() - cpu0, time.perf_counter() - wall0
+    print(f"  wall {wall:.1f} s, CPU {cpu:.1f} s (target: wall ≤ 60 s)")
+
+
 def machine():
     print("antibend benchmarks")
     print(
@@ -308,7 +327,7 @@ def machine():
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run)")
-    parser.add_argument("--only", default="a,b,c,d", help="comparisons to run, e.g. a,b")
+    parser.add_argument("--only", default="a,b,c,d,e", help="comparisons to run, e.g. a,b")
     args = parser.parse_args(argv)
     which = set(args.only.split(","))
     machine()
@@ -320,6 +339,8 @@ def main(argv=None):
         bench_sweep(args.quick, fe=False)
     if "d" in which:
         bench_sweep(args.quick, fe=True)
+    if "e" in which:
+        bench_reproduce(args.quick)
     return 0
 
 
