@@ -186,3 +186,9 @@ def test_modified_vehicle_is_not_compared_with_the_article():
     assert res.changes == {"bars.length": (6.08, 5.28)}
     assert all(c.within is None for c in res.comparisons)
     assert "modified" in res.vehicle_summary
+    from antibend.output.report import report_json, report_markdown
+
+    text = report_markdown(res)
+    assert "belong to the article's reference vehicle" in text and "n/a (reference vehicle's number)" in text
+    assert "| no |" not in text
+    assert report_json(res)["vehicle"]["changed"] == {"bars.length": [6.08, 5.28]}
