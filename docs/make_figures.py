@@ -6,12 +6,13 @@ Run from the repository root (about two minutes on a quiet 2-core machine)::
     python docs/make_figures.py --check    # only compare: exit 1 if the README differs
 
 It runs ``antibend reproduce`` (the reference vehicle, the article's model and the converged
-FE model) and the ``antibend comfort`` command the README shows, copies the figures into
-``docs/``, and rewrites each README block between ``<!-- generated: NAME -->`` and
+FE model) and the ``antibend comfort`` command the README shows, copies the reproduce figure the
+README shows into ``docs/``, and rewrites each README block between ``<!-- generated: NAME -->`` and
 ``<!-- end generated -->`` from their outputs (``reproduce.json``, ``table3*.csv``,
 ``comfort.csv``).  ``tests/test_readme.py`` runs the same commands and fails when a block
 differs.  The README's benchmark table is not produced here: it comes from a run of
-``benchmarks/run.py``, which takes minutes and needs a quiet machine.
+``benchmarks/run.py``, which takes minutes and needs a quiet machine; ``docs/comfort_speed.png``
+is drawn by the README's own Python example.
 """
 
 from __future__ import annotations
@@ -27,8 +28,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
-#: The figures of ``antibend reproduce`` copied into docs/.
-FIGURES = ("fig10.png", "fig11.png", "fig12.png")
+#: The figures of ``antibend reproduce`` copied into docs/ (the README shows them).
+FIGURES = ("fig10.png",)
 #: The comfort command the README shows (its table is made from its comfort.csv).
 COMFORT_ARGS = [
     "comfort",
@@ -156,7 +157,6 @@ def main(argv=None) -> int:
             return 1 if differ else 0
         for name in FIGURES:
             shutil.copyfile(tmp / "reproduce" / name, ROOT / "docs" / name)
-        shutil.copyfile(tmp / "comfort" / "comfort_speed.png", ROOT / "docs" / "comfort_speed_ore-high_fe.png")
         README.write_text(new, encoding="utf-8")
         print(f"wrote {', '.join(FIGURES)} into docs/ and {len(blocks)} README blocks")
     return 0
