@@ -26,9 +26,10 @@ Comparisons
 (d) A 10^4-design sweep at converged FE accuracy (default mesh through the
     Craig–Bampton model), against the same loop on the full FE model (on 5
     designs, scaled).
-(e) ``antibend reproduce`` on the reference vehicle (the article's model and the
-    converged FE model, branch tracking, verdicts, figures and files): wall and CPU
-    time, target under a minute.
+
+(e) ``antibend reproduce`` (article's model and the converged FE model), and the
+    branch tracking of its parameter studies in both models: Table 3 along K (one line
+    per k_z) and along k_z (K = ∞), the bar-length study along the length (K = 2, 5).
 
 Time is wall-clock (best of the repeats for the short runs); peak memory is the
 peak of Python-traced allocations (``tracemalloc``, which numpy reports to) in a
@@ -39,11 +40,13 @@ from __future__ import annotations
 
 import argparse
 import gc
+import math
 import os
 import platform
 import sys
 import time
 import tracemalloc
+from functools import partial
 
 import numpy as np
 
@@ -212,10 +215,10 @@ def bench_peaks(quick):
         certified.append(bool(mags[1] >= mags[0] and mags[1] >= mags[2]))
     header()
     row("ours: sweep (vectorised Newton)", 20, t_sw, mem_sw, t_sw / 20, "(plan + solve, 20 designs)")
-    row("ours: carbody_bending_peak (Brent)", 20, t_br, mem_br, t_sw / 20, "(modes + all peaks, one by one)")
+    row("ours: carbody_bending_peak", 20, t_br, mem_br, t_sw / 20, "(one design at a time)")
     row("10 µHz grid scan (direct solve)", 20, t_sc, mem_sc, t_sw / 20, f"({n_scan} points in ±2 bandwidths windows)")
     print(
-        f"  {'k_z N/m':>10} {'K':>5} {'ours Hz':>18} {'scan − ours µHz':>16} {'Brent − ours µHz':>17} {'±1 µHz max?':>12}"
+        f"  {'k_z N/m':>10} {'K':>5} {'ours Hz':>18} {'scan − ours µHz':>16} {'single − ours µHz':>17} {'±1 µHz max?':>12}"
     )
     for (kz, factor), a, b, cert, fbr in zip(
         [(kz, fa) for kz in STIFF_FASTENINGS for fa in LONGITUDINAL_FACTORS], f_sw, f_sc, certified, f_br
@@ -282,20 +285,52 @@ def bench_sweep(quick, fe):
     print(f"  target: ≤ {60 if fe else 10} s (got {t:.1f} s for {n} designs, best of 2 runs)")
 
 
-def bench_reproduce(quick: bool):
-    """(e) The README's main job, end to end (no peer)."""
+def bench_reproduce(quick):
+    print("\n(e) antibend reproduce (article's model + converged FE), and the branch tracking of its studies")
     import tempfile
 
+    from antibend.analysis.sweep import GridAxis as Axis
+    from antibend.analysis.tracking import track_branches
+    from antibend.cli import main as cli_main
     from antibend.model.arrangements import ModelChoice
-    from antibend.output.report import reproduce
+    from antibend.studies.article import BAR_LENGTH_FACTORS, BAR_LENGTH_FASTENING, BAR_LENGTHS
 
-    converged = ModelChoice("fe", elements=8) if quick else ModelChoice("fe")
-    print(f"\n(e) antibend reproduce, reference vehicle, article's model + {converged.description}")
     with tempfile.TemporaryDirectory() as tmp:
-        cpu0, wall0 = time.process_time(), time.perf_counter()
-        reproduce(reference_vehicle(), tmp, converged=converged)
-        cpu, wall = time.process_time() - cpu0, time.perf_counter() - wall0
-    print(f"  wall {wall:.1f} s, CPU {cpu:.1f} s (target: wall ≤ 60 s)")
+        t_rep, mem_rep, code = measure(lambda: cli_main(["reproduce", "--out", os.path.join(tmp, "r")]))
+    vehicle = reference_vehicle()
+    inf = with_fastening(vehicle, longitudinal_factor=math.inf)
+    length_base = with_fastening(vehicle, vertical_stiffness=BAR_LENGTH_FASTENING)
+    studies = [
+        (
+            "Table 3 along K",
+            vehicle,
+            "fastening.longitudinal_factor",
+            sorted(LONGITUDINAL_FACTORS),
+            [Axis("fastening.vertical_stiffness", np.array(STIFF_FASTENINGS))],
+        ),
+        ("Table 3 along k_z", inf, "fastening.vertical_stiffness", sorted(STIFF_FASTENINGS, reverse=True), []),
+        (
+            "bar length",
+            length_base,
+            "bars.length",
+            list(BAR_LENGTHS),
+            [Axis("fastening.longitudinal_factor", np.array(BAR_LENGTH_FACTORS))],
+        ),
+    ]
+    header()
+    row("antibend reproduce", 1, t_rep, mem_rep, t_rep, f"exit {code}")
+    total = 0.0
+    for fidelity in ("paper", "fe"):
+        model = ModelChoice(fidelity)
+        for name, base, key, values, others in studies:
+            t, mem, branches = measure(partial(track_branches, base, key, values, others, model=model))
+            total += t
+            solved = sum(len(b.evaluated_values) for b in branches)
+            peaks = " ".join(f"{p:.2f}" for b in branches for p in b.peak_frequency_hz)
+            row(f"track {name} ({fidelity})", solved, t, mem, t / solved, f"peaks {peaks} Hz")
+    print(
+        f"  target: reproduce with tracking in both models under 60 s (reproduce {t_rep:.1f} s + tracking {total:.1f} s)"
+    )
 
 
 def machine():

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from antibend.analysis.character import MIXED_THRESHOLD, characters, classify, energy_shares
+from antibend.analysis.character import MIXED_THRESHOLD, character_labels, characters, classify, energy_shares
 from antibend.analysis.modes import natural_modes, undamped_modes
 from antibend.analysis.peaks import carbody_bending_peak
 from antibend.analysis.tracking import MAC_MIN, follow_branches, track_mode
@@ -173,6 +173,33 @@ def test_energy_shares_are_doubly_stochastic_and_labels_unique(vehicle, design, 
     assert all((" + " in lab) == mixed for lab, mixed in zip(modes.label, modes.mixed))
 
 
+def test_classify_names_mixed_modes_uniquely():
+    """Two modes mixed between the same two characters, a third dominated: the threshold is one half,
+    the mixed pair get distinct primaries (the assignment with the larger sum of shares)."""
+    shares = np.array(
+        [
+            [0.48, 0.46, 0.06],  # mixed, leads on 0
+            [0.47, 0.49, 0.04],  # mixed, leads on 1
+            [0.05, 0.05, 0.90],  # dominated by 2
+        ]
+    )
+    kind = classify(shares)
+    assert kind.mixed.tolist() == [True, True, False]
+    assert kind.primary.tolist() == [0, 1, 2] and kind.secondary[:2].tolist() == [1, 0]
+    # Both leading on character 0: the one with more of character 1 is named by it first.
+    tie = np.array([[0.49, 0.45, 0.06], [0.48, 0.47, 0.05], [0.03, 0.08, 0.89]])
+    kind = classify(tie)
+    assert kind.primary.tolist() == [0, 1, 2]
+    labels = character_labels(kind, ("carbody bending", "bars bounce", "bars pitch"))
+    assert labels.tolist() == ["carbody bending + bars bounce", "bars bounce + carbody bending", "bars pitch"]
+    # Exactly one half is mixed; just above it dominates.
+    assert classify(np.array([[0.5, 0.5], [0.5, 0.5]])).mixed.all()
+    assert not classify(np.array([[0.5 + 1e-9, 0.5 - 1e-9], [0.5 - 1e-9, 0.5 + 1e-9]])).mixed.any()
+    # A stack of designs is classified design by design.
+    stack = classify(np.stack([shares, tie]))
+    assert stack.primary.shape == (2, 3) and stack.primary.tolist() == [[0, 1, 2], [0, 1, 2]]
+
+
 def test_reduced_bodies_project_on_the_finite_element_shapes(vehicle):
     """Craig–Bampton bodies project through their basis onto the FE beam's free–free shapes: the
     shares of a reduced model's low modes are the full model's (to the reduction's error), and still
@@ -213,3 +240,59 @@ def test_modes_repr_is_the_table_and_plot_draws_every_body(vehicle):
     carbody = curves[0]
     assert carbody[0] * carbody[len(carbody) // 2] < 0
     np.testing.assert_allclose(carbody, carbody[::-1], atol=1e-9)
+
+
+def test_sweep_track_equals_track_mode(vehicle, tmp_path, capsys):
+    from antibend.cli import main
+
+    out = tmp_path / "t.nc"
+    code = main(
+        [
+            "sweep",
+            "--grid",
+            "fastening.longitudinal_factor=0.5:5:4",
+            "--grid",
+            "fastening.vertical_stiffness=1e8:1e10:3:log",
+            "--track",
+            "fastening.vertical_stiffness",
+            "--out",
+            str(out),
+            "--quiet",
+        ]
+    )
+    assert code == 0, capsys.readouterr().err
+    import xarray as xr
+
+    with xr.open_dataset(out, engine="scipy") as ds:
+        ds = ds.load()
+    names = ds.tracked_label.attrs["flag_meanings"].split()
+    for factor in ds["fastening.longitudinal_factor"].values:
+        line = ds.sel({"fastening.longitudinal_factor": factor})
+        branch = track_mode(
+            update_vehicle(vehicle, {"fastening.longitudinal_factor": float(factor)}),
+            "fastening.vertical_stiffness",
+            ds["fastening.vertical_stiffness"].values,
+        )
+        np.testing.assert_allclose(line.tracked_peak_frequency_hz, branch.peak_frequency_hz, rtol=1e-12)
+        np.testing.assert_allclose(line.tracked_natural_frequency_hz, branch.natural_frequency_hz, rtol=1e-12)
+        np.testing.assert_allclose(line.tracked_carbody_bending_share, branch.carbody_bending_share, atol=1e-12)
+        np.testing.assert_allclose(line.tracked_min_mac, branch.min_mac, atol=1e-12)
+        np.testing.assert_array_equal(line.tracked_mode, branch.mode_index + 1)
+        assert [names[i].replace("_", " ") for i in line.tracked_label.values] == list(branch.label)
+
+
+def test_sweep_track_must_be_a_grid_key(tmp_path, capsys):
+    from antibend.cli import main
+
+    code = main(
+        ["sweep", "--grid", "fastening.vertical_stiffness=1e8:1e10:3:log", "--track", "bars.length"]
+        + ["--out", str(tmp_path / "t.nc"), "--quiet"]
+    )
+    err = capsys.readouterr().err
+    assert code == 2 and "--track" in err and err.count("\n") == 1
+    assert not list(tmp_path.iterdir())
+
+
+def test_natural_modes_needs_a_system(vehicle):
+    with pytest.raises(ParameterError, match="system.*build_system"):
+        natural_modes(vehicle)
