@@ -97,6 +97,17 @@ def test_reproduce_writes_every_output(capsys, tmp_path):
     assert doc["vehicle"] == {"name": "apostol-mazilu-dumitriu", "preset": "apostol-mazilu-dumitriu", "changed": {}}
     assert {v["identifier"] for v in doc["verdicts"]} >= {"F6", "U2", "(a)", "(f)"}
     assert {v["model"] for v in doc["verdicts"]} == {"paper", "fe"}
+    # The README quotes this run's numbers (docs/make_figures.py); a stale README fails here.
+    import importlib.util
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    spec = importlib.util.spec_from_file_location("make_figures", root / "docs" / "make_figures.py")
+    mf = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mf)
+    quoted = mf.readme_blocks((root / "README.md").read_text(encoding="utf-8"))
+    for name, body in mf.reproduce_blocks(tmp_path).items():
+        assert quoted[name] == body, f"README block {name!r} is stale: run python docs/make_figures.py"
 
 
 def test_a_modified_vehicle_is_named_in_every_output(capsys, tmp_path):

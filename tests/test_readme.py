@@ -2,7 +2,9 @@
 
 The README's generated blocks (between ``<!-- generated: NAME -->`` and ``<!-- end generated -->``)
 are what ``python docs/make_figures.py`` writes from ``antibend reproduce`` and the README's
-``antibend comfort`` command; these tests run the same commands and fail when a block differs.
+``antibend comfort`` command; these tests run the same commands and fail when a block differs
+(the reproduce blocks are checked by ``tests/test_cli.py::test_reproduce_writes_every_output``, on
+the run it makes anyway).
 """
 
 from __future__ import annotations
@@ -35,17 +37,6 @@ def test_generated_blocks_round_trip():
 def test_readme_has_the_generated_blocks():
     blocks = _script().readme_blocks((ROOT / "README.md").read_text(encoding="utf-8"))
     assert set(blocks) == {"reproduce-numbers", "verdicts", "table3-excerpt", "comfort-table"}
-
-
-@pytest.mark.slow
-def test_readme_reproduce_numbers_match_a_run(tmp_path, capsys):
-    mf = _script()
-    assert main(["reproduce", "--out", str(tmp_path / "r")]) == 0
-    capsys.readouterr()
-    made = mf.reproduce_blocks(tmp_path / "r")
-    quoted = mf.readme_blocks((ROOT / "README.md").read_text(encoding="utf-8"))
-    for name, body in made.items():
-        assert quoted[name] == body, f"README block {name!r} is stale: run python docs/make_figures.py"
 
 
 @pytest.mark.slow
