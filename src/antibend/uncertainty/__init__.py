@@ -1,0 +1,25 @@
+"""Uncertainty: input distributions, propagation through the batched model, Sobol' indices.
+
+* :mod:`~antibend.uncertainty.distributions` — ``KEY=KIND:P1:P2[:P3]``, checked against the key's range;
+* :mod:`~antibend.uncertainty.sampling` — Saltelli's Sobol' design (SALib) or seeded Monte Carlo,
+  mapped onto the distributions by :mod:`scipy.stats`;
+* :mod:`~antibend.uncertainty.propagation` — the model evaluated once per batch, summary statistics,
+  Sobol' indices with bootstrap intervals and their convergence.
+"""
+
+from antibend.uncertainty.distributions import DISTRIBUTION_KINDS, Distribution, parse_distribution
+from antibend.uncertainty.propagation import UncertaintyResult, UncertaintyWarning, propagate, sobol_indices
+from antibend.uncertainty.sampling import METHODS, sample_unit, transform
+
+__all__ = [
+    "DISTRIBUTION_KINDS",
+    "METHODS",
+    "Distribution",
+    "UncertaintyResult",
+    "UncertaintyWarning",
+    "parse_distribution",
+    "propagate",
+    "sample_unit",
+    "sobol_indices",
+    "transform",
+]
