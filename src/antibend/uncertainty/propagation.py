@@ -239,8 +239,8 @@ def propagate(
     seed : int
         Seed: the same seed gives the same numbers.
     nominal : dict, optional
-        Input values of the deterministic design, evaluated as a batch of one; the outputs'
-        nominal values are NaN without it.
+        Input values of the deterministic design (None: unset, passed on as NaN), evaluated as a
+        batch of one; the outputs' nominal values are NaN without it.
     batch : int, optional
         Rows per call of ``evaluate`` (default: all at once).
     progress : callable, optional
@@ -272,7 +272,7 @@ def propagate(
     outputs = {name: np.concatenate(p) for name, p in parts.items()}
     nominal_out = {}
     if nominal is not None:
-        one = evaluate({k: np.array([float(nominal[k])]) for k in keys})
+        one = evaluate({k: np.array([np.nan if nominal[k] is None else float(nominal[k])]) for k in keys})
         nominal_out = {name: float(np.asarray(y, float).reshape(-1)[0]) for name, y in one.items()}
     return UncertaintyResult(
         distributions=distributions,

@@ -1,0 +1,190 @@
+"""The command ``uncertainty``: distributions of the outputs and their Sobol' indices."""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import click
+
+from antibend.output.files import check_output_folder, staged_folder
+from antibend.parameters import ParameterError, require
+
+from .comfort import parse_speeds
+from .common import bars_option, cli, fidelity_options, parameter_options
+
+__all__ = ["uncertainty"]
+
+
+def _progress(total: int, quiet: bool):
+    if quiet:
+        return None
+    try:
+        from tqdm import tqdm
+    except ImportError:  # the bar is a convenience
+        return None
+    return tqdm(
+        total=total, desc="uncertainty", unit="sample", unit_scale=True, file=sys.stderr, disable=None, leave=False
+    )
+
+
+@cli.command()
+@parameter_options
+@bars_option
+@fidelity_options
+@click.option(
+    "--dist",
+    "dists",
+    multiple=True,
+    required=True,
+    metavar="KEY=KIND:P1:P2[:P3]",
+    help="Distribution of one parameter (repeatable): normal:MEAN:SD, lognormal:MEDIAN:LOG_SD, uniform:LOW:HIGH, "
+    "loguniform:LOW:HIGH or triangular:LOW:MODE:HIGH (SI units), e.g. fastening.vertical_stiffness=loguniform:1e8:1e11.",
+)
+@click.option(
+    "--output",
+    "outputs",
+    type=click.Choice(("bending", "peak", "comfort")),
+    multiple=True,
+    help="Output of interest (repeatable): bending frequency, damped bending peak, comfort a_w. "
+    "Default: bending and peak, and comfort with --track.",
+)
+@click.option("--track", default=None, help="Track for comfort: ore-low, ore-high or fra1 … fra6.")
+@click.option("--speeds", default=None, help="Speeds for comfort in km/h: LIST (80,160) or START:STOP:N.")
+@click.option(
+    "--position",
+    "positions",
+    type=click.Choice(("centre", "front", "rear")),
+    multiple=True,
+    help="Carbody floor position for comfort (repeatable; default centre).",
+)
+@click.option(
+    "--weighting",
+    default="wb-en12299",
+    show_default=True,
+    help="Comfort weighting: wb-en12299 (EN 12299 variant) or wb-iso (ISO 2631-4 / ISO 8041-1).",
+)
+@click.option(
+    "--samples",
+    type=int,
+    default=1024,
+    show_default=True,
+    help="N: base samples of the Sobol' design (a power of 2; N (d + 2) evaluations), or Monte Carlo samples.",
+)
+@click.option("--method", type=click.Choice(("sobol", "montecarlo")), default="sobol", show_default=True)
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the sampling and of the bootstrap.")
+@click.option(
+    "--scheduler", default=None, metavar="ADDRESS", help="Send the modal chunks to this dask.distributed scheduler."
+)
+@click.option("--out", "out", type=click.Path(file_okay=False), required=True, help="Output folder.")
+@click.option("--quiet", is_flag=True, help="No progress bar.")
+def uncertainty(
+    vehicle,
+    bars,
+    model,
+    dists,
+    outputs,
+    track,
+    speeds,
+    positions,
+    weighting,
+    samples,
+    method,
+    seed,
+    scheduler,
+    out,
+    quiet,
+):
+    """Distributions of the bending frequency, bending peak and comfort, and their Sobol' indices.
+
+    Writes samples.nc, summary.csv, sobol.csv, convergence.csv, histograms.png, sobol.png and
+    report.md into --out; e.g.
+
+        antibend uncertainty --dist fastening.vertical_stiffness=loguniform:1e8:1e11
+        --dist carbody.mass=normal:34000:1500 --samples 256 --out unc
+    """
+    from antibend.ride.comfort import get_weighting
+    from antibend.ride.track import get_track
+    from antibend.uncertainty import parse_distribution, propagate
+    from antibend.uncertainty.sampling import is_power_of_two
+    from antibend.uncertainty.vehicle import VehicleModel
+
+    distributions = [parse_distribution(d) for d in dists]
+    keys = [d.key for d in distributions]
+    for k in keys:
+        if keys.count(k) > 1:
+            raise ParameterError("--dist", k, "each key may have one distribution only")
+    if samples < 1 or (method == "sobol" and not (samples >= 2 and is_power_of_two(samples))):
+        allowed = "a power of 2 >= 2 for --method sobol, e.g. 1024" if method == "sobol" else "a whole number >= 1"
+        raise ParameterError("--samples", samples, f"must be {allowed}")
+    outputs = tuple(dict.fromkeys(outputs)) or (("bending", "peak", "comfort") if track else ("bending", "peak"))
+    speeds_kmh = ()
+    if "comfort" in outputs:
+        if track is None or speeds is None:
+            raise ParameterError("--track", track, "--output comfort needs --track NAME and --speeds LIST")
+        get_track(track)
+        speeds_kmh = parse_speeds(speeds)
+    elif track is not None or speeds is not None:
+        raise ParameterError("--track", track, "--track and --speeds set comfort, which is not among --output")
+    weight = get_weighting(weighting)
+    if weight.name == "wd":
+        raise ParameterError("--weighting", weighting, "must be a vertical weighting: wb-en12299 or wb-iso")
+    if scheduler is not None:
+        require("distributed", "--scheduler", "sweep")
+    require("SALib", "antibend uncertainty", "uncertainty")
+    check_output_folder(out)
+
+    t0 = time.perf_counter()
+    vm = VehicleModel(
+        vehicle,
+        outputs,
+        distributions,
+        bars=bars,
+        model=model,
+        track=track,
+        speeds_kmh=speeds_kmh,
+        positions=tuple(dict.fromkeys(positions)) or ("centre",),
+        weighting=weight.name,
+        scheduler=scheduler,
+    )
+    rows = samples * (len(distributions) + 2) if method == "sobol" else samples
+    bar = _progress(rows, quiet)
+    try:
+        result = propagate(
+            vm,
+            distributions,
+            samples,
+            method=method,
+            seed=seed,
+            nominal=vm.nominal_values(),
+            batch=max(256, -(-rows // 20)),
+            progress=bar.update if bar is not None else None,
+            units=vm.units,
+            attrs=vm.attrs,
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+    sobol = convergence = None
+    if method == "sobol":
+        sobol = result.sobol()
+        convergence = result.convergence()
+    messages = result.warnings(sobol)
+    elapsed = time.perf_counter() - t0
+
+    from antibend.output.uncertainty import write_uncertainty
+
+    with staged_folder(out) as stage:
+        write_uncertainty(result, stage, sobol=sobol, convergence=convergence, messages=messages)
+    for m in messages:
+        click.echo(f"antibend uncertainty: warning: {m}", err=True)
+    summary = result.summary()
+    for r in summary.itertuples():
+        unit = result.units.get(r.output, "")
+        click.echo(f"{r.output}: mean {r.mean:.5g} {unit}, 90 % in [{r.p05:.5g}, {r.p95:.5g}]")
+    if sobol is not None:
+        for name, f in sobol.groupby("output", sort=False):
+            top = f.sort_values("ST", ascending=False).iloc[0]
+            click.echo(f"{name}: dominated by {top.key} (ST = {top.ST:.2f})")
+    click.echo(f"wrote {Path(out)}: {len(result.inputs)} samples in {elapsed:.1f} s")

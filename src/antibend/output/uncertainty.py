@@ -1,0 +1,155 @@
+"""Outputs of an uncertainty run: samples (netCDF), summary and Sobol' tables, plots, report."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from antibend.output.files import atomic_write
+from antibend.output.tables import format_number, md_table
+from antibend.uncertainty.propagation import CONFIDENCE_WARNING_WIDTH, UncertaintyResult
+
+__all__ = ["histogram_figure", "report_markdown", "sobol_figure", "write_uncertainty"]
+
+
+def _label(result: UncertaintyResult, name: str) -> str:
+    unit = result.units.get(name, "")
+    return f"{name} [{unit}]" if unit else name
+
+
+def histogram_figure(result: UncertaintyResult):
+    """One histogram per output, the deterministic (nominal) value marked by a vertical line."""
+    from matplotlib.figure import Figure as MplFigure
+
+    names = list(result.outputs)
+    ncol = min(3, len(names))
+    nrow = math.ceil(len(names) / ncol)
+    mfig = MplFigure(figsize=(4.0 * ncol, 3.0 * nrow), layout="constrained")
+    axes = np.atleast_1d(mfig.subplots(nrow, ncol, squeeze=False)).ravel()
+    for ax, name in zip(axes, names):
+        y = result.outputs[name]
+        y = y[np.isfinite(y)]
+        ax.hist(y, bins=min(60, max(10, int(math.sqrt(len(y))))), color="C0", alpha=0.8)
+        nominal = result.nominal.get(name)
+        if nominal is not None and math.isfinite(nominal):
+            ax.axvline(nominal, color="k", ls="--", lw=1.2, label=f"nominal {nominal:.4g}")
+            ax.legend(fontsize=8)
+        ax.set_xlabel(_label(result, name), fontsize=9)
+        ax.set_ylabel("samples")
+        ax.grid(True, alpha=0.3)
+    for ax in axes[len(names) :]:
+        ax.set_visible(False)
+    mfig.suptitle(f"{result.method}, {len(result.inputs)} samples, seed {result.seed}", fontsize=10)
+    return mfig
+
+
+def sobol_figure(sobol):
+    """Bar chart of S1 and ST (with their confidence intervals) per input, one panel per output."""
+    from matplotlib.figure import Figure as MplFigure
+
+    outputs = list(dict.fromkeys(sobol.output))
+    mfig = MplFigure(figsize=(7.0, 2.6 * len(outputs)), layout="constrained")
+    axes = mfig.subplots(len(outputs), 1, squeeze=False)[:, 0]
+    for ax, name in zip(axes, outputs):
+        f = sobol[sobol.output == name]
+        x = np.arange(len(f))
+        ax.bar(x - 0.2, f.S1, 0.4, yerr=f.S1_conf, label="S1 (first order)", color="C0", capsize=3)
+        ax.bar(x + 0.2, f.ST, 0.4, yerr=f.ST_conf, label="ST (total)", color="C1", capsize=3)
+        ax.set_xticks(x, list(f.key), fontsize=8)
+        ax.set_ylim(min(0.0, float(np.nanmin(f.S1 - f.S1_conf))) - 0.02, 1.05)
+        ax.set_title(name, fontsize=10)
+        ax.grid(True, axis="y", alpha=0.3)
+        ax.legend(fontsize=8)
+    return mfig
+
+
+def report_markdown(result: UncertaintyResult, summary, sobol=None, convergence=None, messages=()) -> str:
+    """``report.md``: what produced the run (vehicle, model, track, weighting, distributions, seed) and what it found."""
+    lines = ["# Uncertainty propagation", ""]
+    for key, value in result.attrs.items():
+        lines.append(f"* {key}: {value}")
+    n_rows = len(result.inputs)
+    design = (
+        f"Saltelli's Sobol' design, N = {result.samples} base samples, {n_rows} model evaluations"
+        if result.method == "sobol"
+        else f"Monte Carlo, {n_rows} samples"
+    )
+    lines += [f"* sampling: {design}", f"* seed: {result.seed}", "", "## Distributions", ""]
+    lines.append(md_table(["key", "distribution"], [[f"`{d.key}`", f"`{d.text}`"] for d in result.distributions]))
+    lines += ["", "## Outputs", ""]
+    rows = []
+    for r in summary.itertuples():
+        nominal = result.nominal.get(r.output, float("nan"))
+        rows.append(
+            [r.output, result.units.get(r.output, "")]
+            + [format_number(v, 5) for v in (nominal, r.mean, r.std, r.p05, r.p50, r.p95)]
+        )
+    lines.append(md_table(["output", "unit", "nominal", "mean", "std", "p05", "p50", "p95"], rows))
+    if sobol is not None:
+        lines += ["", "## Sobol' indices", ""]
+        lines.append(
+            "First-order S1 and total ST, ± the half-width of the 95 % bootstrap interval "
+            "(SALib, Saltelli et al. 2010 and Jansen 1999 estimators)."
+        )
+        lines.append("")
+        trows = [
+            [r.output, f"`{r.key}`", f"{r.S1:.3f} ± {r.S1_conf:.3f}", f"{r.ST:.3f} ± {r.ST_conf:.3f}"]
+            for r in sobol.itertuples()
+        ]
+        lines.append(md_table(["output", "key", "S1", "ST"], trows))
+        lines += ["", "Dominant input of each output (largest ST):", ""]
+        for name, f in sobol.groupby("output", sort=False):
+            top = f.sort_values("ST", ascending=False).iloc[0]
+            lines.append(f"* {name}: `{top.key}` (ST = {top.ST:.3f}, S1 = {top.S1:.3f})")
+    if convergence is not None and len(convergence):
+        lines += ["", "## Convergence", ""]
+        ns = sorted(set(convergence.base_samples))
+        lines.append(
+            "Indices on the nested designs of " + ", ".join(str(n) for n in ns) + " base samples; the largest "
+            "change of any index between the last two, per output:"
+        )
+        lines.append("")
+        if len(ns) >= 2:
+            a = convergence[convergence.base_samples == ns[-2]].reset_index(drop=True)
+            b = convergence[convergence.base_samples == ns[-1]].reset_index(drop=True)
+            for name in dict.fromkeys(b.output):
+                sel = b.output == name
+                change = np.nanmax(np.abs(np.r_[(b.S1 - a.S1)[sel], (b.ST - a.ST)[sel]]))
+                lines.append(f"* {name}: {change:.3f}")
+    lines += ["", "## Warnings", ""]
+    if messages:
+        lines += [f"* {m}" for m in messages]
+    else:
+        lines.append(
+            "None: every output has a value for every sample"
+            + (
+                f" and every confidence interval is narrower than {CONFIDENCE_WARNING_WIDTH:g}."
+                if sobol is not None
+                else "."
+            )
+        )
+    lines.append("")
+    return "\n".join(lines)
+
+
+def write_uncertainty(result: UncertaintyResult, folder, *, sobol=None, convergence=None, messages=()) -> list[Path]:
+    """Write ``samples.nc``, ``summary.csv``, ``sobol.csv`` (Sobol' design), ``convergence.csv``,
+    ``histograms.png``, ``sobol.png`` and ``report.md`` into ``folder``; the paths written."""
+    from antibend.output.plots import save_png
+
+    folder = Path(folder)
+    summary = result.summary()
+    written = [
+        atomic_write(folder / "samples.nc", bytes(result.to_xarray().to_netcdf(path=None, engine="scipy"))),
+        atomic_write(folder / "summary.csv", summary.to_csv(index=False, float_format="%.10g")),
+        save_png(histogram_figure(result), folder / "histograms.png"),
+    ]
+    if sobol is not None:
+        written.append(atomic_write(folder / "sobol.csv", sobol.to_csv(index=False, float_format="%.6g")))
+        written.append(save_png(sobol_figure(sobol), folder / "sobol.png"))
+    if convergence is not None:
+        written.append(atomic_write(folder / "convergence.csv", convergence.to_csv(index=False, float_format="%.6g")))
+    written.append(atomic_write(folder / "report.md", report_markdown(result, summary, sobol, convergence, messages)))
+    return written

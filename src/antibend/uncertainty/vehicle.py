@@ -1,0 +1,214 @@
+r"""The vehicle as a batched model of its uncertain parameters: bending frequency, peak, comfort.
+
+:class:`VehicleModel` maps ``{key: (n,) array}`` (one value per sample) onto the outputs of
+interest, every sample of a batch at once through the batched engine:
+
+* ``bending`` — ``bending_frequency_hz``: the undamped carbody bending frequency [Hz], the
+  lowest mode the engine labels ``carbody bending`` (dominant body by kinetic energy, then its
+  dominant shape: :func:`antibend.analysis.sweep.designs.evaluate_designs`);
+* ``peak`` — ``peak_frequency_hz`` and ``peak_magnitude``: the damped carbody bending peak of
+  ``|H_c(l_c/2)|`` and its height [Hz, m/m] (the quantity of
+  :func:`antibend.analysis.peaks.carbody_bending_peak`);
+* ``comfort`` — ``weighted_rms_<position>_<speed>kmh``: the weighted rms acceleration
+  :math:`a_w` (ISO 2631-1) of the full vehicle on the random track at each speed and floor
+  position [m/s²] (:func:`antibend.ride.batched.batched_comfort`).
+
+The part factors of every key are fitted once over the distributions' whole support and
+reused for every batch (:func:`antibend.analysis.sweep.designs.design_parts`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from antibend.analysis.sweep.designs import design_parts, evaluate_designs
+from antibend.analysis.sweep.plan import system_builder
+from antibend.model.arrangements import ModelChoice
+from antibend.model.vehicle import POSITIONS
+from antibend.parameters import ParameterError, Vehicle, check_choice
+from antibend.ride.batched import batched_comfort
+from antibend.ride.comfort import get_weighting
+from antibend.ride.track import get_track
+from antibend.uncertainty.distributions import Distribution
+from antibend.uncertainty.sampling import UNIT_CLIP
+
+__all__ = ["OUTPUTS", "VehicleModel", "comfort_output_name", "support"]
+
+#: Outputs of interest, by the name ``--output`` takes.
+OUTPUTS = ("bending", "peak", "comfort")
+
+
+def comfort_output_name(position: str, speed_kmh: float) -> str:
+    """``weighted_rms_<position>_<speed>kmh``."""
+    return f"weighted_rms_{position}_{speed_kmh:g}kmh"
+
+
+def support(dist: Distribution) -> tuple[float, float]:
+    """The values the sampling can give ``dist``: its percent points at ``UNIT_CLIP`` and ``1 − UNIT_CLIP``."""
+    return float(dist.transform(UNIT_CLIP)), float(dist.transform(1.0 - UNIT_CLIP))
+
+
+class VehicleModel:
+    """A vehicle's outputs of interest as a batched function of some of its parameters.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The nominal design (every key not sampled).
+    outputs : sequence of str
+        Among :data:`OUTPUTS`.
+    distributions : sequence of Distribution
+        The sampled keys; their supports bound the part-factor fits.
+    bars : str
+        Bars variant.
+    model : ModelChoice
+        Beam model (``fe`` through the reduced-order model).
+    track : str, optional
+        Track spectrum (``comfort`` only), e.g. ``"ore-high"``.
+    speeds_kmh : sequence of float
+        Running speeds (``comfort`` only) [km/h].
+    positions : sequence of str
+        Floor positions (``comfort`` only), among ``centre``, ``front``, ``rear``.
+    weighting : str
+        Comfort weighting (``wb-en12299`` or ``wb-iso``).
+    scheduler : str, optional
+        dask.distributed scheduler for the modal outputs.
+    """
+
+    def __init__(
+        self,
+        vehicle: Vehicle,
+        outputs,
+        distributions,
+        *,
+        bars: str = "beam",
+        model: ModelChoice = ModelChoice(),
+        track: str | None = None,
+        speeds_kmh=(),
+        positions=("centre",),
+        weighting: str = "wb-en12299",
+        scheduler: str | None = None,
+    ):
+        self.outputs = tuple(dict.fromkeys(check_choice("outputs", o, OUTPUTS) for o in outputs))
+        if not self.outputs:
+            raise ParameterError("outputs", "(none)", f"give at least one of {', '.join(OUTPUTS)}")
+        self.vehicle, self.bars, self.model, self.scheduler = vehicle, bars, model, scheduler
+        self.distributions = tuple(distributions)
+        self.bounds = {d.key: support(d) for d in self.distributions}
+        self.speeds_kmh = tuple(float(v) for v in speeds_kmh)
+        self.positions = tuple(check_choice("positions", p, tuple(POSITIONS)) for p in positions)
+        self.track = get_track(track) if track is not None else None
+        self.weighting = get_weighting(weighting)
+        if "comfort" in self.outputs:
+            if self.track is None:
+                raise ParameterError("track", None, "the comfort output needs a track, e.g. ore-high")
+            if not self.speeds_kmh:
+                raise ParameterError("speeds_kmh", "(none)", "the comfort output needs at least one speed")
+            if not self.positions:
+                raise ParameterError("positions", "(none)", "the comfort output needs at least one position")
+        self._builders: dict[bool, object] = {}
+        self._factor_models: dict[bool, dict] = {False: {}, True: {}}
+
+    # What the model is -----------------------------------------------------------------
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Output names, in order."""
+        names = []
+        if "bending" in self.outputs:
+            names.append("bending_frequency_hz")
+        if "peak" in self.outputs:
+            names += ["peak_frequency_hz", "peak_magnitude"]
+        if "comfort" in self.outputs:
+            names += [comfort_output_name(p, v) for v in self.speeds_kmh for p in self.positions]
+        return tuple(names)
+
+    @property
+    def units(self) -> dict[str, str]:
+        """Unit of each output."""
+        units = {"bending_frequency_hz": "Hz", "peak_frequency_hz": "Hz", "peak_magnitude": "m/m"}
+        return {n: units.get(n, "m/s^2") for n in self.names}
+
+    @property
+    def attrs(self) -> dict[str, str]:
+        """Vehicle, bars, model, and for comfort the track, speeds, positions and weighting."""
+        attrs = {
+            "vehicle": self.vehicle.name,
+            "bars": self.bars,
+            "model": self.model.description + (" (Craig–Bampton reduced)" if self.model.fidelity == "fe" else ""),
+        }
+        if "comfort" in self.outputs:
+            attrs.update(
+                track=f"{self.track.name}: {self.track.description}",
+                speeds_kmh=", ".join(f"{v:g}" for v in self.speeds_kmh),
+                positions=", ".join(self.positions),
+                weighting=f"{self.weighting.name}: {self.weighting.description}",
+            )
+        return attrs
+
+    def nominal_values(self) -> dict[str, float]:
+        """The vehicle's own value of each sampled key [unit of the key]."""
+        keys = [d.key for d in self.distributions]
+        values = {}
+        for key in keys:
+            section, name = key.split(".", 1)
+            values[key] = getattr(getattr(self.vehicle, section), name)
+        return values
+
+    # Evaluation -------------------------------------------------------------------------
+    def _parts(self, values: dict, full_vehicle: bool):
+        if full_vehicle not in self._builders:
+            self._builders[full_vehicle] = system_builder(
+                self.vehicle, self.bars, self.model, True, full_vehicle=full_vehicle
+            )
+        models = self._factor_models[full_vehicle]
+        bounds = {k: b for k, b in self.bounds.items() if k in values}
+        parts = design_parts(self._builders[full_vehicle], values, bounds=bounds, factor_models=models)
+        models.update({m.key: m for m in parts.factor_models})
+        return parts
+
+    def _designs(self, values: dict) -> tuple[dict, int]:
+        """The keys that differ from the nominal design (a key at its nominal value for every
+        sample, or NaN for every sample, is left to the vehicle: an infinite nominal, e.g. K = inf, or an
+        unset one needs no fit)."""
+        nominal = self.nominal_values()
+        arrays = {k: np.atleast_1d(np.asarray(v, float)) for k, v in values.items()}
+        n = len(next(iter(arrays.values())))
+        varied = {k: a for k, a in arrays.items() if not (np.all(a == nominal.get(k)) or np.all(np.isnan(a)))}
+        if not varied:  # the nominal design itself: a key at its own value, built once
+            key = "carbody.mass"
+            varied = {key: np.full(n, self.vehicle.carbody.mass)}
+        return varied, n
+
+    def __call__(self, values: dict) -> dict[str, np.ndarray]:
+        """Every output for the samples ``values`` (``{key: (n,) array}``), batched: ``{name: (n,)}``."""
+        varied, n = self._designs(values)
+        out: dict[str, np.ndarray] = {}
+        if "bending" in self.outputs or "peak" in self.outputs:
+            parts = self._parts(varied, False)
+            res = evaluate_designs(
+                self.vehicle, varied, self.bars, self.model, damped=True, parts=parts, scheduler=self.scheduler
+            )
+            if "bending" in self.outputs:
+                out["bending_frequency_hz"] = res.frequency_of("carbody bending")
+            if "peak" in self.outputs:
+                out["peak_frequency_hz"] = np.asarray(res.peak_frequency_hz, float)
+                out["peak_magnitude"] = np.asarray(res.peak_magnitude, float)
+        if "comfort" in self.outputs:
+            parts = self._parts(varied, True)
+            c = batched_comfort(
+                self.vehicle,
+                varied,
+                track=self.track,
+                speeds_kmh=self.speeds_kmh,
+                bars=self.bars,
+                model=self.model,
+                weighting=self.weighting,
+                positions=self.positions,
+                parts=parts,
+            )
+            for i, v in enumerate(self.speeds_kmh):
+                for j, p in enumerate(self.positions):
+                    out[comfort_output_name(p, v)] = c.weighted_rms[:, i, j]
+        if any(len(a) != n for a in out.values()):  # pragma: no cover - the engine's contract
+            raise RuntimeError("the batched engine returned a different number of designs")
+        return {name: out[name] for name in self.names}
