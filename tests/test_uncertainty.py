@@ -195,3 +195,189 @@ def test_monte_carlo_mean_and_variance_agree_with_gauss_hermite():
     se_var = math.sqrt((np.mean((y - y.mean()) ** 4) - y.var() ** 2) / n)
     assert abs(y.mean() - mean_q) <= 3 * se_mean
     assert abs(y.var(ddof=1) - var_q) <= 3 * se_var
+
+
+# The vehicle ------------------------------------------------------------------------------
+VEHICLE_DISTS = [
+    "fastening.vertical_stiffness=loguniform:1e8:1e11",
+    "fastening.longitudinal_factor=uniform:0.5:5",
+    "carbody.mass=normal:34000:1500",
+    "carbody.material_damping=uniform:4e-4:8e-4",
+]
+
+
+@pytest.fixture(scope="module")
+def vehicle_sobol(vehicle):
+    from antibend.uncertainty.vehicle import VehicleModel
+
+    dists = [parse_distribution(t) for t in VEHICLE_DISTS]
+    vm = VehicleModel(vehicle, ("bending", "peak"), dists)
+    return propagate(vm, dists, 2**9, seed=4, nominal=vm.nominal_values(), units=vm.units, attrs=vm.attrs)
+
+
+def test_vehicle_outputs_match_the_single_design_analysis(vehicle, vehicle_sobol):
+    # Second method: build each sampled design and run natural_modes and carbody_bending_peak.
+    from antibend.analysis.modes import natural_modes
+    from antibend.analysis.peaks import carbody_bending_peak
+    from antibend.model.arrangements import build_system
+    from antibend.parameters import update_vehicle
+
+    r = vehicle_sobol
+    for i in np.random.default_rng(1).choice(len(r.inputs), 5, replace=False):
+        v = update_vehicle(vehicle, {k: float(x) for k, x in zip(r.keys, r.inputs[i])})
+        system = build_system(v, "beam")
+        modes = natural_modes(system)
+        f = modes.natural_frequency_hz[modes.find("carbody bending")]
+        peak = carbody_bending_peak(system)
+        assert r.outputs["bending_frequency_hz"][i] == pytest.approx(f, rel=1e-9)
+        assert r.outputs["peak_frequency_hz"][i] == pytest.approx(peak.frequency_hz, rel=1e-8)
+        assert r.outputs["peak_magnitude"][i] == pytest.approx(peak.magnitude, rel=1e-7)
+    # the deterministic value is the vehicle as given
+    modes = natural_modes(build_system(vehicle, "beam"))
+    f0 = modes.natural_frequency_hz[modes.find("carbody bending")]
+    assert r.nominal["bending_frequency_hz"] == pytest.approx(f0, rel=1e-9)
+
+
+def test_vehicle_indices_obey_s1_le_st_and_sum_le_one(vehicle_sobol):
+    table = vehicle_sobol.sobol()
+    for _, f in table.groupby("output"):
+        assert np.all(f.S1 - f.S1_conf <= f.ST + f.ST_conf), f
+        assert f.S1.sum() - math.sqrt((f.S1_conf**2).sum()) <= 1.0, f
+        assert np.all(f.ST + f.ST_conf >= 0)
+    # material damping leaves the undamped frequency exactly alone
+    f = table[(table.output == "bending_frequency_hz") & (table.key == "carbody.material_damping")]
+    assert float(f.ST.iloc[0]) == 0.0
+
+
+def test_vehicle_one_input_monte_carlo_against_gauss_legendre(vehicle):
+    # bending frequency with a uniform carbody mass: mean and variance by 16-point Gauss–Legendre
+    # of the same batched model, against Monte Carlo within its standard error
+    from antibend.uncertainty.vehicle import VehicleModel
+
+    dist = parse_distribution("carbody.mass=uniform:28000:40000")
+    vm = VehicleModel(vehicle, ("bending",), [dist])
+    t, w = np.polynomial.legendre.leggauss(16)
+    y = vm({"carbody.mass": 34000 + 6000 * t})["bending_frequency_hz"]
+    w = w / 2
+    mean_q = w @ y
+    var_q = w @ (y - mean_q) ** 2
+    n = 4000
+    r = propagate(vm, [dist], n, method="montecarlo", seed=9)
+    ys = r.outputs["bending_frequency_hz"]
+    se_mean = ys.std(ddof=1) / math.sqrt(n)
+    se_var = math.sqrt((np.mean((ys - ys.mean()) ** 4) - ys.var() ** 2) / n)
+    assert abs(ys.mean() - mean_q) <= 3 * se_mean
+    assert abs(ys.var(ddof=1) - var_q) <= 3 * se_var
+
+
+def test_comfort_scales_with_the_track_level_for_every_sample(vehicle):
+    # ORE B176 high and low differ only in A: a_w ∝ sqrt(A), sqrt(1.080e-6 / 4.032e-7) for every design
+    from antibend.uncertainty.vehicle import VehicleModel
+
+    dists = [parse_distribution("fastening.vertical_stiffness=loguniform:1e7:1e11")]
+    kw = {"speeds_kmh": (80.0, 160.0), "positions": ("centre", "rear"), "model": _paper()}
+    values = {"fastening.vertical_stiffness": np.geomspace(1e7, 1e11, 5)}
+    high = VehicleModel(vehicle, ("comfort",), dists, track="ore-high", **kw)(values)
+    low = VehicleModel(vehicle, ("comfort",), dists, track="ore-low", **kw)(values)
+    assert list(high) == [
+        "weighted_rms_centre_80kmh",
+        "weighted_rms_rear_80kmh",
+        "weighted_rms_centre_160kmh",
+        "weighted_rms_rear_160kmh",
+    ]
+    for name in high:
+        np.testing.assert_allclose(high[name] / low[name], math.sqrt(1.080e-6 / 4.032e-7), rtol=1e-12)
+    # names follow (speed, position): the rear at 160 km/h is the engine's [.., 1, 1]; the engine's own
+    # factor fits span these five values, ours the distribution's support (each fit to FIT_RTOL = 1e-10)
+    from antibend.ride.batched import batched_comfort
+
+    ref = batched_comfort(
+        vehicle, values, track="ore-high", speeds_kmh=(80.0, 160.0), positions=("centre", "rear"), model=_paper()
+    )
+    np.testing.assert_allclose(high["weighted_rms_rear_160kmh"], ref.weighted_rms[:, 1, 1], rtol=1e-9)
+    np.testing.assert_allclose(high["weighted_rms_rear_80kmh"], ref.weighted_rms[:, 0, 1], rtol=1e-9)
+    assert not np.allclose(ref.weighted_rms[:, 1, 1], ref.weighted_rms[:, 0, 1], rtol=1e-3)
+
+
+def _paper():
+    from antibend.model.arrangements import ModelChoice
+
+    return ModelChoice("paper")
+
+
+# The command ------------------------------------------------------------------------------
+def _run(tmp_path, name, *extra):
+    from antibend.cli import main
+
+    out = tmp_path / name
+    argv = ["uncertainty", *[a for t in VEHICLE_DISTS[:3] for a in ("--dist", t)], "--samples", "32", "--quiet"]
+    return main([*argv, *extra, "--out", str(out)]), out
+
+
+def test_cli_writes_every_output_and_repeats_with_the_same_seed(tmp_path, capsys):
+    import pandas as pd
+    import xarray as xr
+
+    code, out = _run(tmp_path, "a", "--seed", "3")
+    assert code == 0
+    assert sorted(p.name for p in out.iterdir()) == [
+        "convergence.csv",
+        "histograms.png",
+        "report.md",
+        "samples.nc",
+        "sobol.csv",
+        "sobol.png",
+        "summary.csv",
+    ]
+    summary = pd.read_csv(out / "summary.csv")
+    assert list(summary.columns) == ["output", "mean", "std", "p05", "p50", "p95"]
+    assert list(summary.output) == ["bending_frequency_hz", "peak_frequency_hz", "peak_magnitude"]
+    sobol = pd.read_csv(out / "sobol.csv")
+    assert list(sobol.columns) == ["key", "output", "S1", "S1_conf", "ST", "ST_conf"]
+    assert len(sobol) == 9
+    ds = xr.open_dataset(out / "samples.nc", engine="scipy")
+    assert ds.sizes["sample"] == 32 * 5
+    assert ds["carbody.mass"].attrs["distribution"] == "normal:34000:1500"
+    np.testing.assert_allclose(ds["bending_frequency_hz"].mean(), summary["mean"][0], rtol=1e-9)
+    ds.close()
+    report = (out / "report.md").read_text()
+    for needle in ("vehicle: apostol-mazilu-dumitriu", "model: article's model", "seed: 3", "normal:34000:1500"):
+        assert needle in report
+    assert "wider than 0.1" in capsys.readouterr().err  # 32 base samples: wide intervals, said so
+    code, again = _run(tmp_path, "b", "--seed", "3")
+    assert code == 0
+    for name in ("summary.csv", "sobol.csv", "convergence.csv"):
+        assert (out / name).read_text() == (again / name).read_text()
+
+
+def test_cli_comfort_names_track_and_weighting(tmp_path, capsys):
+    code, out = _run(
+        tmp_path, "c", "--output", "comfort", "--track", "ore-low", "--speeds", "120", "--method", "montecarlo"
+    )
+    assert code == 0
+    assert not (out / "sobol.csv").exists()
+    report = (out / "report.md").read_text()
+    assert "track: ore-low" in report and "weighting: wb-en12299" in report and "speeds_kmh: 120" in report
+    assert "Monte Carlo, 32 samples" in report
+
+
+@pytest.mark.parametrize(
+    "extra, needle",
+    [
+        (["--dist", "carbody.mass=normal:34000:-1"], "SD > 0"),
+        (["--dist", "bars.length=uniform:-1:6"], "must be > 0"),
+        (["--dist", "bars.length=weibull:1:2"], "must be one of"),
+        (["--dist", "carbody.mass=uniform:3e4:4e4"], "one distribution only"),
+        (["--samples", "100"], "power of 2"),
+        (["--output", "comfort"], "needs --track"),
+        (["--track", "ore-low", "--speeds", "100", "--output", "bending"], "not among --output"),
+        (["--track", "ore-middle", "--speeds", "100"], "--track"),
+        (["--weighting", "wd"], "vertical weighting"),
+    ],
+)
+def test_cli_errors_are_one_line(tmp_path, capsys, extra, needle):
+    code, out = _run(tmp_path, "e", *extra)
+    err = capsys.readouterr().err
+    assert code == 2
+    assert needle in err and len(err.strip().splitlines()) == 1
+    assert not out.exists()
