@@ -26,6 +26,15 @@ Comparisons
 (d) A 10^4-design sweep at converged FE accuracy (default mesh through the
     Craig–Bampton model), against the same loop on the full FE model (on 5
     designs, scaled).
+(u1) Uncertainty: 10^5 samples (Saltelli design, N = 2^14, d = 4: k_z, K, carbody
+    mass, carbody damping) of the bending frequency and the damped bending peak,
+    article's model, through ``antibend.uncertainty.propagate``; the Sobol' indices
+    timed apart; against the loop of ``natural_modes`` + ``carbody_bending_peak``
+    (200 samples, scaled).
+(u2) Uncertainty: 10^4 Monte Carlo samples of a_w at 7 speeds (80–200 km/h, ORE
+    B176 high, carbody centre), converged FE through the Craig–Bampton model,
+    against a loop of ``wheelset_transfer`` + ``random_response`` +
+    ``weighted_rms`` per sample (3 samples, scaled).
 
 Time is wall-clock (best of the repeats for the short runs); peak memory is the
 peak of Python-traced allocations (``tracemalloc``, which numpy reports to) in a
@@ -279,6 +288,72 @@ def bench_sweep(quick, fe):
     print(f"  target: ≤ {60 if fe else 10} s (got {t:.1f} s for {n} designs, best of 2 runs)")
 
 
+UNCERTAIN = (
+    "fastening.vertical_stiffness=loguniform:1e8:1e11",
+    "fastening.longitudinal_factor=uniform:0.5:5",
+    "carbody.mass=normal:34000:1500",
+    "carbody.material_damping=uniform:4e-4:8e-4",
+)
+
+
+def bench_uncertainty(quick, comfort):
+    from antibend.model.arrangements import ModelChoice
+    from antibend.parameters import update_vehicle
+    from antibend.uncertainty import parse_distribution, propagate
+    from antibend.uncertainty.vehicle import VehicleModel
+
+    vehicle = reference_vehicle()
+    dists = [parse_distribution(t) for t in UNCERTAIN]
+    if not comfort:
+        print("\n(u1) 10^5 samples of the bending frequency and peak, article's model (Saltelli design)")
+        n_base = 2**10 if quick else 2**14
+        vm = VehicleModel(vehicle, ("bending", "peak"), dists)
+        t, mem, res = measure(lambda: propagate(vm, dists, n_base, seed=0), repeat=2)
+        t_sobol, _, _ = measure(res.sobol)
+        n = len(res.inputs)
+        picks = np.random.default_rng(0).choice(n, 200, replace=False)
+
+        def loop():
+            for i in picks:
+                s = build_system(update_vehicle(vehicle, {d.key: float(x) for d, x in zip(dists, res.inputs[i])}))
+                natural_modes(s)
+                carbody_bending_peak(s)
+
+        t_loop, mem_loop, _ = measure(loop)
+        header()
+        row("ours: propagate (batched engine)", n, t, mem, t / n, "bending frequency + peak")
+        row("loop natural_modes + peak", len(picks), t_loop, mem_loop, t / n, "subset, scaled per sample")
+        print(f"  Sobol' indices (SALib, 3 outputs × 4 inputs, 100 bootstrap resamples): {t_sobol:.2f} s")
+        print(f"  target: ≤ 10 s (got {t:.1f} s for {n} samples, best of 2 runs)")
+        return
+    print("\n(u2) 10^4 samples of comfort at 7 speeds, converged FE (Craig–Bampton), Monte Carlo")
+    from antibend.analysis.sweep.plan import system_builder
+    from antibend.ride.comfort import weighted_rms
+    from antibend.ride.random_response import random_response, wheelset_transfer
+    from antibend.ride.track import get_track
+
+    speeds = tuple(np.linspace(80, 200, 7))
+    n = 10**3 if quick else 10**4
+    model = ModelChoice("fe")
+    vm = VehicleModel(vehicle, ("comfort",), dists, model=model, track="ore-high", speeds_kmh=speeds)
+    t, mem, res = measure(lambda: propagate(vm, dists, n, method="montecarlo", seed=0))
+    track = get_track("ore-high")
+    build = system_builder(vehicle, "beam", model, full_vehicle=True)
+
+    def loop():
+        for i in range(3):
+            system = build({d.key: float(x) for d, x in zip(dists, res.inputs[i])})
+            transfer = wheelset_transfer(system, None, ["carbody centre"])
+            for v in speeds:
+                weighted_rms(transfer.frequency_hz, random_response(transfer, track, v / 3.6).psd, "wb-en12299")
+
+    t_loop, mem_loop, _ = measure(loop)
+    header()
+    row("ours: propagate (batched comfort)", n, t, mem, t / n, "a_w at 7 speeds")
+    row("loop transfer + random response", 3, t_loop, mem_loop, t / n, "subset, scaled per sample")
+    print(f"  target: ≤ 60 s (got {t:.1f} s for {n} samples)")
+
+
 def machine():
     print("antibend benchmarks")
     print(
@@ -308,7 +383,7 @@ def machine():
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run)")
-    parser.add_argument("--only", default="a,b,c,d", help="comparisons to run, e.g. a,b")
+    parser.add_argument("--only", default="a,b,c,d,u1,u2", help="comparisons to run, e.g. a,b")
     args = parser.parse_args(argv)
     which = set(args.only.split(","))
     machine()
@@ -320,6 +395,10 @@ def main(argv=None):
         bench_sweep(args.quick, fe=False)
     if "d" in which:
         bench_sweep(args.quick, fe=True)
+    if "u1" in which:
+        bench_uncertainty(args.quick, comfort=False)
+    if "u2" in which:
+        bench_uncertainty(args.quick, comfort=True)
     return 0
 
 

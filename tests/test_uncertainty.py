@@ -381,3 +381,39 @@ def test_cli_errors_are_one_line(tmp_path, capsys, extra, needle):
     assert code == 2
     assert needle in err and len(err.strip().splitlines()) == 1
     assert not out.exists()
+
+
+# FE samples of the carbody mass: one reduction serves every value ---------------------------
+def test_reduced_fe_parts_scale_exactly_with_the_carbody_mass(vehicle):
+    # The Craig–Bampton basis spans the same eigenspaces for M and αM (their eigenvectors agree),
+    # and its canonical form does not depend on their scaling: the reduced mass is exactly α times.
+    from antibend.model.arrangements import build_system
+    from antibend.model.reduction import reduce_system
+    from antibend.parameters import update_vehicle
+
+    def carbody(v):
+        return next(b for b in reduce_system(build_system(v, "beam", "fe")).bodies if b.name == "carbody")
+
+    c0 = carbody(vehicle)
+    c1 = carbody(update_vehicle(vehicle, {"carbody.mass": 1.07 * vehicle.carbody.mass}))
+    m0, m1 = c0.mass_matrix(), c1.mass_matrix()
+    assert np.abs(m1 - 1.07 * m0).max() <= 1e-12 * np.abs(m1).max()
+    np.testing.assert_allclose(
+        c1.stiffness_matrix(), c0.stiffness_matrix(), rtol=0, atol=1e-12 * np.abs(c0.stiffness_matrix()).max()
+    )
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), scale=st.floats(0.1, 10.0))
+def test_canonical_modes_ignore_rotations_within_a_cluster_and_scaling(seed, scale):
+    from antibend.model.reduction import canonical_modes
+
+    rng = np.random.default_rng(seed)
+    q, _ = np.linalg.qr(rng.standard_normal((8, 8)))
+    w2 = np.array([1.0, 2.0, 2.0, 2.0, 5.0])  # a threefold cluster
+    phi = q[:, :5]
+    rot, _ = np.linalg.qr(rng.standard_normal((3, 3)))
+    other = phi.copy()
+    other[:, 1:4] = phi[:, 1:4] @ rot
+    other[:, [0, 4]] *= -1
+    np.testing.assert_allclose(canonical_modes(w2, scale * other), canonical_modes(w2, phi), atol=1e-12)

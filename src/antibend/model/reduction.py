@@ -36,7 +36,15 @@ import scipy.linalg
 from antibend.model.bodies import Body, FiniteElementBeam, Point
 from antibend.model.system import System
 
-__all__ = ["DEFAULT_CUTOFF_HZ", "ReducedBody", "craig_bampton", "fixed_interface_counts", "reduce_system"]
+__all__ = [
+    "CLUSTER_RTOL",
+    "DEFAULT_CUTOFF_HZ",
+    "ReducedBody",
+    "canonical_modes",
+    "craig_bampton",
+    "fixed_interface_counts",
+    "reduce_system",
+]
 
 #: Fixed-interface modes are kept up to this frequency [Hz] (well above the 0.1–100 Hz band).
 DEFAULT_CUTOFF_HZ = 600.0
@@ -73,11 +81,49 @@ def craig_bampton(
         n_modes = max(1, int(np.sum(w2 < (2 * np.pi * cutoff_hz) ** 2)))
     n_modes = min(n_modes, interior.size)
     fixed = np.zeros((n, n_modes))
-    fixed[interior] = phi[:, :n_modes]
+    fixed[interior] = canonical_modes(w2, phi)[:, :n_modes]
     names = [f"boundary {body.coordinate_names[i]}" for i in boundary] + [
         f"fixed-interface {j + 1}" for j in range(n_modes)
     ]
     return np.column_stack([t, fixed]), names
+
+
+#: Fixed-interface eigenvalues closer than this (relative) are one degenerate cluster.
+CLUSTER_RTOL = 1e-6
+
+
+def canonical_modes(w2: np.ndarray, phi: np.ndarray) -> np.ndarray:
+    """Fixed-interface modes in a basis that depends only on the eigenspaces, not on their scaling.
+
+    ``eigh`` returns mass-normalised modes, and within a degenerate cluster (the identical interior
+    segments of a symmetric beam have equal eigenvalues) an arbitrary rotation of them.  Here each
+    cluster's subspace is spanned by its cardinal vectors at pivot rows (``Φ Φ[idx]⁻¹``, the same for
+    any rotation of ``Φ``; rows by pivoted QR, sorted), and every column is scaled to unit length with
+    its sign fixed by its projection on a fixed generic vector.  So the basis does not change when the
+    beam's mass or stiffness is scaled as a whole, and the reduced parts scale with it exactly: a
+    sweep or sample of such a parameter needs one reduction, not one per value.
+
+    Parameters
+    ----------
+    w2 : numpy.ndarray
+        Eigenvalues, ascending [rad²/s²].
+    phi : numpy.ndarray
+        Eigenvectors (n, n_modes), one column per eigenvalue.
+    """
+    out = np.array(phi, dtype=float)
+    start = 0
+    while start < len(w2):
+        stop = start + 1
+        while stop < len(w2) and w2[stop] - w2[start] <= CLUSTER_RTOL * max(abs(w2[stop]), 1e-300):
+            stop += 1
+        if stop - start > 1:
+            block = phi[:, start:stop]
+            _, _, piv = scipy.linalg.qr(block.T, pivoting=True, mode="economic")
+            idx = np.sort(piv[: stop - start])
+            out[:, start:stop] = block @ np.linalg.inv(block[idx])
+        start = stop
+    sign = np.sign(np.random.default_rng(0).standard_normal(len(out)) @ out)
+    return out * (np.where(sign == 0, 1.0, sign) / np.linalg.norm(out, axis=0))
 
 
 @dataclass(frozen=True, eq=False)
