@@ -417,3 +417,96 @@ def test_canonical_modes_ignore_rotations_within_a_cluster_and_scaling(seed, sca
     other[:, 1:4] = phi[:, 1:4] @ rot
     other[:, [0, 4]] *= -1
     np.testing.assert_allclose(canonical_modes(w2, scale * other), canonical_modes(w2, phi), atol=1e-12)
+
+
+# Robust design --------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def robust_problem(vehicle):
+    pytest.importorskip("pymoo")
+    from antibend.design import parse_vary
+    from antibend.design.robust import RobustDesignProblem
+
+    return RobustDesignProblem(
+        vehicle,
+        [parse_vary("bars.diameter=0.08:0.25"), parse_vary("bars.lever_arm=0.8:1.5")],
+        track="ore-low",
+        speeds_kmh=[80.0, 160.0],
+        model=_paper(),
+        distributions=(
+            parse_distribution("fastening.vertical_stiffness=loguniform:1e8:1e11"),
+            parse_distribution("carbody.mass=normal:34000:1500"),
+        ),
+        samples=8,
+        seed=2,
+    )
+
+
+def test_robust_objective_is_the_95th_percentile_of_the_single_design_comfort(vehicle, robust_problem):
+    # Second method: each draw's vehicle through wheelset_transfer + random_response + weighted_rms
+    # on the problem's frequency grid (the batched integral's own grid: agreement to rounding).
+    from antibend.analysis.sweep.plan import system_builder
+    from antibend.parameters import update_vehicle
+    from antibend.ride.comfort import weighted_rms
+    from antibend.ride.random_response import random_response, wheelset_transfer
+    from antibend.ride.track import get_track
+
+    p = robust_problem
+    x = np.array([[0.17, 1.2], [0.1, 0.9]])
+    ev = p.evaluate(x)
+    f, track = p.frequency_hz, get_track("ore-low")
+    outputs = ["carbody centre", "carbody above front bogie", "carbody above rear bogie"]
+    worst = []
+    for j in range(p.samples):
+        draw = {k: float(v[j]) for k, v in p.draws.items()}
+        v = update_vehicle(vehicle, {"bars.diameter": 0.17, "bars.lever_arm": 1.2, **draw})
+        transfer = wheelset_transfer(system_builder(v, "beam", _paper(), full_vehicle=True)({}), f, outputs)
+        worst.append(
+            max(weighted_rms(f, random_response(transfer, track, s / 3.6).psd, "wb-en12299").max() for s in (80, 160))
+        )
+    assert ev.columns["comfort_aw_p95"][0] == pytest.approx(np.percentile(worst, 95), rel=1e-8)
+    assert ev.objectives[0, p.objectives.index("comfort")] == ev.columns["comfort_aw_p95"][0]
+    # common random numbers: a design's robust objective does not depend on its batch
+    alone = p.evaluate(x[1:])
+    assert alone.columns["comfort_aw_p95"][0] == pytest.approx(ev.columns["comfort_aw_p95"][1], rel=1e-9)
+    # the nominal a_w is the plain problem's
+    from antibend.design import DesignProblem
+
+    plain = DesignProblem(vehicle, p.variables, track="ore-low", speeds_kmh=[80.0, 160.0], model=_paper())
+    np.testing.assert_allclose(ev.columns["comfort_aw"], plain.evaluate(x).columns["comfort_aw"], rtol=1e-9)
+
+
+def test_robust_design_writes_both_fronts(tmp_path):
+    pytest.importorskip("pymoo")
+    import pandas as pd
+
+    from antibend.cli import main
+
+    out = tmp_path / "d"
+    argv = ["design", "--vary", "bars.diameter=0.08:0.25", "--vary", "bars.lever_arm=0.8:1.5", "--track", "ore-low"]
+    argv += ["--speeds", "80,160", "--fidelity", "paper", "--population", "6", "--generations", "2", "--quiet"]
+    argv += ["--robust", "--dist", "carbody.mass=normal:34000:1500", "--robust-samples", "4", "--out", str(out)]
+    assert main(argv) == 0
+    fronts = pd.read_csv(out / "fronts.csv")
+    assert set(fronts.front) == {"nominal", "robust"}
+    assert np.all(np.isfinite(fronts.comfort_aw_p95))
+    assert (out / "fronts.png").exists() and (out / "robust" / "pareto.csv").exists()
+    assert "95th percentile" in (out / "robust.md").read_text()
+
+
+@pytest.mark.parametrize(
+    "extra, needle",
+    [
+        (["--dist", "carbody.mass=normal:34000:1500"], "--robust only"),
+        (["--robust"], "give the uncertain parameters"),
+        (["--robust", "--dist", "bars.lever_arm=uniform:1:1.2"], "is a design variable"),
+        (["--robust", "--dist", "carbody.mass=normal:34000:-3"], "SD > 0"),
+    ],
+)
+def test_robust_design_errors_are_one_line(tmp_path, capsys, extra, needle):
+    pytest.importorskip("pymoo")
+    from antibend.cli import main
+
+    argv = ["design", "--vary", "bars.lever_arm=0.8:1.5", "--track", "ore-low", "--speeds", "80", "--fidelity", "paper"]
+    assert main([*argv, "--quiet", *extra, "--out", str(tmp_path / "e")]) == 2
+    err = capsys.readouterr().err
+    assert needle in err and len(err.strip().splitlines()) == 1

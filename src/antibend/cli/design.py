@@ -57,6 +57,22 @@ __all__ = ["design"]
 @click.option(
     "--scheduler", default=None, metavar="ADDRESS", help="Evaluate the batches on this dask.distributed scheduler."
 )
+@click.option(
+    "--robust",
+    is_flag=True,
+    help="Also minimise the 95th percentile of the comfort objective over --dist (common draws); "
+    "nominal and robust fronts side by side.",
+)
+@click.option(
+    "--dist",
+    "dists",
+    multiple=True,
+    metavar="KEY=KIND:P1:P2[:P3]",
+    help="Uncertain parameter for --robust (repeatable), as in antibend uncertainty.",
+)
+@click.option(
+    "--robust-samples", type=int, default=32, show_default=True, help="Draws of the --dist parameters per design."
+)
 @click.option("--out", "out", required=True, type=click.Path(file_okay=False), help="Output folder.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 def design(
@@ -75,6 +91,9 @@ def design(
     generations,
     seed,
     scheduler,
+    robust,
+    dists,
+    robust_samples,
     out,
     quiet,
 ):
@@ -104,6 +123,7 @@ def design(
     if scheduler is not None:
         require("distributed", "--scheduler", "sweep")
     require("pymoo", "antibend design", "design")
+    distributions = _robust_distributions(robust, dists)
     problem = DesignProblem(
         vehicle,
         variables,
@@ -117,6 +137,7 @@ def design(
         bars=bars,
         model=model,
     )
+    robust_problem = _robust_problem(problem, distributions, robust_samples, seed) if robust else None
     bar = None
     if not quiet and sys.stderr.isatty():
         from tqdm import tqdm
@@ -135,8 +156,17 @@ def design(
         if bar is not None:
             bar.close()
     reference, no_bars = problem.reference(), problem.no_bars()
+    robust_run = None
+    if robust:
+        robust_run, comparison = _robust_run(robust_problem, run, population, generations, seed, quiet)
     with staged_folder(out) as stage:
         write_design_outputs(run, reference, no_bars, stage)
+        if robust_run is not None:
+            from antibend.output.uncertainty import write_robust_fronts
+
+            (stage / "robust").mkdir()
+            write_design_outputs(robust_run, robust_run.problem.reference(), no_bars, stage / "robust")
+            write_robust_fronts(comparison, robust_run.problem.describe(), stage)
     d = problem.describe()
     click.echo(f"{d['vehicle']}, {d['model']}; {d['track']}; {d['weighting']}")
     if run.feasible_found:
@@ -146,3 +176,60 @@ def design(
             f"no design within the bounds meets the constraints; wrote {out}: "
             f"the {len(run.front)} least-violating designs with their margins"
         )
+
+
+def _robust_distributions(robust: bool, dists) -> list:
+    """The --dist distributions, checked before any computation (only with --robust)."""
+    if not robust:
+        if dists:
+            raise ParameterError("--dist", dists[0], "uncertain parameters are used by --robust only")
+        return []
+    if not dists:
+        raise ParameterError("--robust", "(no --dist)", "give the uncertain parameters with --dist KEY=KIND:P1:P2")
+    require("SALib", "--robust", "uncertainty")
+    from antibend.uncertainty import parse_distribution
+
+    return [parse_distribution(d) for d in dists]
+
+
+def _robust_problem(problem, distributions, samples, seed):
+    """The robust version of ``problem`` (its checks run before any optimisation)."""
+    import dataclasses
+
+    from antibend.design.robust import RobustDesignProblem
+
+    fields = {f.name: getattr(problem, f.name) for f in dataclasses.fields(problem) if f.init}
+    return RobustDesignProblem(**fields, distributions=tuple(distributions), samples=samples, seed=seed)
+
+
+def _robust_run(robust, nominal_run, population, generations, seed, quiet):
+    """The robust optimisation (same settings and seed) and both fronts under both objectives."""
+    from antibend.design import optimise
+    from antibend.design.robust import ROBUST_COLUMN
+
+    problem = nominal_run.problem
+    bar = None
+    if not quiet and sys.stderr.isatty():
+        from tqdm import tqdm
+
+        bar = tqdm(total=generations, desc="robust design", unit="generation", file=sys.stderr, leave=False)
+    try:
+        run = optimise(
+            robust,
+            population=population,
+            generations=generations,
+            seed=seed,
+            progress=(lambda g, n: bar.update(1)) if bar else None,
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+    nominal = nominal_run.to_pandas()
+    x = nominal[list(problem.keys)].to_numpy()
+    nominal[ROBUST_COLUMN] = robust.evaluate(x).columns[ROBUST_COLUMN] if len(x) else []
+    nominal.insert(0, "front", "nominal")
+    other = run.to_pandas()
+    other.insert(0, "front", "robust")
+    import pandas as pd
+
+    return run, pd.concat([nominal, other], ignore_index=True)

@@ -1,7 +1,8 @@
 """Designing the bars: which length, diameter, lever arm and fastening give the best ride for their mass.
 
 * :mod:`~antibend.design.problem` — variables, objectives, constraints, the batched evaluation;
-* :mod:`~antibend.design.optimise` — NSGA-II (pymoo, the ``design`` extra), the result.
+* :mod:`~antibend.design.optimise` — NSGA-II (pymoo, the ``design`` extra), the result;
+* :mod:`~antibend.design.robust` — the comfort objective as a percentile over uncertain parameters.
 """
 
 from antibend.design.optimise import DesignRun, non_dominated, optimise
@@ -13,6 +14,7 @@ from antibend.design.problem import (
     parse_speeds,
     parse_vary,
 )
+from antibend.design.robust import RobustDesignProblem
 
 __all__ = [
     "OBJECTIVES",
@@ -20,6 +22,7 @@ __all__ = [
     "DesignProblem",
     "DesignRun",
     "DesignVariable",
+    "RobustDesignProblem",
     "non_dominated",
     "optimise",
     "parse_speeds",

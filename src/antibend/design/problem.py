@@ -319,11 +319,18 @@ class DesignProblem:
         d = self._array(values, "bars.diameter", n)
         return 2 * self._array(values, "bars.density", n) * (np.pi * d**2 / 4) * self._array(values, "bars.length", n)
 
-    def evaluate(self, x, *, scheduler: str | None = None, workers: int | None = None) -> DesignEvaluation:
-        """Objectives and margins of the designs ``x`` (n, n_var), as one batch."""
+    def evaluate(
+        self, x, *, scheduler: str | None = None, workers: int | None = None, extra: dict | None = None
+    ) -> DesignEvaluation:
+        """Objectives and margins of the designs ``x`` (n, n_var), as one batch.
+
+        ``extra`` gives further keys, one value per design (``{key: (n,) array}``), e.g. the
+        uncertain parameters of :class:`~antibend.design.robust.RobustDesignProblem`.
+        """
         x = np.atleast_2d(np.asarray(x, dtype=float))
         n = len(x)
         values = {k: x[:, i] for i, k in enumerate(self.keys)}
+        values.update(extra or {})
         geometry = self.geometry_margin(values, n)
         ok = geometry >= 0  # the others cannot be built: only their geometry margin is known
         cols = {

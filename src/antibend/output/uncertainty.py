@@ -11,7 +11,14 @@ from antibend.output.files import atomic_write
 from antibend.output.tables import format_number, md_table
 from antibend.uncertainty.propagation import CONFIDENCE_WARNING_WIDTH, UncertaintyResult
 
-__all__ = ["histogram_figure", "report_markdown", "sobol_figure", "write_uncertainty"]
+__all__ = [
+    "histogram_figure",
+    "report_markdown",
+    "robust_fronts_figure",
+    "sobol_figure",
+    "write_robust_fronts",
+    "write_uncertainty",
+]
 
 
 def _label(result: UncertaintyResult, name: str) -> str:
@@ -153,3 +160,44 @@ def write_uncertainty(result: UncertaintyResult, folder, *, sobol=None, converge
         written.append(atomic_write(folder / "convergence.csv", convergence.to_csv(index=False, float_format="%.6g")))
     written.append(atomic_write(folder / "report.md", report_markdown(result, summary, sobol, convergence, messages)))
     return written
+
+
+def robust_fronts_figure(fronts, description: dict):
+    """Nominal and robust fronts side by side: bars' mass against a_w, nominal and 95th percentile."""
+    from matplotlib.figure import Figure as MplFigure
+
+    mfig = MplFigure(figsize=(7.0, 4.2), layout="constrained")
+    ax = mfig.subplots()
+    styles = {"nominal": "C0", "robust": "C3"}
+    for front, colour in styles.items():
+        f = fronts[fronts.front == front].sort_values("bars_mass_kg")
+        if not len(f):
+            continue
+        ax.plot(f.bars_mass_kg, f.comfort_aw, "o-", color=colour, ms=4, lw=1, label=f"{front} front: nominal a_w")
+        ax.plot(f.bars_mass_kg, f.comfort_aw_p95, "s--", color=colour, ms=4, lw=1, label=f"{front} front: p95 a_w")
+    ax.set_xlabel("bars' mass [kg]")
+    ax.set_ylabel("a_w, largest over the speeds [m/s²]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(f"{description.get('track', '')}; {description.get('weighting', '')}", fontsize=8)
+    return mfig
+
+
+def write_robust_fronts(fronts, description: dict, folder) -> list[Path]:
+    """``fronts.csv`` (both fronts, each design's nominal and 95th-percentile a_w), ``fronts.png``
+    and ``robust.md`` (what produced them) into ``folder``."""
+    from antibend.output.plots import save_png
+
+    folder = Path(folder)
+    lines = ["# Nominal and robust fronts", ""] + [f"* {k}: {v}" for k, v in description.items()]
+    lines += [
+        "",
+        "`fronts.csv`: the designs of both fronts, each with its a_w on the nominal vehicle "
+        "(`comfort_aw`) and its 95th percentile over the common draws (`comfort_aw_p95`).",
+        "",
+    ]
+    return [
+        atomic_write(folder / "fronts.csv", fronts.to_csv(index=False, float_format="%.8g")),
+        save_png(robust_fronts_figure(fronts, description), folder / "fronts.png"),
+        atomic_write(folder / "robust.md", "\n".join(lines)),
+    ]
