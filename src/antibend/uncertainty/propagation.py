@@ -174,7 +174,8 @@ class UncertaintyResult:
         return pd.concat(frames, ignore_index=True)
 
     def warnings(self, sobol=None, width: float = CONFIDENCE_WARNING_WIDTH) -> list[str]:
-        """Messages for outputs with samples without a value and for confidence intervals wider than ``width``."""
+        """Messages for outputs with samples without a value and for confidence intervals wider than ``width``
+        (the full width, twice the ``*_conf`` half-width)."""
         msgs = []
         for name, y in self.outputs.items():
             bad = int(np.count_nonzero(~np.isfinite(y)))
@@ -186,8 +187,8 @@ class UncertaintyResult:
                     conf = getattr(r, f"{idx}_conf")
                     if np.isfinite(conf) and 2 * conf > width:
                         msgs.append(
-                            f"{idx} of {r.key} for {r.output}: confidence interval ±{conf:.3f} is wider than "
-                            f"{width:g}; take more samples"
+                            f"{idx} of {r.key} for {r.output}: its confidence interval (±{conf:.3f}, width "
+                            f"{2 * conf:.3f}) is wider than {width:g}; take more samples"
                         )
         return msgs
 
