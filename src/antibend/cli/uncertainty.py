@@ -72,7 +72,13 @@ def _progress(total: int, quiet: bool):
     show_default=True,
     help="N: base samples of the Sobol' design (a power of 2; N (d + 2) evaluations), or Monte Carlo samples.",
 )
-@click.option("--method", type=click.Choice(("sobol", "montecarlo")), default="sobol", show_default=True)
+@click.option(
+    "--method",
+    type=click.Choice(("sobol", "montecarlo")),
+    default="sobol",
+    show_default=True,
+    help="Saltelli's Sobol' design (Sobol' indices) or plain seeded Monte Carlo (distributions only).",
+)
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of the sampling and of the bootstrap.")
 @click.option(
     "--scheduler", default=None, metavar="ADDRESS", help="Send the modal chunks to this dask.distributed scheduler."
