@@ -8,7 +8,7 @@
 """
 
 from antibend.uncertainty.distributions import DISTRIBUTION_KINDS, Distribution, parse_distribution
-from antibend.uncertainty.propagation import UncertaintyResult, UncertaintyWarning, propagate, sobol_indices
+from antibend.uncertainty.propagation import UncertaintyResult, propagate, sobol_indices
 from antibend.uncertainty.sampling import METHODS, sample_unit, transform
 
 __all__ = [
@@ -16,7 +16,6 @@ __all__ = [
     "METHODS",
     "Distribution",
     "UncertaintyResult",
-    "UncertaintyWarning",
     "parse_distribution",
     "propagate",
     "sample_unit",

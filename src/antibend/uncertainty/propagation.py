@@ -18,7 +18,6 @@ that of ``n``).
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -31,20 +30,14 @@ __all__ = [
     "CONFIDENCE_WARNING_WIDTH",
     "PERCENTILES",
     "UncertaintyResult",
-    "UncertaintyWarning",
     "propagate",
     "sobol_indices",
-    "warn_all",
 ]
 
 #: A confidence interval (full width) wider than this gets a warning.
 CONFIDENCE_WARNING_WIDTH = 0.1
 #: Percentiles of the summary [%].
 PERCENTILES = (5.0, 50.0, 95.0)
-
-
-class UncertaintyWarning(UserWarning):
-    """An estimate is not trustworthy: a wide confidence interval or samples without a value."""
 
 
 def sobol_indices(
@@ -286,9 +279,3 @@ def propagate(
         units=dict(units or {}),
         attrs=dict(attrs or {}),
     )
-
-
-def warn_all(messages) -> None:
-    """Issue each message as an :class:`UncertaintyWarning`."""
-    for m in messages:
-        warnings.warn(m, UncertaintyWarning, stacklevel=2)
