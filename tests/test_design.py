@@ -237,3 +237,38 @@ def test_scheduler_run_equals_the_local_run():
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as c:
         remote = optimise(problem, population=8, generations=2, seed=5, scheduler=c.scheduler_address).to_pandas()
     assert local.equals(remote)
+
+
+def test_designs_off_the_carbody_are_infeasible_not_errors():
+    problem = _problem(
+        variables=[parse_vary("bars.length=4:20"), parse_vary("bars.centre_position=3:23")], speeds_kmh=[120.0]
+    )
+    x = np.array([[20.0, 3.0], [5.0, 13.2], [4.0, 22.5]])
+    ev = problem.evaluate(x)
+    # Supports at centre ± l/2 on a 26.4 m carbody: margins min(l_2, l_c - l_1).
+    np.testing.assert_allclose(ev.columns["geometry_margin_m"], [-7.0, 10.7, 1.9], rtol=1e-12)
+    assert ev.feasible.tolist() == [False, True, True]
+    assert np.isnan(ev.columns["comfort_aw"][0]) and np.all(np.isfinite(ev.columns["comfort_aw"][1:]))
+    run = optimise(problem, population=8, generations=2, seed=2)
+    assert run.feasible_found and np.all(run.to_pandas()["geometry_margin_m"] >= 0)
+
+
+@pytest.mark.slow
+def test_design_files_are_accepted_by_comfort_and_reproduce(tmp_path):
+    out = tmp_path / "d"
+    argv = ["design", "--vary", "bars.length=4:9", "--vary", "fastening.vertical_stiffness=1e6:1e10"]
+    argv += ["--track", "ore-low", "--speeds", "120", "--fidelity", "paper", "--population", "4"]
+    argv += ["--generations", "1", "--quiet", "--out", str(out)]
+    assert main(argv) == 0
+    toml = sorted((out / "designs").glob("*.toml"))[0]
+    row = _read_csv(out / "pareto.csv").iloc[0]
+    from antibend.parameters.config import load_vehicle
+
+    vehicle = load_vehicle(toml)
+    assert vehicle.bars.length == row["bars.length"]
+    assert vehicle.fastening.vertical_stiffness == row["fastening.vertical_stiffness"]
+    assert (
+        main(["comfort", "--config", str(toml), "--speeds", "120", "--track", "ore-low", "--out", str(tmp_path / "c")])
+        == 0
+    )
+    assert main(["reproduce", "--config", str(toml), "--out", str(tmp_path / "r")]) == 0
