@@ -1,0 +1,241 @@
+"""The design shown by the explorer page: parameters, model choices, and their URL form.
+
+A :class:`Design` is everything one view of ``antibend explore`` depends on: the
+:class:`~antibend.parameters.Vehicle` and the bars variant, fidelity, excitation,
+track, weighting and the key the slider moves.  It is also the page's URL: every
+parameter that differs from the named preset and every choice that differs from its
+default is one query parameter (``?fastening.longitudinal_factor=2&fidelity=fe``),
+so :func:`design_query` and :func:`design_from_query` are inverses
+(``tests/test_explore.py`` checks it over random designs).
+
+A field's text is read exactly as ``--set KEY=TEXT`` is
+(:func:`~antibend.parameters.config.parse_override`), so the page refuses a bad
+value with the command line's own message.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from antibend.model.arrangements import BARS_VARIANTS, FIDELITIES
+from antibend.parameters import (
+    ParameterError,
+    Vehicle,
+    check_choice,
+    get_preset,
+    parameter_keys,
+    parse_override,
+    unknown_key,
+    update_vehicle,
+)
+from antibend.parameters.presets import PRESETS
+from antibend.ride.comfort import WEIGHTINGS
+from antibend.ride.track import TRACKS
+
+__all__ = [
+    "CHOICES",
+    "DEFAULTS",
+    "EXCITATIONS",
+    "Design",
+    "design_from_query",
+    "design_query",
+    "field_text",
+    "parameter_value",
+    "slider_position",
+    "slider_values",
+    "with_field",
+]
+
+EXCITATIONS = ("symmetric", "antisymmetric")
+#: The page's choices (query parameter → allowed values), besides the parameter keys.
+CHOICES: dict[str, tuple[str, ...]] = {
+    "bars": BARS_VARIANTS,
+    "fidelity": FIDELITIES,
+    "excitation": EXCITATIONS,
+    "track": tuple(TRACKS),
+    "weighting": tuple(WEIGHTINGS),
+}
+DEFAULTS = {
+    "bars": "beam",
+    "fidelity": "paper",
+    "excitation": "symmetric",
+    "track": "ore-high",
+    "weighting": "wb-en12299",
+    "slider": "fastening.longitudinal_factor",
+}
+#: Keys whose values span decades (stiffnesses, dampings, moduli): the slider is logarithmic.
+_LOG_UNITS = ("N/m", "N s/m", "N m/rad", "N m^2", "Pa", "s")
+
+
+@dataclass(frozen=True)
+class Design:
+    """One state of the explorer page.
+
+    Attributes
+    ----------
+    vehicle : Vehicle
+        The parameters.
+    preset : str
+        The preset the URL is relative to (a name of :data:`antibend.parameters.PRESETS`).
+    bars : {"none", "spring", "beam"}
+        Bars variant.
+    fidelity : {"paper", "modal", "fe"}
+        Beam model (``fe`` through the Craig–Bampton reduced model).
+    excitation : {"symmetric", "antisymmetric"}
+        Bogie displacements of the FRFs.
+    track : str
+        Track spectrum of the comfort curve (:data:`antibend.ride.track.TRACKS`).
+    weighting : str
+        Frequency weighting of ``a_w`` (:data:`antibend.ride.comfort.WEIGHTINGS`).
+    slider : str
+        The parameter key the slider moves and the continuation sweep runs along.
+    """
+
+    vehicle: Vehicle
+    preset: str = "apostol-mazilu-dumitriu"
+    bars: str = DEFAULTS["bars"]
+    fidelity: str = DEFAULTS["fidelity"]
+    excitation: str = DEFAULTS["excitation"]
+    track: str = DEFAULTS["track"]
+    weighting: str = DEFAULTS["weighting"]
+    slider: str = DEFAULTS["slider"]
+
+    def __post_init__(self):
+        check_choice("preset", self.preset, tuple(PRESETS))
+        for name, allowed in CHOICES.items():
+            check_choice(name, getattr(self, name), allowed)
+        if self.slider not in parameter_keys():
+            raise unknown_key(self.slider, parameter_keys(), "slider")
+
+    def value(self, key: str):
+        """The value of parameter ``key`` [its SI unit] (None if unset)."""
+        return parameter_value(self.vehicle, key)
+
+    def label(self) -> str:
+        """Which vehicle, bars and model: the caption of every plot."""
+        return f"{self.vehicle.name}: bars={self.bars}, fidelity={self.fidelity}"
+
+
+def parameter_value(vehicle: Vehicle, key: str):
+    """The value of the dotted parameter ``key`` of ``vehicle`` (None if unset)."""
+    section, name = key.split(".", 1)
+    return getattr(getattr(vehicle, section), name)
+
+
+def field_text(value) -> str:
+    """The text of a value in a field or a URL: shortest round-tripping float, ``inf``, or ``unset``."""
+    if value is None:
+        return "unset"
+    if math.isinf(value):
+        return "inf" if value > 0 else "-inf"
+    return repr(float(value)).removesuffix(".0")
+
+
+def with_field(vehicle: Vehicle, key: str, text: str) -> Vehicle:
+    """``vehicle`` with ``key`` set from a field's ``text``, read as ``--set KEY=TEXT`` is.
+
+    Raises
+    ------
+    ParameterError
+        The message of ``antibend ... --set KEY=TEXT`` for the same design.
+    """
+    key, value = parse_override(f"{key}={text.strip()}")
+    return update_vehicle(vehicle, {key: value})
+
+
+def design_query(design: Design) -> dict[str, str]:
+    """The URL query of ``design``: what differs from its preset and from the default choices."""
+    base = get_preset(design.preset)
+    query = {} if design.preset == "apostol-mazilu-dumitriu" else {"preset": design.preset}
+    for name in (*CHOICES, "slider"):
+        if getattr(design, name) != DEFAULTS[name]:
+            query[name] = getattr(design, name)
+    for key in parameter_keys():
+        value = design.value(key)
+        if value != parameter_value(base, key):
+            query[key] = field_text(value)
+    return query
+
+
+def design_from_query(query: Mapping, base: Design | None = None) -> Design:
+    """The design a URL query describes (see :func:`design_query`).
+
+    Parameters
+    ----------
+    query : mapping
+        Query parameters; values are strings, bytes or lists of them (the last one counts).
+    base : Design, optional
+        The choices and vehicle name of a query that does not give them (default: the
+        reference vehicle with the default choices).
+
+    Raises
+    ------
+    ParameterError
+        An unknown query parameter (with the closest known one), an unknown choice or a
+        parameter value out of range, as the command line reports it.
+    """
+
+    def text(v) -> str:
+        if isinstance(v, list | tuple):
+            v = v[-1]
+        return v.decode("utf-8") if isinstance(v, bytes) else str(v)
+
+    values = {str(k): text(v) for k, v in query.items()}
+    preset = values.pop("preset", base.preset if base else "apostol-mazilu-dumitriu")
+    check_choice("preset", preset, tuple(PRESETS))
+    keys = parameter_keys()
+    known = (*CHOICES, "slider", *keys)
+    for k in values:
+        if k not in known:
+            raise unknown_key(k, known)
+    vehicle = get_preset(preset)
+    if base is not None:
+        vehicle = replace(vehicle, name=base.vehicle.name)
+    for key in keys:
+        if key in values:
+            vehicle = with_field(vehicle, key, values[key])
+    choices = {name: values.get(name, getattr(base, name) if base else DEFAULTS[name]) for name in (*CHOICES, "slider")}
+    return Design(vehicle, preset, **choices)
+
+
+def slider_position(vehicle: Vehicle, key: str) -> float:
+    """The value of ``key`` the slider shows: its value, or for an unset key the one the model derives."""
+    value = parameter_value(vehicle, key)
+    if value is not None:
+        return float(value)
+    return vehicle.rotational_stiffness if key == "fastening.rotational_stiffness" else vehicle.bars_centre
+
+
+def slider_values(vehicle: Vehicle, key: str, n: int = 25) -> np.ndarray:
+    """The values the slider of ``key`` offers around the current one, all valid designs [SI unit].
+
+    Stiffnesses, dampings and moduli span a decade and a half either side of the current
+    value on a log scale; lengths, masses and ratios span half to twice it; ``K`` also
+    offers ``inf`` (rigid fastening).  An unset key starts from the value the model
+    derives for it; values that make an invalid design (bars longer than the carbody, …)
+    are left out; the current value is always included.
+    """
+    info = parameter_keys()[key]
+    current = slider_position(vehicle, key)
+    if key == "fastening.longitudinal_factor":  # > 0 or inf
+        low, high = (0.25, 64.0) if math.isinf(current) else (current / 16, current * 16)
+        values = np.append(np.geomspace(low, high, n - 1), math.inf)
+    else:
+        centre = current if current > 0 else float(info["default"] or 1.0)  # 0 (k_z = 0): around the preset's
+        if info["unit"] in _LOG_UNITS:
+            values = np.geomspace(centre / 10**1.5, centre * 10**1.5, n)
+        else:
+            values = np.linspace(centre / 2, centre * 2, n)
+    values = np.unique(np.append(values, current))
+    keep = []
+    for v in values:
+        try:
+            update_vehicle(vehicle, {key: float(v)})
+        except ParameterError:
+            continue
+        keep.append(float(v))
+    return np.array(keep)

@@ -1,0 +1,373 @@
+"""The explorer page: inputs, plots and tables of one design, redrawn off the UI thread.
+
+Panel on Bokeh: the inputs are Panel widgets, the plots Bokeh figures whose data sources
+are replaced on each redraw.  Every computation runs on a worker thread
+(:class:`_Latest`): the event loop only parses the fields, starts the work and draws
+its result, so the page never freezes, and of the changes that arrive while one is
+being computed only the latest is computed next.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import html
+import io
+import math
+import tempfile
+import time
+from functools import partial
+from pathlib import Path
+from urllib.parse import urlencode
+
+import numpy as np
+import panel as pn
+from bokeh.models import ColumnDataSource, Span
+from bokeh.plotting import figure
+
+from antibend.analysis.results import ModeNotFound
+from antibend.output.files import save_vehicle
+from antibend.parameters import ParameterError, parameter_keys, sections
+
+from .compute import bending_continuation, comfort_curve, response_view
+from .design import (
+    CHOICES,
+    Design,
+    design_from_query,
+    design_query,
+    field_text,
+    slider_position,
+    slider_values,
+    with_field,
+)
+
+__all__ = ["ExplorePage"]
+
+#: Colours of the FRF curves (Bokeh's Category10).
+_COLOURS = {
+    "carbody centre": "#1f77b4",
+    "bars middle": "#ff7f0e",
+    "carbody centre, no bars": "#7f7f7f",
+    "carbody centre, spring model": "#2ca02c",
+}
+_POSITION_COLOURS = {"centre": "#1f77b4", "front": "#d62728", "rear": "#9467bd"}
+#: Errors shown in the page (the command line's one-line errors).
+_USER_ERRORS = (ParameterError, ModeNotFound)
+
+
+class _Latest:
+    """Run ``compute(design)`` on a worker thread, coalescing requests: only the latest waits."""
+
+    def __init__(self, compute, show, executor, doc):
+        self._compute, self._show, self._executor, self._doc = compute, show, executor, doc
+        self._pending: Design | None = None
+        self._busy = False
+
+    def request(self, design: Design) -> None:
+        self._pending = design
+        if not self._busy:
+            self._busy = True
+            asyncio.ensure_future(self._run())
+
+    async def _run(self) -> None:
+        loop = asyncio.get_running_loop()
+        try:
+            while self._pending is not None:
+                design, self._pending = self._pending, None
+                start = time.perf_counter()
+                try:
+                    result = await loop.run_in_executor(self._executor, self._compute, design)
+                except _USER_ERRORS as err:
+                    result = err
+                elapsed = time.perf_counter() - start
+                self._doc.add_next_tick_callback(partial(self._show, design, result, elapsed))
+        finally:
+            self._busy = False
+
+
+def _field_label(key: str, info: dict) -> str:
+    return f"{key.split('.', 1)[1]} [{info['unit']}]"
+
+
+class ExplorePage:
+    """The page of one browser session.
+
+    Parameters
+    ----------
+    base : Design
+        The design the server was started with (its choices fill a URL that omits them).
+    executor : concurrent.futures.Executor
+        Worker threads shared by the sessions.
+    query : mapping, optional
+        The URL's query parameters; a valid one restores the design it encodes.
+    """
+
+    def __init__(self, base: Design, executor, query=None):
+        self._doc = pn.state.curdoc
+        self._syncing = False
+        self.error = pn.pane.Alert("", alert_type="danger", visible=False, css_classes=["explore-error"])
+        self.design = base
+        if query:
+            try:
+                self.design = design_from_query(query, base)
+            except ParameterError as err:
+                self._show_error(err)
+        self.views = 0
+        self._build_inputs()
+        self._build_outputs()
+        self._response = _Latest(response_view, self._show_response, executor, self._doc)
+        self._continuation = _Latest(bending_continuation, self._show_continuation, executor, self._doc)
+        self._comfort = _Latest(comfort_curve, self._show_comfort, executor, self._doc)
+
+    # Inputs ---------------------------------------------------------------------------------
+    def _build_inputs(self) -> None:
+        d = self.design
+        self.choices = {
+            name: pn.widgets.Select(name=name, options=list(allowed), value=getattr(d, name), width=140)
+            for name, allowed in CHOICES.items()
+        }
+        for name, widget in self.choices.items():
+            widget.param.watch(partial(self._on_choice, name), "value")
+        keys = parameter_keys()
+        self.fields: dict[str, pn.widgets.TextInput] = {}
+        cards = []
+        for section in sections():
+            rows = []
+            for key, info in keys.items():
+                if not key.startswith(section + "."):
+                    continue
+                widget = pn.widgets.TextInput(
+                    name=_field_label(key, info),
+                    value=field_text(d.value(key)),
+                    description=f"{key}: {info['doc']}",
+                    css_classes=[f"field-{key.replace('.', '-')}"],
+                    width=230,
+                )
+                widget.param.watch(partial(self._on_field, key), "value")
+                self.fields[key] = widget
+                preset = field_text(info["default"])
+                rows += [widget, pn.pane.HTML(f"<small>{html.escape(info['allowed'])}; preset {preset}</small>")]
+            cards.append(pn.Card(*rows, title=section, collapsed=section not in ("fastening", "bars"), width=260))
+        self.slider_key = pn.widgets.Select(name="slider moves", options=list(keys), value=d.slider, width=260)
+        self.slider_key.param.watch(self._on_slider_key, "value")
+        self.slider = pn.widgets.DiscreteSlider(name=d.slider, options=[0.0], value=0.0, width=260)
+        self._set_slider()
+        self.slider.param.watch(self._on_slider, "value")
+        self.download = pn.widgets.FileDownload(
+            callback=self._toml, filename="design.toml", label="Save this design (TOML)", embed=False, width=260
+        )
+        self.link = pn.pane.HTML("", css_classes=["design-link"])
+        self.sidebar = pn.Column(
+            pn.Row(*list(self.choices.values())[:2]),
+            pn.Row(*list(self.choices.values())[2:4]),
+            self.choices["weighting"],
+            self.slider_key,
+            self.slider,
+            self.download,
+            self.link,
+            *cards,
+            width=300,
+        )
+
+    def _set_slider(self) -> None:
+        values = slider_values(self.design.vehicle, self.design.slider)
+        options = {}
+        for v in values:
+            label = field_text(v) if math.isinf(v) else f"{v:.4g}"
+            options[field_text(v) if label in options else label] = float(v)
+        target = slider_position(self.design.vehicle, self.design.slider)
+        self._syncing = True
+        try:
+            self.slider.param.update(name=self.design.slider, options=options, value=float(target))
+        finally:
+            self._syncing = False
+
+    def _on_choice(self, name, event) -> None:
+        if self._syncing:
+            return
+        self._set_design(Design(**{**self._choices_of(self.design), name: event.new}))
+
+    def _choices_of(self, design: Design) -> dict:
+        return {f: getattr(design, f) for f in ("vehicle", "preset", *CHOICES, "slider")}
+
+    def _on_field(self, key, event) -> None:
+        if self._syncing:
+            return
+        try:
+            vehicle = with_field(self.design.vehicle, key, event.new)
+        except ParameterError as err:
+            self._show_error(err)
+            return
+        self._set_design(Design(**{**self._choices_of(self.design), "vehicle": vehicle}))
+        if key == self.design.slider:
+            if slider_position(vehicle, key) in self.slider.options.values():
+                self._sync(self.slider, slider_position(vehicle, key))
+            else:
+                self._set_slider()
+
+    def _on_slider_key(self, event) -> None:
+        self.design = Design(**{**self._choices_of(self.design), "slider": event.new})
+        self._set_slider()
+        self._set_design(self.design)
+
+    def _on_slider(self, event) -> None:
+        if self._syncing:
+            return
+        key = self.design.slider
+        try:
+            vehicle = with_field(self.design.vehicle, key, field_text(event.new))
+        except ParameterError as err:
+            self._show_error(err)
+            return
+        self._sync(self.fields[key], field_text(event.new))
+        self._set_design(Design(**{**self._choices_of(self.design), "vehicle": vehicle}))
+
+    def _sync(self, widget, value) -> None:
+        self._syncing = True
+        try:
+            widget.value = value
+        finally:
+            self._syncing = False
+
+    def _set_design(self, design: Design) -> None:
+        self.design = design
+        self.error.visible = False
+        self.refresh()
+
+    def refresh(self) -> None:
+        """Recompute every panel for the current design (on the worker threads)."""
+        self._response.request(self.design)
+        self._continuation.request(self.design)
+        self._comfort.request(self.design)
+        self._update_link()
+
+    def _update_link(self) -> None:
+        query = urlencode(design_query(self.design))
+        href = f"?{query}" if query else "?"
+        self.link.object = f'<a class="design-link" href="{html.escape(href)}">Link to this design</a>'
+        if pn.state.location is not None:
+            pn.state.location.search = href if query else ""
+
+    def _toml(self):
+        with tempfile.TemporaryDirectory() as folder:
+            path = save_vehicle(self.design.vehicle, Path(folder) / "design.toml")
+            return io.BytesIO(path.read_bytes())
+
+    def _show_error(self, err) -> None:
+        self.error.object = html.escape(str(err))
+        self.error.visible = True
+
+    # Outputs --------------------------------------------------------------------------------
+    def _build_outputs(self) -> None:
+        self.bending = pn.pane.HTML("", css_classes=["bending"])
+        self.status = pn.pane.HTML("computing…", css_classes=["status"])
+        fig = figure(
+            height=330,
+            sizing_mode="stretch_width",
+            x_axis_type="log",
+            y_axis_type="log",
+            x_axis_label="frequency [Hz]",
+            y_axis_label="|H| [m/m]",
+            tools="pan,wheel_zoom,box_zoom,reset,save",
+        )
+        self.frf_sources = {}
+        for name, colour in _COLOURS.items():
+            source = ColumnDataSource({"f": [], "h": []})
+            dashed = "dashed" if "," in name else "solid"
+            fig.line("f", "h", source=source, color=colour, line_dash=dashed, line_width=2, legend_label=name)
+            self.frf_sources[name] = source
+        fig.legend.location = "bottom_left"
+        fig.legend.label_text_font_size = "9pt"
+        self.frf_figure = fig
+        self.modes = pn.pane.DataFrame(None, index=False, float_format=lambda x: f"{x:.5g}", css_classes=["modes"])
+        self.continuation = pn.pane.Bokeh(None, sizing_mode="stretch_width")
+        self.comfort = pn.pane.Bokeh(None, sizing_mode="stretch_width")
+        self.comfort_status = pn.pane.HTML("")
+        self.main = pn.Column(
+            pn.pane.HTML("<h2>antibend explore</h2>"),
+            self.error,
+            pn.Row(self.bending, self.status),
+            pn.pane.Bokeh(fig, sizing_mode="stretch_width"),
+            pn.Column("**Modes**", self.modes),
+            pn.Row(
+                pn.Column("**Carbody bending along the slider's key**", self.continuation, sizing_mode="stretch_width"),
+                pn.Column("**Comfort against speed**", self.comfort_status, self.comfort, sizing_mode="stretch_width"),
+                sizing_mode="stretch_width",
+            ),
+            sizing_mode="stretch_width",
+        )
+
+    def _show_response(self, design: Design, view, elapsed: float) -> None:
+        if isinstance(view, Exception):
+            self._show_error(view)
+            return
+        self.views += 1
+        for name, source in self.frf_sources.items():
+            h = view.curves.get(name)
+            source.data = {"f": view.frequency_hz, "h": h} if h is not None else {"f": [], "h": []}
+        self.frf_figure.title.text = f"|H| per unit bogie displacement — {view.label}"
+        self.modes.object = view.modes
+        text = "—" if math.isnan(view.bending_hz) else f"{view.bending_hz:.2f}"
+        self.bending.object = (
+            f"<b>carbody bending f<sub>n</sub> = <span class='bending-hz'>{text}</span> Hz</b> "
+            f"<small>({html.escape(design.label())})</small>"
+        )
+        self.status.object = (
+            f"<small class='view' data-view='{self.views}'>view {self.views}: computed in "
+            f"<span class='compute-ms'>{1e3 * view.elapsed_s:.0f}</span> ms "
+            f"(<span class='round-ms'>{1e3 * elapsed:.0f}</span> ms with the hand-off)</small>"
+        )
+
+    def _show_continuation(self, design: Design, result, elapsed: float) -> None:
+        if isinstance(result, Exception):
+            self._show_error(result)
+            return
+        key = result.key
+        finite = np.isfinite(result.values)
+        log = bool(np.all(result.values[finite] > 0)) and (
+            key == "fastening.longitudinal_factor" or np.ptp(np.log10(result.values[finite])) > 1.5
+        )
+        unit = parameter_keys()[key]["unit"]
+        fig = figure(
+            height=300,
+            sizing_mode="stretch_width",
+            x_axis_type="log" if log else "linear",
+            x_axis_label=f"{key} [{unit}]",
+            y_axis_label="carbody bending f_n [Hz]",
+            title=result.label,
+            tools="pan,wheel_zoom,reset,save",
+        )
+        fig.line(result.values[finite], result.bending_hz[finite], line_width=2)
+        if not finite.all():
+            fig.add_layout(Span(location=float(result.bending_hz[~finite][0]), dimension="width", line_dash="dashed"))
+        current = design.value(key)
+        if current is not None and math.isfinite(current):
+            i = np.flatnonzero(result.values == current)
+            if i.size:
+                fig.scatter([current], [result.bending_hz[i[0]]], size=10, color="#d62728")
+        self.continuation.object = fig
+
+    def _show_comfort(self, design: Design, result, elapsed: float) -> None:
+        if isinstance(result, Exception):
+            self.comfort_status.object = html.escape(str(result))
+            return
+        df, settings = result
+        fig = figure(
+            height=300,
+            sizing_mode="stretch_width",
+            x_axis_label="speed [km/h]",
+            y_axis_label=f"a_w [m/s²] ({settings['weighting']})",
+            title=f"{settings['vehicle']}: bars={design.bars}, {settings['model']}; track {settings['track']}",
+            tools="pan,wheel_zoom,reset,save",
+        )
+        for position, colour in _POSITION_COLOURS.items():
+            rows = df[df["position"] == position]
+            fig.line(rows["speed_kmh"], rows["weighted_rms"], color=colour, line_width=2, legend_label=position)
+        fig.legend.location = "top_left"
+        self.comfort.object = fig
+        self.comfort_status.object = f"<small>full vehicle, computed in {1e3 * elapsed:.0f} ms</small>"
+
+    # Page -----------------------------------------------------------------------------------
+    def view(self):
+        """The page's layout (computation starts once the browser has loaded it)."""
+        pn.state.onload(self.refresh)
+        return pn.Row(self.sidebar, self.main, sizing_mode="stretch_width")
