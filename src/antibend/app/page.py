@@ -104,7 +104,7 @@ class ExplorePage:
     def __init__(self, base: Design, executor, query=None):
         self._doc = pn.state.curdoc
         self._syncing = False
-        self.error = pn.pane.Alert("", alert_type="danger", visible=False, css_classes=["explore-error"])
+        self.error = pn.pane.HTML("", visible=False, css_classes=["explore-error"])
         self.design = base
         if query:
             try:
@@ -122,7 +122,7 @@ class ExplorePage:
     def _build_inputs(self) -> None:
         d = self.design
         self.choices = {
-            name: pn.widgets.Select(name=name, options=list(allowed), value=getattr(d, name), width=140)
+            name: pn.widgets.Select(label=name, options=list(allowed), value=getattr(d, name), width=140)
             for name, allowed in CHOICES.items()
         }
         for name, widget in self.choices.items():
@@ -136,7 +136,7 @@ class ExplorePage:
                 if not key.startswith(section + "."):
                     continue
                 widget = pn.widgets.TextInput(
-                    name=_field_label(key, info),
+                    label=_field_label(key, info),
                     value=field_text(d.value(key)),
                     description=f"{key}: {info['doc']}",
                     css_classes=[f"field-{key.replace('.', '-')}"],
@@ -147,9 +147,9 @@ class ExplorePage:
                 preset = field_text(info["default"])
                 rows += [widget, pn.pane.HTML(f"<small>{html.escape(info['allowed'])}; preset {preset}</small>")]
             cards.append(pn.Card(*rows, title=section, collapsed=section not in ("fastening", "bars"), width=260))
-        self.slider_key = pn.widgets.Select(name="slider moves", options=list(keys), value=d.slider, width=260)
+        self.slider_key = pn.widgets.Select(label="slider moves", options=list(keys), value=d.slider, width=260)
         self.slider_key.param.watch(self._on_slider_key, "value")
-        self.slider = pn.widgets.DiscreteSlider(name=d.slider, options=[0.0], value=0.0, width=260)
+        self.slider = pn.widgets.DiscreteSlider(label=d.slider, options=[0.0], value=0.0, width=260)
         self._set_slider()
         self.slider.param.watch(self._on_slider, "value")
         self.download = pn.widgets.FileDownload(
@@ -177,7 +177,7 @@ class ExplorePage:
         target = slider_position(self.design.vehicle, self.design.slider)
         self._syncing = True
         try:
-            self.slider.param.update(name=self.design.slider, options=options, value=float(target))
+            self.slider.param.update(label=self.design.slider, options=options, value=float(target))
         finally:
             self._syncing = False
 
@@ -247,13 +247,20 @@ class ExplorePage:
         if pn.state.location is not None:
             pn.state.location.search = href if query else ""
 
-    def _toml(self):
+    def toml_bytes(self) -> bytes:
+        """The current design as the TOML file every command accepts (``--config``)."""
         with tempfile.TemporaryDirectory() as folder:
             path = save_vehicle(self.design.vehicle, Path(folder) / "design.toml")
-            return io.BytesIO(path.read_bytes())
+            return path.read_bytes()
+
+    def _toml(self):
+        return io.BytesIO(self.toml_bytes())
 
     def _show_error(self, err) -> None:
-        self.error.object = html.escape(str(err))
+        self.error.object = (
+            "<div class='error-message' style='color:#842029;background:#f8d7da;padding:6px 10px;"
+            f"border-radius:4px'>{html.escape(str(err))}</div>"
+        )
         self.error.visible = True
 
     # Outputs --------------------------------------------------------------------------------

@@ -1,0 +1,222 @@
+"""antibend explore without a browser: the design's URL form, the panels' numbers, the command.
+
+The page itself is driven in a real browser in tests/browser/.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from antibend.analysis.frf import frequency_response
+from antibend.analysis.modes import natural_modes
+from antibend.app.compute import FREQUENCIES_HZ, bending_continuation, comfort_curve, response_view
+from antibend.app.design import (
+    CHOICES,
+    Design,
+    design_from_query,
+    design_query,
+    field_text,
+    slider_values,
+    with_field,
+)
+from antibend.cli import main
+from antibend.model.arrangements import build_system
+from antibend.parameters import ParameterError, parameter_keys, reference_vehicle, update_vehicle
+from antibend.parameters.config import load_vehicle
+
+KEYS = list(parameter_keys())
+
+
+def cli_error(capsys, argv) -> str:
+    """The one-line error the command line prints for ``argv``, without its prefix."""
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("antibend: error: ")
+    return err.removeprefix("antibend: error: ")
+
+
+def cli_bending(capsys, overrides=(), fidelity="paper") -> float:
+    """The carbody bending natural frequency ``antibend modes --json`` prints [Hz]."""
+    argv = ["modes", "--json", "--fidelity", fidelity]
+    for o in overrides:
+        argv += ["--set", o]
+    assert main(argv) == 0
+    doc = json.loads(capsys.readouterr().out)
+    return next(m["natural_frequency_hz"] for m in doc["modes"] if m["label"] == "carbody bending")
+
+
+# The design and its URL --------------------------------------------------------------------------
+@st.composite
+def designs(draw):
+    vehicle = reference_vehicle()
+    for key in draw(st.lists(st.sampled_from(KEYS), unique=True, max_size=6)):
+        values = slider_values(vehicle, key, n=9)
+        value = float(draw(st.sampled_from(list(values))))
+        vehicle = update_vehicle(vehicle, {key: value})
+    choices = {name: draw(st.sampled_from(allowed)) for name, allowed in CHOICES.items()}
+    return Design(vehicle, slider=draw(st.sampled_from(KEYS)), **choices)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(designs())
+def test_url_query_restores_the_design(design):
+    query = design_query(design)
+    assert all(isinstance(v, str) for v in query.values())
+    assert design_from_query(query) == design
+    # as the server receives it: lists of bytes
+    assert design_from_query({k: [v.encode()] for k, v in query.items()}) == design
+
+
+def test_reference_design_has_an_empty_query():
+    assert design_query(Design(reference_vehicle())) == {}
+
+
+@pytest.mark.parametrize("value", [0.1, 1 / 3, 2.0, 1e-300, 12345.678901234567, math.inf])
+def test_field_text_round_trips(value):
+    assert float(field_text(value)) == value
+
+
+@pytest.mark.parametrize(
+    "key, text",
+    [
+        ("fastening.longitudinal_factor", "-1"),
+        ("fastening.vertical_stiffness", "soft"),
+        ("bars.length", "30"),
+        ("carbody.mass", "nan"),
+    ],
+)
+def test_a_bad_field_has_the_cli_message(capsys, key, text):
+    with pytest.raises(ParameterError) as err:
+        with_field(reference_vehicle(), key, text)
+    assert str(err.value) == cli_error(capsys, ["modes", "--set", f"{key}={text}"])
+
+
+def test_a_bad_query_names_the_parameter(capsys):
+    with pytest.raises(ParameterError) as err:
+        design_from_query({"fastening.longitudnal_factor": "2"})
+    assert "did you mean fastening.longitudinal_factor?" in str(err.value)
+    with pytest.raises(ParameterError) as err:
+        design_from_query({"fidelity": "fem"})
+    assert str(err.value).startswith("fidelity = 'fem': must be one of paper, modal, fe")
+
+
+@pytest.mark.parametrize("key", KEYS)
+def test_slider_values_are_valid_designs_around_the_current_one(key):
+    vehicle = reference_vehicle()
+    values = slider_values(vehicle, key)
+    assert len(values) >= 5 and np.all(np.diff(values) > 0)
+    current = getattr(getattr(vehicle, key.split(".")[0]), key.split(".")[1])
+    if current is not None:
+        assert current in values
+    for v in values:
+        update_vehicle(vehicle, {key: float(v)})  # raises if invalid
+    if key == "fastening.longitudinal_factor":
+        assert values[-1] == math.inf
+
+
+# The panels' numbers against the library's own -----------------------------------------------------
+def test_response_view_matches_the_cli_and_the_direct_solve(capsys):
+    view = response_view(Design(reference_vehicle()))
+    # README (article's model, bars as beams on the reference fastening): 13.53 Hz
+    assert round(view.bending_hz, 2) == 13.53
+    assert view.bending_hz == pytest.approx(cli_bending(capsys), rel=1e-12)
+    system = build_system(reference_vehicle(), "beam")
+    direct = frequency_response(system, FREQUENCIES_HZ, ["carbody centre", "bars middle"], method="direct")
+    np.testing.assert_allclose(view.curves["carbody centre"], np.abs(direct["carbody centre"]), rtol=1e-8)
+    np.testing.assert_allclose(view.curves["bars middle"], np.abs(direct["bars middle"]), rtol=1e-8)
+    none = frequency_response(build_system(reference_vehicle(), "none"), FREQUENCIES_HZ, method="direct")
+    np.testing.assert_allclose(view.curves["carbody centre, no bars"], np.abs(none["carbody centre"]), rtol=1e-8)
+    assert list(view.modes["label"]) == list(natural_modes(system).label)
+    shares = view.modes[["bars energy share", "carbody energy share"]].sum(axis=1)
+    np.testing.assert_allclose(shares, 1.0, rtol=1e-12)
+
+
+def test_fe_view_is_the_reduced_model_within_its_tested_bound(capsys):
+    vehicle = with_field(reference_vehicle(), "fastening.longitudinal_factor", "2")
+    view = response_view(Design(vehicle, fidelity="fe"))
+    full = cli_bending(capsys, ["fastening.longitudinal_factor=2"], "fe")
+    # Craig–Bampton against the full FE model: within 5e-4 (tests/test_fidelity.py's bound)
+    assert view.bending_hz == pytest.approx(full, rel=5e-4)
+
+
+@pytest.mark.parametrize("fidelity", ["paper", "fe"])
+def test_continuation_matches_one_design_at_a_time(fidelity):
+    design = Design(reference_vehicle(), fidelity=fidelity, slider="fastening.longitudinal_factor")
+    values = [0.5, 2.0, 8.0, math.inf]
+    result = bending_continuation(design, values)
+    for v, f in zip(values, result.bending_hz):
+        one = response_view(Design(update_vehicle(design.vehicle, {design.slider: v}), fidelity=fidelity))
+        assert f == pytest.approx(one.bending_hz, rel=1e-9)
+    # the article's finding (e): a softer longitudinal fastening lowers the bending frequency
+    assert np.all(np.diff(result.bending_hz) > 0)
+
+
+def test_comfort_scales_with_the_track_level():
+    design = Design(reference_vehicle())
+    high, settings_high = comfort_curve(design, (120, 160))
+    low, _ = comfort_curve(Design(reference_vehicle(), track="ore-low"), (120, 160))
+    assert set(high["position"]) == {"centre", "front", "rear"} and len(high) == 6
+    assert settings_high["track"] == "ore-high" and settings_high["weighting"] == "wb-en12299"
+    # ORE B176: the two levels share the shape, A = 1.080e-6 and 4.032e-7 m rad, so a_w scales by sqrt of their ratio
+    ratio = high["weighted_rms"].to_numpy() / low["weighted_rms"].to_numpy()
+    np.testing.assert_allclose(ratio, math.sqrt(1.080e-6 / 4.032e-7), rtol=1e-12)
+
+
+# The page object without a server ------------------------------------------------------------------
+def test_page_restores_a_query_and_saves_loadable_toml(tmp_path):
+    pytest.importorskip("panel")
+    from antibend.app.page import ExplorePage
+
+    page = ExplorePage(
+        Design(reference_vehicle()), None, {"fastening.longitudinal_factor": [b"2"], "bars": [b"spring"]}
+    )
+    assert page.design.value("fastening.longitudinal_factor") == 2.0 and page.design.bars == "spring"
+    assert page.fields["fastening.longitudinal_factor"].value == "2"
+    path = tmp_path / "design.toml"
+    path.write_bytes(page.toml_bytes())
+    assert load_vehicle(path) == page.design.vehicle
+
+
+def test_page_refuses_a_bad_field_and_keeps_the_design(capsys):
+    pytest.importorskip("panel")
+    from antibend.app.page import ExplorePage
+
+    page = ExplorePage(Design(reference_vehicle()), None)
+    before = page.design
+    page.fields["fastening.longitudinal_factor"].value = "-1"
+    assert page.design == before and page.error.visible
+    message = cli_error(capsys, ["modes", "--set", "fastening.longitudinal_factor=-1"])
+    assert html.escape(message) in page.error.object
+
+
+def test_page_shows_a_bad_url_and_falls_back_to_the_base_design():
+    pytest.importorskip("panel")
+    from antibend.app.page import ExplorePage
+
+    page = ExplorePage(Design(reference_vehicle()), None, {"bars.length": [b"40"]})
+    assert page.design == Design(reference_vehicle()) and page.error.visible
+    assert "bars.length = 40.0: must be shorter than the carbody" in page.error.object
+
+
+# The command -----------------------------------------------------------------------------------------
+@pytest.mark.parametrize(
+    "argv, start",
+    [
+        (["explore", "--port", "0"], "--port = 0: must be a TCP port"),
+        (["explore", "--set", "bars.length=40", "--no-browser"], "bars.length = 40.0: must be shorter"),
+        (["explore", "--fidelity", "fem"], None),
+    ],
+)
+def test_explore_refuses_bad_arguments_in_one_line(capsys, argv, start):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    if start:
+        assert err.removeprefix("antibend: error: ").startswith(start)
