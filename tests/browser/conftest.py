@@ -1,0 +1,112 @@
+"""Browser fixtures: Debian's chromium through pytest-playwright, and a running ``antibend explore``.
+
+No browser build is ever downloaded: the tests launch the system's ``chromium``
+(``.ci/run`` installs Debian's package).  Outside CI a machine without it skips these
+tests with the reason; in CI (``CI=true``) a missing browser is a failure.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+RESULTS = Path(__file__).resolve().parents[2] / "benchmarks" / "results" / "explore.json"
+
+
+def _missing(reason: str):
+    if os.environ.get("CI") == "true":
+        pytest.fail(f"{reason} (CI must install it: apt-get install -y chromium)")
+    pytest.skip(reason)
+
+
+@pytest.fixture(scope="session")
+def chromium_path() -> str:
+    path = shutil.which("chromium") or shutil.which("chromium-browser")
+    if path is None:
+        _missing("Debian's chromium is not installed (apt-get install chromium)")
+    return path
+
+
+@pytest.fixture(scope="session")
+def browser_type_launch_args(browser_type_launch_args, chromium_path):
+    """pytest-playwright's launch options, with the system's chromium."""
+    return {**browser_type_launch_args, "executable_path": chromium_path, "args": ["--no-sandbox"]}
+
+
+def _free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="session")
+def explore_url(tmp_path_factory):
+    """``antibend explore --no-browser`` on a free port of 127.0.0.1, stopped after the tests."""
+    port = _free_port()
+    log = tmp_path_factory.mktemp("explore") / "server.log"
+    code = "import sys; from antibend.cli import main; sys.exit(main(sys.argv[1:]))"
+    with open(log, "w") as out:
+        proc = subprocess.Popen(
+            [sys.executable, "-c", code, "explore", "--port", str(port), "--no-browser"],
+            stdout=out,
+            stderr=subprocess.STDOUT,
+        )
+    url = f"http://127.0.0.1:{port}/"
+    try:
+        deadline = time.monotonic() + 120
+        while True:
+            try:
+                with urllib.request.urlopen(url, timeout=5):
+                    break
+            except OSError:
+                if proc.poll() is not None or time.monotonic() > deadline:
+                    pytest.fail(f"antibend explore did not start: {log.read_text()}")
+                time.sleep(0.3)
+        yield url
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+
+
+@pytest.fixture(scope="session")
+def response_times(request):
+    """Redraw times measured in the browser; written to benchmarks/results/explore.json at the end."""
+    times: dict = {}
+    yield times
+    if times:
+        RESULTS.parent.mkdir(exist_ok=True)
+        RESULTS.write_text(json.dumps(times, indent=2) + "\n")
+        request.config.stash[_TIMES] = times
+
+
+_TIMES = pytest.StashKey[dict]()
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    times = config.stash.get(_TIMES, None)
+    if times:
+        terminalreporter.section("antibend explore: redraw after a parameter change (browser, this machine)")
+        for name, entry in times.items():
+            terminalreporter.write_line(
+                f"{name}: {entry['browser_ms']:.0f} ms in the browser, {entry['compute_ms']:.0f} ms computing"
+            )
+        terminalreporter.write_line(f"written to {RESULTS}")
+
+
+@pytest.fixture(scope="session")
+def base_url():
+    """No base URL: each test opens the server's full address (replaces pytest-base-url's fixture)."""
+    return None

@@ -1,0 +1,143 @@
+"""``antibend explore`` in a real browser (Debian's headless chromium through pytest-playwright).
+
+Each number the page shows is compared with the one the command line computes for the
+same design; every request the page makes is recorded and must stay on 127.0.0.1.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from pathlib import Path
+from urllib.parse import parse_qs, urlsplit
+
+import pytest
+
+from antibend.app.design import design_from_query
+from antibend.cli import main
+
+if os.environ.get("CI") != "true":
+    pytest.importorskip("playwright", reason="pytest-playwright is installed with the test extra")
+
+FIELD = ".field-fastening-longitudinal_factor input"
+SCREENSHOT = os.environ.get("ANTIBEND_SCREENSHOT")  # e.g. docs/explore.png to refresh the README's
+
+
+def cli_bending(capsys, overrides=(), fidelity="paper") -> float:
+    """The carbody bending natural frequency of ``antibend modes --json`` [Hz]."""
+    argv = ["modes", "--json", "--fidelity", fidelity] + [a for o in overrides for a in ("--set", o)]
+    assert main(argv) == 0
+    doc = json.loads(capsys.readouterr().out)
+    return next(m["natural_frequency_hz"] for m in doc["modes"] if m["label"] == "carbody bending")
+
+
+@pytest.fixture
+def requests(page):
+    urls: list[str] = []
+    page.on("request", lambda r: urls.append(r.url))
+    return urls
+
+
+def assert_local(urls, url):
+    host = urlsplit(url).netloc
+    assert urls, "the page made no request"
+    outside = [u for u in urls if urlsplit(u).scheme not in ("data", "blob") and urlsplit(u).netloc != host]
+    assert not outside and host.startswith("127.0.0.1:")
+
+
+def view_number(page) -> int:
+    return int(page.locator(".view").get_attribute("data-view"))
+
+
+def wait_for_view(page, n: int) -> None:
+    page.locator(f".view[data-view='{n}']").wait_for(timeout=30_000)
+
+
+def shown_bending(page) -> float:
+    return float(page.locator(".bending-hz").inner_text())
+
+
+def open_page(page, url: str) -> None:
+    page.set_viewport_size({"width": 1400, "height": 1000})
+    page.goto(url)
+    wait_for_view(page, 1)
+
+
+def timed_change(page, action, response_times, name) -> None:
+    """Run ``action``, wait for the redraw it causes; record the browser's and the server's time."""
+    n = view_number(page)
+    start = time.perf_counter()
+    action()
+    wait_for_view(page, n + 1)
+    browser_ms = 1e3 * (time.perf_counter() - start)
+    compute_ms = float(page.locator(".compute-ms").inner_text())
+    response_times[name] = {"browser_ms": round(browser_ms, 1), "compute_ms": compute_ms}
+
+
+def test_page_loads_with_the_reference_bending_frequency(page, explore_url, requests, capsys, tmp_path):
+    open_page(page, explore_url)
+    # the article's model on the reference design: 13.53 Hz (README), as antibend modes computes it
+    assert shown_bending(page) == round(cli_bending(capsys), 2) == 13.53
+    page.locator(".comfort-done").wait_for(timeout=60_000)
+    page.wait_for_timeout(500)
+    shot = Path(SCREENSHOT) if SCREENSHOT else tmp_path / "explore.png"
+    page.screenshot(path=str(shot), full_page=False)
+    assert shot.stat().st_size > 10_000
+    assert_local(requests, explore_url)
+
+
+def test_slider_redraws_with_the_cli_frequency(page, explore_url, requests, capsys, response_times):
+    open_page(page, explore_url)
+    first = shown_bending(page)
+    handle = page.locator(".noUi-handle").first
+    handle.focus()
+    timed_change(page, lambda: page.keyboard.press("ArrowLeft"), response_times, "paper")
+    k = page.locator(FIELD).input_value()
+    assert k != "inf"
+    shown = shown_bending(page)
+    assert shown != first
+    assert shown == round(cli_bending(capsys, [f"fastening.longitudinal_factor={k}"]), 2)
+    # the URL now encodes the design
+    query = parse_qs(urlsplit(page.url).query)
+    assert design_from_query(query).value("fastening.longitudinal_factor") == float(k)
+    # the converged FE fidelity (reduced model): switching to it, then moving the slider again
+    n = view_number(page)
+    page.locator("select").nth(1).select_option("fe")
+    wait_for_view(page, n + 1)
+    handle.focus()
+    timed_change(page, lambda: page.keyboard.press("ArrowLeft"), response_times, "fe")
+    k = page.locator(FIELD).input_value()
+    full = cli_bending(capsys, [f"fastening.longitudinal_factor={k}"], "fe")
+    # display rounding (0.005 Hz) plus the Craig–Bampton model's tested bound against the full FE (5e-4)
+    assert abs(shown_bending(page) - full) <= 0.005 + 5e-4 * full
+    assert_local(requests, explore_url)
+
+
+def test_invalid_value_shows_the_cli_error_and_keeps_the_plots(page, explore_url, requests, capsys):
+    open_page(page, explore_url)
+    n, before = view_number(page), shown_bending(page)
+    field = page.locator(FIELD)
+    field.fill("-1")
+    field.press("Enter")
+    message = page.locator(".error-message")
+    message.wait_for(timeout=10_000)
+    assert main(["modes", "--set", "fastening.longitudinal_factor=-1"]) == 2
+    assert message.inner_text() == capsys.readouterr().err.strip().removeprefix("antibend: error: ")
+    page.wait_for_timeout(1000)
+    assert view_number(page) == n and shown_bending(page) == before
+    # the server is still running: a valid value redraws
+    field.fill("2")
+    field.press("Enter")
+    wait_for_view(page, n + 1)
+    assert shown_bending(page) == round(cli_bending(capsys, ["fastening.longitudinal_factor=2"]), 2)
+    assert not message.is_visible()
+    assert_local(requests, explore_url)
+
+
+def test_url_restores_a_design(page, explore_url, requests, capsys):
+    open_page(page, explore_url + "?fidelity=fe&fastening.longitudinal_factor=2")
+    assert page.locator(FIELD).input_value() == "2"
+    full = cli_bending(capsys, ["fastening.longitudinal_factor=2"], "fe")
+    assert abs(shown_bending(page) - full) <= 0.005 + 5e-4 * full
+    assert_local(requests, explore_url)
