@@ -127,15 +127,48 @@ def test_response_view_matches_the_cli_and_the_direct_solve(capsys):
     # README (article's model, bars as beams on the reference fastening): 13.53 Hz
     assert round(view.bending_hz, 2) == 13.53
     assert view.bending_hz == pytest.approx(cli_bending(capsys), rel=1e-12)
+    # the page solves directly; the modal sum is the second method (agreement to 1e-10, tests/test_fast.py)
     system = build_system(reference_vehicle(), "beam")
-    direct = frequency_response(system, FREQUENCIES_HZ, ["carbody centre", "bars middle"], method="direct")
-    np.testing.assert_allclose(view.curves["carbody centre"], np.abs(direct["carbody centre"]), rtol=1e-8)
-    np.testing.assert_allclose(view.curves["bars middle"], np.abs(direct["bars middle"]), rtol=1e-8)
-    none = frequency_response(build_system(reference_vehicle(), "none"), FREQUENCIES_HZ, method="direct")
+    modal = frequency_response(system, FREQUENCIES_HZ, ["carbody centre", "bars middle"], method="modal")
+    np.testing.assert_allclose(view.curves["carbody centre"], np.abs(modal["carbody centre"]), rtol=1e-8)
+    np.testing.assert_allclose(view.curves["bars middle"], np.abs(modal["bars middle"]), rtol=1e-8)
+    none = frequency_response(build_system(reference_vehicle(), "none"), FREQUENCIES_HZ, method="modal")
     np.testing.assert_allclose(view.curves["carbody centre, no bars"], np.abs(none["carbody centre"]), rtol=1e-8)
-    assert list(view.modes["label"]) == list(natural_modes(system).label)
-    shares = view.modes[["bars energy share", "carbody energy share"]].sum(axis=1)
-    np.testing.assert_allclose(shares, 1.0, rtol=1e-12)
+    modes = natural_modes(system)
+    assert list(view.modes["character"]) == list(modes.label)
+    assert list(view.modes["mixed"] == "mixed") == list(modes.mixed)
+    np.testing.assert_allclose(view.modes["f_n [Hz]"], modes.natural_frequency_hz, rtol=1e-12)
+
+
+def test_mode_table_marks_mixed_modes():
+    # the article: at k_z = 100 MN/m the carbody bending and the bars' bounce mix (its Fig. 11a)
+    vehicle = update_vehicle(
+        reference_vehicle(), {"fastening.vertical_stiffness": 1e8, "fastening.longitudinal_factor": 1.0}
+    )
+    view = response_view(Design(vehicle))
+    modes = natural_modes(build_system(vehicle, "beam"))
+    assert list(view.modes["mixed"] == "mixed") == list(modes.mixed)
+    for i, r in enumerate(modes.records()):
+        leading = next(iter(r["energy_shares"]))
+        assert view.modes["kinetic energy"].iloc[i].startswith(leading)
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [
+        {"fastening.longitudinal_factor": 2.0},
+        {"fastening.vertical_stiffness": 1e7},
+        {"bars.length": 6.88, "fastening.longitudinal_factor": 5.0},
+        {"carbody.mass": 30e3},
+    ],
+)
+def test_reference_curves_follow_every_input_they_depend_on(changes):
+    response_view(Design(reference_vehicle()))  # fill the cache with the reference design's curves
+    vehicle = update_vehicle(reference_vehicle(), changes)
+    view = response_view(Design(vehicle))
+    for bars, name in (("none", "no bars"), ("spring", "spring model")):
+        modal = frequency_response(build_system(vehicle, bars), FREQUENCIES_HZ, method="modal")
+        np.testing.assert_allclose(view.curves[f"carbody centre, {name}"], np.abs(modal["carbody centre"]), rtol=1e-8)
 
 
 def test_fe_view_is_the_reduced_model_within_its_tested_bound(capsys):

@@ -87,8 +87,16 @@ def response_times(request):
     times: dict = {}
     yield times
     if times:
+        import platform
+
+        doc = {
+            "what": "antibend explore: a slider step on a settled page until the FRF and the mode table are redrawn",
+            "machine": f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}",
+            "design": "apostol-mazilu-dumitriu, bars=beam, K stepped down from inf",
+            "fidelity": times,
+        }
         RESULTS.parent.mkdir(exist_ok=True)
-        RESULTS.write_text(json.dumps(times, indent=2) + "\n")
+        RESULTS.write_text(json.dumps(doc, indent=2) + "\n")
         request.config.stash[_TIMES] = times
 
 
@@ -100,8 +108,10 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
     if times:
         terminalreporter.section("antibend explore: redraw after a parameter change (browser, this machine)")
         for name, entry in times.items():
+            cols = {k: ", ".join(f"{t:.0f}" for t in v) for k, v in entry.items()}
             terminalreporter.write_line(
-                f"{name}: {entry['browser_ms']:.0f} ms in the browser, {entry['compute_ms']:.0f} ms computing"
+                f"fidelity {name}: {cols['browser_ms']} ms in the browser; {cols['server_ms']} ms in the server, "
+                f"of which {cols['compute_ms']} ms computing"
             )
         terminalreporter.write_line(f"written to {RESULTS}")
 

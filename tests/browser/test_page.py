@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import json
 import os
-import time
 from pathlib import Path
 from urllib.parse import parse_qs, urlsplit
 
@@ -64,15 +63,49 @@ def open_page(page, url: str) -> None:
     wait_for_view(page, 1)
 
 
+def wait_until_idle(page) -> None:
+    page.locator(".idle").wait_for(timeout=60_000)
+
+
+# In the page: from now until the view counter passes n, checked on every animation frame [ms].
+WATCH_REDRAW = """(n) => {
+  const find = (root) => {
+    if (root.querySelector('.view')) return root;
+    for (const el of root.querySelectorAll('*')) {
+      if (el.shadowRoot) { const hit = find(el.shadowRoot); if (hit) return hit; }
+    }
+    return null;
+  };
+  const root = find(document);
+  const start = performance.now();
+  window.__redrawn = new Promise((resolve) => {
+    const tick = () => {
+      const view = root.querySelector('.view');
+      if (view && Number(view.dataset.view) > n) resolve(performance.now() - start);
+      else requestAnimationFrame(tick);
+    };
+    tick();
+  });
+}"""
+
+
 def timed_change(page, action, response_times, name) -> None:
-    """Run ``action``, wait for the redraw it causes; record the browser's and the server's time."""
+    """Run ``action`` on a settled page, wait for the FRF and mode table it redraws; record the times.
+
+    ``browser_ms``: in the page, from just before the key press until the new view is in the
+    page (to an animation frame); ``server_ms``: from the change reaching the server until the
+    view was handed to Bokeh; ``compute_ms``: the computation alone.
+    """
+    wait_until_idle(page)
     n = view_number(page)
-    start = time.perf_counter()
+    page.evaluate(WATCH_REDRAW, n)
     action()
+    browser_ms = page.evaluate("window.__redrawn")
     wait_for_view(page, n + 1)
-    browser_ms = 1e3 * (time.perf_counter() - start)
-    compute_ms = float(page.locator(".compute-ms").inner_text())
-    response_times[name] = {"browser_ms": round(browser_ms, 1), "compute_ms": compute_ms}
+    entry = response_times.setdefault(name, {"browser_ms": [], "server_ms": [], "compute_ms": []})
+    entry["browser_ms"].append(round(browser_ms, 1))
+    entry["server_ms"].append(float(page.locator(".server-ms").inner_text()))
+    entry["compute_ms"].append(float(page.locator(".compute-ms").inner_text()))
 
 
 def test_page_loads_with_the_reference_bending_frequency(page, explore_url, requests, capsys, tmp_path):
@@ -91,8 +124,9 @@ def test_slider_redraws_with_the_cli_frequency(page, explore_url, requests, caps
     open_page(page, explore_url)
     first = shown_bending(page)
     handle = page.locator(".noUi-handle").first
-    handle.focus()
-    timed_change(page, lambda: page.keyboard.press("ArrowLeft"), response_times, "paper")
+    for _ in range(3):
+        handle.focus()
+        timed_change(page, lambda: page.keyboard.press("ArrowLeft"), response_times, "paper")
     k = page.locator(FIELD).input_value()
     assert k != "inf"
     shown = shown_bending(page)
@@ -105,8 +139,9 @@ def test_slider_redraws_with_the_cli_frequency(page, explore_url, requests, caps
     n = view_number(page)
     page.locator("select").nth(1).select_option("fe")
     wait_for_view(page, n + 1)
-    handle.focus()
-    timed_change(page, lambda: page.keyboard.press("ArrowLeft"), response_times, "fe")
+    for _ in range(3):
+        handle.focus()
+        timed_change(page, lambda: page.keyboard.press("ArrowLeft"), response_times, "fe")
     k = page.locator(FIELD).input_value()
     full = cli_bending(capsys, [f"fastening.longitudinal_factor={k}"], "fe")
     # display rounding (0.005 Hz) plus the Craig–Bampton model's tested bound against the full FE (5e-4)

@@ -41,13 +41,19 @@ __all__ = [
     "ResponseView",
     "bending_continuation",
     "comfort_curve",
+    "mode_table",
     "model_choice",
+    "reference_curve",
     "response_view",
     "view_system",
 ]
 
 #: Frequencies of the FRF plot [Hz]: the article's band, 0.1–100 Hz, log-spaced.
 FREQUENCIES_HZ = np.geomspace(0.1, 100.0, 800)
+#: One design at a few hundred frequencies: the batched direct solve is cheaper than the modal
+#: sum, whose fused expression is compiled anew for every design's poles (~60 ms article's model,
+#: ~180 ms reduced FE, against ~15 and ~80 ms for the solve on this machine).
+FRF_METHOD = "direct"
 #: Speeds of the comfort curve [km/h].
 SPEEDS_KMH = tuple(range(80, 201, 10))
 #: Bending modes per beam at ``fidelity="modal"`` (the CLI's ``--modes`` default).
@@ -78,7 +84,7 @@ class ResponseView:
         design's bars variant, ``"carbody centre, no bars"`` and ``"carbody centre, spring
         model"`` for reference.
     modes : pandas.DataFrame
-        The mode table (``Modes.to_pandas()``, with each body's share of the kinetic energy).
+        The mode table (:func:`mode_table`).
     bending_hz : float
         Undamped frequency of the lowest mode labelled ``carbody bending`` [Hz] (NaN if none).
     label : str
@@ -95,13 +101,56 @@ class ResponseView:
     elapsed_s: float = 0.0
 
 
-def _mode_table(modes):
-    df = modes.to_pandas()
-    for body in sorted({b for fr in modes.kinetic_energy_fraction for b in fr}):
-        column = f"{body} energy share"
-        if column not in df.columns:
-            df[column] = [fr.get(body, 0.0) for fr in modes.kinetic_energy_fraction]
-    return df
+def mode_table(modes):
+    """The page's mode table: frequencies, damping, symmetry, character, mixed flag, leading energy shares.
+
+    The character and the mixed flag are the modes' own (:mod:`antibend.analysis.character`:
+    a mode is mixed when no character holds more than half of its kinetic energy).
+    """
+    import pandas as pd
+
+    rows = []
+    for r in modes.records():
+        shares = r.get("energy_shares") or {}
+        rows.append(
+            {
+                "f_n [Hz]": r["natural_frequency_hz"],
+                "f_d [Hz]": r["damped_frequency_hz"],
+                "zeta [-]": r["damping_ratio"],
+                "symmetry": r["symmetry"],
+                "character": r["label"],
+                "mixed": "mixed" if r.get("mixed") else "",
+                "kinetic energy": ", ".join(f"{c} {100 * v:.0f} %" for c, v in list(shares.items())[:3] if v >= 0.01),
+            }
+        )
+    return pd.DataFrame(rows, index=pd.RangeIndex(1, len(rows) + 1, name="mode"))
+
+
+#: Reference curves already computed, by the inputs they depend on (bounded: oldest dropped).
+_REFERENCES: dict = {}
+_MAX_REFERENCES = 64
+
+
+def _reference_key(design: Design, bars: str) -> tuple:
+    """What the no-bars or spring-model curve depends on: not the bars' vertical fastening, nor the bogies."""
+    v = design.vehicle
+    key = (bars, design.fidelity, design.excitation, v.carbody, v.suspension)
+    if bars == "spring":  # massless axial springs at lever arm h between the supports
+        key += (v.support_positions, v.bars.lever_arm, v.effective_axial_stiffness)
+    return key
+
+
+def reference_curve(design: Design, bars: str) -> np.ndarray:
+    """``|H|`` at the carbody centre of ``design`` with the bars ``"none"`` or ``"spring"`` [m/m]."""
+    key = _reference_key(design, bars)
+    if key not in _REFERENCES:
+        frf = frequency_response(
+            view_system(design, bars), FREQUENCIES_HZ, ["carbody centre"], design.excitation, method=FRF_METHOD
+        )
+        if len(_REFERENCES) >= _MAX_REFERENCES:
+            _REFERENCES.pop(next(iter(_REFERENCES)))
+        _REFERENCES[key] = np.abs(frf["carbody centre"])
+    return _REFERENCES[key]
 
 
 def response_view(design: Design) -> ResponseView:
@@ -114,16 +163,15 @@ def response_view(design: Design) -> ResponseView:
     except KeyError:
         bending = float("nan")
     points = ["carbody centre"] + (["bars middle"] if design.bars == "beam" else [])
-    frf = frequency_response(system, FREQUENCIES_HZ, points, design.excitation)
+    frf = frequency_response(system, FREQUENCIES_HZ, points, design.excitation, method=FRF_METHOD)
     curves = {p: np.abs(frf[p]) for p in points}
     for bars, name in (("none", "no bars"), ("spring", "spring model")):
         if bars != design.bars:
-            ref = frequency_response(view_system(design, bars), FREQUENCIES_HZ, ["carbody centre"], design.excitation)
-            curves[f"carbody centre, {name}"] = np.abs(ref["carbody centre"])
+            curves[f"carbody centre, {name}"] = reference_curve(design, bars)
     return ResponseView(
         FREQUENCIES_HZ,
         curves,
-        _mode_table(modes),
+        mode_table(modes),
         bending,
         f"{design.label()}, {design.excitation} excitation",
         time.perf_counter() - start,
@@ -141,8 +189,8 @@ class Continuation:
     values : numpy.ndarray
         Its values [SI unit of the key] (may end with ``inf`` for ``K``).
     bending_hz : numpy.ndarray
-        Undamped frequency of the mode labelled ``carbody bending`` at each value [Hz]
-        (NaN where no mode carries the label).
+        Undamped frequency of the carbody bending mode at each value [Hz], the mode
+        :meth:`~antibend.analysis.results.Modes.find` picks (NaN where there is none).
     label : str
         Vehicle, bars and model.
     """

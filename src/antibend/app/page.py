@@ -49,6 +49,8 @@ _COLOURS = {
     "carbody centre, no bars": "#7f7f7f",
     "carbody centre, spring model": "#2ca02c",
 }
+#: The mode table lists the modes up to this frequency [Hz] (twice the FRF's band).
+MODE_TABLE_MAX_HZ = 200.0
 _POSITION_COLOURS = {"centre": "#1f77b4", "front": "#d62728", "rear": "#9467bd"}
 #: Errors shown in the page (the command line's one-line errors).
 _USER_ERRORS = (ParameterError, ModeNotFound)
@@ -61,6 +63,11 @@ class _Latest:
         self._compute, self._show, self._executor, self._doc = compute, show, executor, doc
         self._pending: Design | None = None
         self._busy = False
+
+    @property
+    def busy(self) -> bool:
+        """Whether a computation runs or waits."""
+        return self._busy or self._pending is not None
 
     def request(self, design: Design) -> None:
         self._pending = design
@@ -112,6 +119,7 @@ class ExplorePage:
             except ParameterError as err:
                 self._show_error(err)
         self.views = 0
+        self._changed_at = time.perf_counter()
         self._build_inputs()
         self._build_outputs()
         self._response = _Latest(response_view, self._show_response, executor, self._doc)
@@ -229,6 +237,7 @@ class ExplorePage:
             self._syncing = False
 
     def _set_design(self, design: Design) -> None:
+        self._changed_at = time.perf_counter()
         self.design = design
         self.error.visible = False
         self.refresh()
@@ -236,8 +245,6 @@ class ExplorePage:
     def refresh(self) -> None:
         """Recompute every panel for the current design (on the worker threads)."""
         self._response.request(self.design)
-        self._continuation.request(self.design)
-        self._comfort.request(self.design)
         self._update_link()
 
     def _update_link(self) -> None:
@@ -267,6 +274,7 @@ class ExplorePage:
     def _build_outputs(self) -> None:
         self.bending = pn.pane.HTML("", css_classes=["bending"])
         self.status = pn.pane.HTML("computing…", css_classes=["status"])
+        self.activity = pn.pane.HTML("<small class='busy'>computing…</small>")
         fig = figure(
             height=330,
             sizing_mode="stretch_width",
@@ -286,15 +294,18 @@ class ExplorePage:
         fig.legend.label_text_font_size = "9pt"
         self.frf_figure = fig
         self.modes = pn.pane.DataFrame(None, index=False, float_format=lambda x: f"{x:.5g}", css_classes=["modes"])
+        self.modes_note = pn.pane.HTML("")
         self.continuation = pn.pane.Bokeh(None, sizing_mode="stretch_width")
         self.comfort = pn.pane.Bokeh(None, sizing_mode="stretch_width")
         self.comfort_status = pn.pane.HTML("")
         self.main = pn.Column(
             pn.pane.HTML("<h2>antibend explore</h2>"),
             self.error,
-            pn.Row(self.bending, self.status),
+            pn.Row(self.bending, self.status, self.activity),
             pn.pane.Bokeh(fig, sizing_mode="stretch_width"),
-            pn.Column("**Modes**", self.modes),
+            pn.Column(
+                "**Modes** (character; mixed: no character holds half the kinetic energy)", self.modes, self.modes_note
+            ),
             pn.Row(
                 pn.Column("**Carbody bending along the slider's key**", self.continuation, sizing_mode="stretch_width"),
                 pn.Column("**Comfort against speed**", self.comfort_status, self.comfort, sizing_mode="stretch_width"),
@@ -304,6 +315,15 @@ class ExplorePage:
         )
 
     def _show_response(self, design: Design, view, elapsed: float) -> None:
+        try:
+            self._show_response_now(design, view, elapsed)
+        finally:
+            self._update_activity()
+
+    def _show_response_now(self, design: Design, view, elapsed: float) -> None:
+        if design == self.design:  # the slower panels follow, so that the FRF has the CPU to itself
+            self._continuation.request(design)
+            self._comfort.request(design)
         if isinstance(view, Exception):
             self._show_error(view)
             return
@@ -312,7 +332,10 @@ class ExplorePage:
             h = view.curves.get(name)
             source.data = {"f": view.frequency_hz, "h": h} if h is not None else {"f": [], "h": []}
         self.frf_figure.title.text = f"|H| per unit bogie displacement — {view.label}"
-        self.modes.object = view.modes
+        shown = view.modes["f_n [Hz]"] <= MODE_TABLE_MAX_HZ
+        self.modes.object = view.modes[shown]
+        hidden = int((~shown).sum())
+        self.modes_note.object = f"<small>{hidden} more above {MODE_TABLE_MAX_HZ:g} Hz</small>" if hidden else ""
         text = "—" if math.isnan(view.bending_hz) else f"{view.bending_hz:.2f}"
         self.bending.object = (
             f"<b>carbody bending f<sub>n</sub> = <span class='bending-hz'>{text}</span> Hz</b> "
@@ -321,10 +344,18 @@ class ExplorePage:
         self.status.object = (
             f"<small class='view' data-view='{self.views}'>view {self.views}: computed in "
             f"<span class='compute-ms'>{1e3 * view.elapsed_s:.0f}</span> ms "
-            f"(<span class='round-ms'>{1e3 * elapsed:.0f}</span> ms with the hand-off)</small>"
+            f"(<span class='round-ms'>{1e3 * elapsed:.0f}</span> ms with the hand-off; "
+            f"<span class='server-ms'>{1e3 * (time.perf_counter() - self._changed_at):.0f}</span> ms since the change "
+            "reached the server)</small>"
         )
 
     def _show_continuation(self, design: Design, result, elapsed: float) -> None:
+        try:
+            self._show_continuation_now(design, result, elapsed)
+        finally:
+            self._update_activity()
+
+    def _show_continuation_now(self, design: Design, result, elapsed: float) -> None:
         if isinstance(result, Exception):
             self._show_error(result)
             return
@@ -354,6 +385,12 @@ class ExplorePage:
         self.continuation.object = fig
 
     def _show_comfort(self, design: Design, result, elapsed: float) -> None:
+        try:
+            self._show_comfort_now(design, result, elapsed)
+        finally:
+            self._update_activity()
+
+    def _show_comfort_now(self, design: Design, result, elapsed: float) -> None:
         if isinstance(result, Exception):
             self.comfort_status.object = html.escape(str(result))
             return
@@ -371,7 +408,13 @@ class ExplorePage:
             fig.line(rows["speed_kmh"], rows["weighted_rms"], color=colour, line_width=2, legend_label=position)
         fig.legend.location = "top_left"
         self.comfort.object = fig
-        self.comfort_status.object = f"<small>full vehicle, computed in {1e3 * elapsed:.0f} ms</small>"
+        self.comfort_status.object = (
+            f"<small class='comfort-done'>full vehicle, computed in {1e3 * elapsed:.0f} ms</small>"
+        )
+
+    def _update_activity(self) -> None:
+        busy = any(task.busy for task in (self._response, self._continuation, self._comfort))
+        self.activity.object = "<small class='busy'>computing…</small>" if busy else "<small class='idle'>ready</small>"
 
     # Page -----------------------------------------------------------------------------------
     def view(self):
