@@ -20,6 +20,9 @@ if os.environ.get("CI") != "true":
     pytest.importorskip("playwright", reason="pytest-playwright is installed with the test extra")
 
 FIELD = ".field-fastening-longitudinal_factor input"
+#: After the server's last panel, the browser still draws the figures it received (software rendering).
+SETTLE_MS = 1000
+pytestmark = pytest.mark.slow  # a server, a browser, a page each
 SCREENSHOT = os.environ.get("ANTIBEND_SCREENSHOT")  # e.g. docs/explore.png to refresh the README's
 
 
@@ -92,11 +95,13 @@ WATCH_REDRAW = """(n) => {
 def timed_change(page, action, response_times, name) -> None:
     """Run ``action`` on a settled page, wait for the FRF and mode table it redraws; record the times.
 
+    The page is settled first: every panel computed and, :data:`SETTLE_MS` later, drawn.
     ``browser_ms``: in the page, from just before the key press until the new view is in the
     page (to an animation frame); ``server_ms``: from the change reaching the server until the
     view was handed to Bokeh; ``compute_ms``: the computation alone.
     """
     wait_until_idle(page)
+    page.wait_for_timeout(SETTLE_MS)
     n = view_number(page)
     page.evaluate(WATCH_REDRAW, n)
     action()

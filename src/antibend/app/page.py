@@ -237,13 +237,13 @@ class ExplorePage:
             self._syncing = False
 
     def _set_design(self, design: Design) -> None:
-        self._changed_at = time.perf_counter()
         self.design = design
         self.error.visible = False
         self.refresh()
 
     def refresh(self) -> None:
         """Recompute every panel for the current design (on the worker threads)."""
+        self._changed_at = time.perf_counter()
         self._response.request(self.design)
         self._update_link()
 
