@@ -61,7 +61,8 @@ def designs(draw):
         value = float(draw(st.sampled_from(list(values))))
         vehicle = update_vehicle(vehicle, {key: value})
     choices = {name: draw(st.sampled_from(allowed)) for name, allowed in CHOICES.items()}
-    return Design(vehicle, slider=draw(st.sampled_from(KEYS)), **choices)
+    sizes = {"modes": draw(st.integers(1, 12)), "elements": draw(st.sampled_from([None, 2, 20, 40, 80]))}
+    return Design(vehicle, slider=draw(st.sampled_from(KEYS)), **choices, **sizes)
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -105,6 +106,20 @@ def test_a_bad_query_names_the_parameter(capsys):
     with pytest.raises(ParameterError) as err:
         design_from_query({"fidelity": "fem"})
     assert str(err.value).startswith("fidelity = 'fem': must be one of paper, modal, fe")
+    with pytest.raises(ParameterError) as err:
+        design_from_query({"modes": "0"})
+    assert str(err.value) == "modes = 0: must be a whole number >= 1"
+    with pytest.raises(ParameterError) as err:
+        design_from_query({"elements": "many"})
+    assert str(err.value) == "elements = 'many': must be a whole number >= 2"
+
+
+def test_modal_fidelity_uses_the_designs_modes(capsys):
+    view = response_view(Design(reference_vehicle(), fidelity="modal", modes=3))
+    assert main(["modes", "--json", "--fidelity", "modal", "--modes", "3"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    bending = next(m["natural_frequency_hz"] for m in doc["modes"] if m["label"] == "carbody bending")
+    assert view.bending_hz == pytest.approx(bending, rel=1e-12)
 
 
 @pytest.mark.parametrize("key", KEYS)
@@ -245,6 +260,7 @@ def test_page_shows_a_bad_url_and_falls_back_to_the_base_design():
         (["explore", "--port", "0"], "--port = 0: must be a TCP port"),
         (["explore", "--set", "bars.length=40", "--no-browser"], "bars.length = 40.0: must be shorter"),
         (["explore", "--fidelity", "fem"], None),
+        (["explore", "--modes", "0"], "--modes = 0: must be a whole number >= 1"),
     ],
 )
 def test_explore_refuses_bad_arguments_in_one_line(capsys, argv, start):

@@ -56,18 +56,20 @@ FREQUENCIES_HZ = np.geomspace(0.1, 100.0, 800)
 FRF_METHOD = "direct"
 #: Speeds of the comfort curve [km/h].
 SPEEDS_KMH = tuple(range(80, 201, 10))
-#: Bending modes per beam at ``fidelity="modal"`` (the CLI's ``--modes`` default).
-MODAL_MODES = 6
 
 
-def model_choice(fidelity: str) -> ModelChoice:
-    """The beam model of a fidelity, with the command line's defaults."""
-    return ModelChoice(fidelity, MODAL_MODES if fidelity == "modal" else 1, None)
+def model_choice(design: Design) -> ModelChoice:
+    """The beam model of ``design``: its fidelity, with its modes (``modal``) or elements (``fe``)."""
+    return ModelChoice(
+        design.fidelity,
+        design.modes if design.fidelity == "modal" else 1,
+        design.elements if design.fidelity == "fe" else None,
+    )
 
 
 def view_system(design: Design, bars: str | None = None) -> System:
     """The carbody – bars system the page draws: reduced (Craig–Bampton) at ``fe``."""
-    system = model_choice(design.fidelity).build(design.vehicle, bars or design.bars)
+    system = model_choice(design).build(design.vehicle, bars or design.bars)
     return reduce_system(system) if design.fidelity == "fe" else system
 
 
@@ -212,9 +214,7 @@ def bending_continuation(design: Design, values=None) -> Continuation:
         Values of the slider's key (default :func:`~antibend.app.design.slider_values`).
     """
     values = slider_values(design.vehicle, design.slider) if values is None else np.asarray(values, float)
-    result = sweep(
-        design.vehicle, [GridAxis(design.slider, values)], design.bars, model_choice(design.fidelity), workers=1
-    )
+    result = sweep(design.vehicle, [GridAxis(design.slider, values)], design.bars, model_choice(design), workers=1)
     labels = result.label_of(np.s_[:])
     is_bending = labels == "carbody bending"
     first = np.argmax(is_bending, axis=1)
@@ -236,7 +236,7 @@ def comfort_curve(design: Design, speeds_kmh=SPEEDS_KMH):
 
     study = comfort_study(
         design.vehicle,
-        model_choice(design.fidelity),
+        model_choice(design),
         get_track(design.track),
         list(speeds_kmh),
         (design.bars,),

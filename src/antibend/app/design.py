@@ -66,7 +66,11 @@ DEFAULTS = {
     "track": "ore-high",
     "weighting": "wb-en12299",
     "slider": "fastening.longitudinal_factor",
+    "modes": 6,
+    "elements": None,
 }
+#: Query parameters that are whole numbers: the beam model's size, as ``--modes`` / ``--elements``.
+_SIZES = {"modes": ("--modes", 1), "elements": ("--elements", 2)}
 #: Keys whose values span decades (stiffnesses, dampings, moduli): the slider is logarithmic.
 _LOG_UNITS = ("N/m", "N s/m", "N m/rad", "N m^2", "Pa", "s")
 
@@ -93,6 +97,10 @@ class Design:
         Frequency weighting of ``a_w`` (:data:`antibend.ride.comfort.WEIGHTINGS`).
     slider : str
         The parameter key the slider moves and the continuation sweep runs along.
+    modes : int
+        Bending modes per beam at ``fidelity="modal"`` (the CLI's ``--modes``).
+    elements : int or None
+        Carbody elements at ``fidelity="fe"`` (the CLI's ``--elements``; None: the default mesh).
     """
 
     vehicle: Vehicle
@@ -103,8 +111,16 @@ class Design:
     track: str = DEFAULTS["track"]
     weighting: str = DEFAULTS["weighting"]
     slider: str = DEFAULTS["slider"]
+    modes: int = DEFAULTS["modes"]
+    elements: int | None = DEFAULTS["elements"]
 
     def __post_init__(self):
+        for name, (_, least) in _SIZES.items():
+            value = getattr(self, name)
+            if not (value is None and name == "elements") and not (
+                isinstance(value, int) and not isinstance(value, bool) and value >= least
+            ):
+                raise ParameterError(name, value, f"must be a whole number >= {least}")
         check_choice("preset", self.preset, tuple(PRESETS))
         for name, allowed in CHOICES.items():
             check_choice(name, getattr(self, name), allowed)
@@ -151,9 +167,9 @@ def design_query(design: Design) -> dict[str, str]:
     """The URL query of ``design``: what differs from its preset and from the default choices."""
     base = get_preset(design.preset)
     query = {} if design.preset == "apostol-mazilu-dumitriu" else {"preset": design.preset}
-    for name in (*CHOICES, "slider"):
+    for name in (*CHOICES, "slider", *_SIZES):
         if getattr(design, name) != DEFAULTS[name]:
-            query[name] = getattr(design, name)
+            query[name] = str(getattr(design, name))
     for key in parameter_keys():
         value = design.value(key)
         if value != parameter_value(base, key):
@@ -188,7 +204,7 @@ def design_from_query(query: Mapping, base: Design | None = None) -> Design:
     preset = values.pop("preset", base.preset if base else "apostol-mazilu-dumitriu")
     check_choice("preset", preset, tuple(PRESETS))
     keys = parameter_keys()
-    known = (*CHOICES, "slider", *keys)
+    known = (*CHOICES, "slider", *_SIZES, *keys)
     for k in values:
         if k not in known:
             raise unknown_key(k, known)
@@ -199,6 +215,14 @@ def design_from_query(query: Mapping, base: Design | None = None) -> Design:
         if key in values:
             vehicle = with_field(vehicle, key, values[key])
     choices = {name: values.get(name, getattr(base, name) if base else DEFAULTS[name]) for name in (*CHOICES, "slider")}
+    for name, (_, least) in _SIZES.items():
+        if name in values:
+            try:
+                choices[name] = int(values[name])
+            except ValueError:
+                raise ParameterError(name, values[name], f"must be a whole number >= {least}") from None
+        else:
+            choices[name] = getattr(base, name) if base else DEFAULTS[name]
     return Design(vehicle, preset, **choices)
 
 

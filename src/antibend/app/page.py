@@ -195,7 +195,7 @@ class ExplorePage:
         self._set_design(Design(**{**self._choices_of(self.design), name: event.new}))
 
     def _choices_of(self, design: Design) -> dict:
-        return {f: getattr(design, f) for f in ("vehicle", "preset", *CHOICES, "slider")}
+        return {f: getattr(design, f) for f in ("vehicle", "preset", *CHOICES, "slider", "modes", "elements")}
 
     def _on_field(self, key, event) -> None:
         if self._syncing:

@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import click
 
-from antibend.model.arrangements import FIDELITIES
 from antibend.parameters import ParameterError, require
 
-from .common import bars_option, cli, parameter_options
+from .common import bars_option, cli, fidelity_options, parameter_options
 
 __all__ = ["explore"]
 
@@ -15,16 +14,10 @@ __all__ = ["explore"]
 @cli.command()
 @parameter_options
 @bars_option
-@click.option(
-    "--fidelity",
-    type=click.Choice(FIDELITIES),
-    default="paper",
-    show_default=True,
-    help="Beam model of the page at start (fe: the Craig–Bampton reduced model of the default mesh).",
-)
+@fidelity_options
 @click.option("--port", type=int, default=5006, show_default=True, help="TCP port on 127.0.0.1.")
 @click.option("--no-browser", is_flag=True, help="Do not open the page in the default browser.")
-def explore(vehicle, bars, fidelity, port, no_browser):
+def explore(vehicle, bars, model, port, no_browser):
     """Serve a local page: every parameter as an input, FRFs, modes and comfort redrawn live."""
     if not 1 <= port <= 65535:
         raise ParameterError("--port", port, "must be a TCP port, 1 to 65535")
@@ -34,7 +27,8 @@ def explore(vehicle, bars, fidelity, port, no_browser):
     from antibend.parameters import PRESETS
 
     preset = vehicle.name if vehicle.name in PRESETS else "apostol-mazilu-dumitriu"
-    design = Design(vehicle, preset=preset, bars=bars, fidelity=fidelity)
+    sizes = {"modes": model.modes} if model.fidelity == "modal" else {"elements": model.elements}
+    design = Design(vehicle, preset=preset, bars=bars, fidelity=model.fidelity, **sizes)
     try:
         server = make_server(design, port=port, show=not no_browser)
     except OSError as err:
