@@ -269,3 +269,56 @@ def test_explore_refuses_bad_arguments_in_one_line(capsys, argv, start):
     assert len(err.splitlines()) == 1 and "Traceback" not in err
     if start:
         assert err.removeprefix("antibend: error: ").startswith(start)
+
+
+def test_work_runs_off_the_event_loop_and_only_the_latest_change_waits():
+    pytest.importorskip("panel")
+    import asyncio
+    import threading
+    from concurrent.futures import ThreadPoolExecutor
+
+    from antibend.app.page import _Latest
+
+    release, started = threading.Event(), threading.Event()
+    computed, shown = [], []
+
+    def compute(design):
+        computed.append(design)
+        started.set()
+        assert release.wait(10)
+        return design
+
+    class Doc:  # the Bokeh document's hand-back to the event loop
+        def add_next_tick_callback(self, callback):
+            callback()
+
+    async def scenario():
+        with ThreadPoolExecutor(1) as pool:
+            latest = _Latest(compute, lambda d, r, t: shown.append(r), pool, Doc())
+            latest.request("a")
+            await asyncio.get_running_loop().run_in_executor(None, started.wait, 10)
+            ticks = 0
+            for change in ("b", "c", "d"):  # the loop keeps running while "a" is computed
+                latest.request(change)
+                await asyncio.sleep(0)
+                ticks += 1
+            assert latest.busy and computed == ["a"] and ticks == 3
+            release.set()
+            while latest.busy:
+                await asyncio.sleep(0.01)
+
+    asyncio.run(scenario())
+    assert computed == ["a", "d"] and shown == ["a", "d"]
+
+
+def test_explore_refuses_a_port_in_use(capsys):
+    pytest.importorskip("panel")
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        s.listen()
+        port = s.getsockname()[1]
+        assert main(["explore", "--port", str(port), "--no-browser"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"antibend: error: --port = {port}: cannot be listened on")
