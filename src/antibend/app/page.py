@@ -26,7 +26,7 @@ from bokeh.plotting import figure
 
 from antibend.analysis.results import ModeNotFound
 from antibend.output.files import save_vehicle
-from antibend.parameters import ParameterError, parameter_keys, sections
+from antibend.parameters import ParameterError, get_preset, parameter_keys, sections
 
 from .compute import bending_continuation, comfort_curve, response_view
 from .design import (
@@ -35,6 +35,7 @@ from .design import (
     design_from_query,
     design_query,
     field_text,
+    parameter_value,
     slider_position,
     slider_values,
     with_field,
@@ -136,6 +137,7 @@ class ExplorePage:
         for name, widget in self.choices.items():
             widget.param.watch(partial(self._on_choice, name), "value")
         keys = parameter_keys()
+        preset = get_preset(d.preset)
         self.fields: dict[str, pn.widgets.TextInput] = {}
         cards = []
         for section in sections():
@@ -152,8 +154,8 @@ class ExplorePage:
                 )
                 widget.param.watch(partial(self._on_field, key), "value")
                 self.fields[key] = widget
-                preset = field_text(info["default"])
-                rows += [widget, pn.pane.HTML(f"<small>{html.escape(info['allowed'])}; preset {preset}</small>")]
+                note = f"{info['allowed']}; preset {field_text(parameter_value(preset, key))}"
+                rows += [widget, pn.pane.HTML(f"<small>{html.escape(note)}</small>")]
             cards.append(pn.Card(*rows, title=section, collapsed=section not in ("fastening", "bars"), width=260))
         self.slider_key = pn.widgets.Select(label="slider moves", options=list(keys), value=d.slider, width=260)
         self.slider_key.param.watch(self._on_slider_key, "value")
