@@ -81,10 +81,11 @@ WATCH_REDRAW = """(n) => {
   };
   const root = find(document);
   const start = performance.now();
-  window.__redrawn = new Promise((resolve) => {
+  window.__redrawn = new Promise((resolve, reject) => {
     const tick = () => {
       const view = root.querySelector('.view');
       if (view && Number(view.dataset.view) > n) resolve(performance.now() - start);
+      else if (performance.now() - start > 30000) reject(new Error('no redraw within 30 s'));
       else requestAnimationFrame(tick);
     };
     tick();
