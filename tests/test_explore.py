@@ -194,7 +194,7 @@ def test_fe_view_is_the_reduced_model_within_its_tested_bound(capsys):
     assert view.bending_hz == pytest.approx(full, rel=5e-4)
 
 
-@pytest.mark.parametrize("fidelity", ["paper", "fe"])
+@pytest.mark.parametrize("fidelity", ["paper", pytest.param("fe", marks=pytest.mark.slow)])
 def test_continuation_matches_one_design_at_a_time(fidelity):
     design = Design(reference_vehicle(), fidelity=fidelity, slider="fastening.longitudinal_factor")
     values = [0.5, 2.0, 8.0, math.inf]
@@ -307,8 +307,24 @@ def test_work_runs_off_the_event_loop_and_only_the_latest_change_waits():
             while latest.busy:
                 await asyncio.sleep(0.01)
 
-    asyncio.run(scenario())
+    # on a thread of its own: a browser test may leave this thread's event loop running
+    failures = []
+    runner = threading.Thread(target=lambda: failures.extend(_run_collecting(scenario)))
+    runner.start()
+    runner.join(30)
+    assert not runner.is_alive() and not failures, failures
     assert computed == ["a", "d"] and shown == ["a", "d"]
+
+
+def _run_collecting(coroutine_function) -> list:
+    """Run ``coroutine_function()`` in a new event loop; the exceptions it raised."""
+    import asyncio
+
+    try:
+        asyncio.run(coroutine_function())
+    except Exception as err:  # handed back to the test's thread
+        return [err]
+    return []
 
 
 def test_explore_refuses_a_port_in_use(capsys):
