@@ -206,6 +206,17 @@ def test_continuation_matches_one_design_at_a_time(fidelity):
     assert np.all(np.diff(result.bending_hz) > 0)
 
 
+def test_continuation_follows_the_bending_branch_through_veering():
+    # the article at k_z = 100 MN/m: carbody bending and bars' bounce mixed; its Table 3 row follows the
+    # lower branch continuously along K (9.11 Hz at K = 0.5 up to 12.20 Hz at K = inf, damped peaks)
+    vehicle = update_vehicle(reference_vehicle(), {"fastening.vertical_stiffness": 1e8})
+    result = bending_continuation(Design(vehicle), [0.5, 1.0, 2.0, 5.0, math.inf])
+    assert np.all(np.isfinite(result.bending_hz)) and np.all(np.diff(result.bending_hz) > 0)
+    modes = natural_modes(build_system(vehicle, "beam"))
+    assert np.min(np.abs(modes.natural_frequency_hz - result.bending_hz[-1])) < 1e-9 * result.bending_hz[-1]
+    assert round(result.bending_hz[-1], 1) == 12.2
+
+
 def test_comfort_scales_with_the_track_level():
     design = Design(reference_vehicle())
     high, settings_high = comfort_curve(design, (120, 160))

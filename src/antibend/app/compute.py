@@ -5,8 +5,9 @@ Each function is one panel of the page and calls the library's own analyses:
 * :func:`response_view` — ``|H|`` at the carbody centre and the bars' middle
   (:func:`antibend.analysis.frf.frequency_response`), the no-bars and spring-model curves
   for reference, and the mode table (:func:`antibend.analysis.modes.natural_modes`);
-* :func:`bending_continuation` — the carbody bending frequency along the slider's key, a
-  batched sweep (:func:`antibend.analysis.sweep.sweep`);
+* :func:`bending_continuation` — the carbody bending frequency along the slider's key,
+  followed through veering by :func:`antibend.analysis.tracking.track_mode` (MAC
+  continuation on the batched sweep engine);
 * :func:`comfort_curve` — ``a_w`` against speed at the three floor positions of the full
   vehicle (:func:`antibend.studies.comfort.comfort_study`).
 
@@ -24,7 +25,7 @@ import numpy as np
 
 from antibend.analysis.frf import frequency_response
 from antibend.analysis.modes import natural_modes
-from antibend.analysis.sweep import GridAxis, sweep
+from antibend.analysis.tracking import track_mode
 from antibend.model.arrangements import ModelChoice
 from antibend.model.reduction import reduce_system
 from antibend.model.system import System
@@ -191,8 +192,7 @@ class Continuation:
     values : numpy.ndarray
         Its values [SI unit of the key] (may end with ``inf`` for ``K``).
     bending_hz : numpy.ndarray
-        Undamped frequency of the carbody bending mode at each value [Hz], the mode
-        :meth:`~antibend.analysis.results.Modes.find` picks (NaN where there is none).
+        Undamped frequency of the carbody bending branch at each value [Hz].
     label : str
         Vehicle, bars and model.
     """
@@ -204,7 +204,11 @@ class Continuation:
 
 
 def bending_continuation(design: Design, values=None) -> Continuation:
-    """The carbody bending frequency of ``design`` along ``design.slider``, by one batched sweep.
+    """The carbody bending branch of ``design`` along ``design.slider``, followed through veering.
+
+    Where the carbody bending and the bars' bounce veer (k_z near 100 MN/m), the branch is
+    continued by the modes' shapes (:func:`~antibend.analysis.tracking.track_mode`), not
+    relabelled at each value, as the article's Table 3 reads it.
 
     Parameters
     ----------
@@ -214,11 +218,8 @@ def bending_continuation(design: Design, values=None) -> Continuation:
         Values of the slider's key (default :func:`~antibend.app.design.slider_values`).
     """
     values = slider_values(design.vehicle, design.slider) if values is None else np.asarray(values, float)
-    result = sweep(design.vehicle, [GridAxis(design.slider, values)], design.bars, model_choice(design), workers=1)
-    labels = result.label_of(np.s_[:])
-    is_bending = labels == "carbody bending"
-    first = np.argmax(is_bending, axis=1)
-    bending = np.where(is_bending.any(axis=1), result.natural_frequency_hz[np.arange(len(values)), first], np.nan)
+    branch = track_mode(design.vehicle, design.slider, values, model=model_choice(design), bars=design.bars)
+    bending = np.asarray(branch.natural_frequency_hz, float)
     return Continuation(design.slider, values, bending, design.label())
 
 
