@@ -8,6 +8,7 @@ modal superposition of the state-space eigen-decomposition
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Sequence
 
 import numpy as np
@@ -18,9 +19,16 @@ from antibend.analysis.results import FrequencyResponse
 
 from ..model.bodies import Point
 from ..model.system import System
-from ..parameters import ParameterError
+from ..parameters import ParameterError, check_array, check_choice, check_memory
 
-__all__ = ["FRF_METHODS", "excitation_vector", "frequency_response"]
+__all__ = ["FRF_METHODS", "MAX_FREQUENCY_HZ", "QUANTITIES", "excitation_vector", "frequency_response"]
+
+#: Highest frequency an FRF may be asked for [Hz]: far above every mode of the models
+#: (the bars' highest modes of the reference vehicle are at a few kHz), and low enough
+#: that omega^2 M stays many orders of magnitude inside double precision.
+MAX_FREQUENCY_HZ = 1e5
+#: Output quantities of :func:`frequency_response`.
+QUANTITIES = ("displacement", "acceleration")
 
 #: Complex entries per chunk of the batched solve (bounds memory to ~ 16 × this bytes).
 _CHUNK_ENTRIES = 4_000_000
@@ -40,9 +48,14 @@ def excitation_vector(system: System, excitation) -> tuple[np.ndarray, str]:
         if excitation == "antisymmetric":
             return np.array([1.0, -1.0]), "antisymmetric (z_b1 = -z_b2)"
         raise ParameterError("excitation", excitation, "must be symmetric, antisymmetric or one amplitude per input")
-    u = np.asarray(excitation, dtype=complex).ravel()
+    try:
+        u = np.asarray(excitation, dtype=complex).ravel()
+    except (TypeError, ValueError):
+        raise ParameterError("excitation", excitation, "must be symmetric, antisymmetric or numbers") from None
     if u.shape != (system.n_inputs,):
         raise ParameterError("excitation", excitation, f"must have {system.n_inputs} amplitudes")
+    if not np.all(np.isfinite(u)) or not np.any(u):
+        raise ParameterError("excitation", excitation, "amplitudes must be finite and not all zero")
     return u, "inputs " + ", ".join(f"{a:g}" for a in u)
 
 
@@ -52,12 +65,16 @@ def _resolve_points(system: System, points) -> tuple[list[Point], list[str]]:
     for p in points:
         if isinstance(p, str):
             if p not in named:
-                raise ParameterError("output", p, f"must be one of {', '.join(named)} or a Point")
+                close = difflib.get_close_matches(p, list(named), n=1, cutoff=0.5)
+                hint = f"; did you mean {close[0]!r}?" if close else ""
+                raise ParameterError("points", p, f"must be one of {', '.join(named)} or a Point{hint}")
             out.append(named[p])
             names.append(p)
-        else:
+        elif isinstance(p, Point):
             out.append(p)
             names.append(f"{p.body.name} x={p.x:g}")
+        else:
+            raise ParameterError("points", p, f"must be names ({', '.join(named)}) or Points")
     return out, names
 
 
@@ -131,11 +148,17 @@ def frequency_response(
     -------
     FrequencyResponse
     """
-    if quantity not in ("displacement", "acceleration"):
-        raise ParameterError("quantity", quantity, "must be displacement or acceleration")
-    f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
+    check_choice("quantity", quantity, QUANTITIES)
+    check_choice("method", method, FRF_METHODS)
+    f = check_array("frequency_hz", frequency_hz, low=0.0, high=MAX_FREQUENCY_HZ)
     u, desc = excitation_vector(system, excitation)
+    if isinstance(points, (str, Point)):
+        points = [points]
     pts, names = _resolve_points(system, points)
+    if not pts:
+        raise ParameterError("points", points, "must name at least one output point")
+    # Modal sums and direct solves hold a few (n_freq × 2 n_dof) complex arrays.
+    check_memory("frequency_hz", f"{f.size} frequencies", 16 * 4 * f.size * (2 * system.n_dof + len(pts)), "the FRF")
     rows = system.output_rows(pts)
     omega = 2 * np.pi * f
     h = _transfer_by(system, omega, rows, u, method)

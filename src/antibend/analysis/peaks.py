@@ -9,12 +9,19 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import brentq
 
-from antibend.analysis.frf import _resolve_points, _response_and_slope, _transfer_by, excitation_vector
+from antibend.analysis.frf import (
+    MAX_FREQUENCY_HZ,
+    QUANTITIES,
+    _resolve_points,
+    _response_and_slope,
+    _transfer_by,
+    excitation_vector,
+)
 from antibend.analysis.modes import natural_modes
 from antibend.analysis.results import ModeNotFound, Peak
 
 from ..model.system import System
-from ..parameters import ParameterError
+from ..parameters import ParameterError, check_choice, check_number
 
 __all__ = ["PEAK_WINDOW", "carbody_bending_peak", "response_peaks"]
 
@@ -40,8 +47,11 @@ def response_peaks(
     list of Peak
         Ascending in frequency.
     """
-    if not (np.isfinite(f_min) and np.isfinite(f_max) and 0 <= f_min < f_max):
-        raise ParameterError("frequency range", (f_min, f_max), "must satisfy 0 <= f_min < f_max, finite")
+    check_choice("quantity", quantity, QUANTITIES)
+    f_min = check_number("f_min", f_min, low=0.0, high=MAX_FREQUENCY_HZ, unit="Hz")
+    f_max = check_number("f_max", f_max, low=0.0, high=MAX_FREQUENCY_HZ, unit="Hz")
+    if not f_min < f_max:
+        raise ParameterError("f_max", f_max, f"must be above f_min = {f_min:g} Hz")
     u, _ = excitation_vector(system, excitation)
     (pt,), (name,) = _resolve_points(system, [point])
     row = system.output_rows([pt])[0]

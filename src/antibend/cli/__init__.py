@@ -25,6 +25,9 @@ def main(argv: list[str] | None = None) -> int:
     from threadpoolctl import threadpool_limits
 
     previous = _interrupt_on_sigterm()
+    # Past a file-size limit (ulimit -f) the kernel sends SIGXFSZ, which kills the process
+    # mid-write; ignored, the write fails with EFBIG and the output is left unchanged.
+    xfsz = _ignore_sigxfsz()
     try:
         # Every command works on small dense matrices (or splits the work itself): BLAS threads
         # would only contend, and on a busy machine they slow such solves by an order of magnitude.
@@ -46,11 +49,19 @@ def main(argv: list[str] | None = None) -> int:
     except click.Abort:
         click.echo("antibend: aborted", err=True)
         return 1
+    except MemoryError:
+        click.echo(
+            "antibend: error: out of memory: ask for fewer designs, elements, modes, frequencies or seconds",
+            err=True,
+        )
+        return 2
     except BrokenPipeError:
         return 1
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
+        if xfsz is not None:
+            signal.signal(signal.SIGXFSZ, xfsz)
     return 0
 
 
@@ -63,6 +74,14 @@ def _interrupt_on_sigterm():
     try:
         return signal.signal(signal.SIGTERM, _raise_interrupt)
     except ValueError:  # not the main thread: leave signals alone
+        return None
+
+
+def _ignore_sigxfsz():
+    """Ignore SIGXFSZ (so that writes past ``ulimit -f`` fail with EFBIG); the old handler."""
+    try:
+        return signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+    except (ValueError, AttributeError):  # not the main thread, or no such signal here
         return None
 
 

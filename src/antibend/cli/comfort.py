@@ -11,10 +11,10 @@ import click
 import numpy as np
 
 from antibend.model.arrangements import BARS_VARIANTS
-from antibend.output.files import atomic_write, check_output_folder, staged_folder
-from antibend.parameters import ParameterError
+from antibend.output.files import atomic_write, staged_folder
+from antibend.parameters import ParameterError, check_memory
 
-from .common import cli, fidelity_options, parameter_options
+from .common import Number, Whole, check_outputs, cli, fidelity_options, parameter_options
 
 __all__ = ["comfort", "parse_speeds"]
 
@@ -23,6 +23,9 @@ COLUMNS = ("speed_kmh", "bars", "position", "weighted_rms", "sperling_wz", "n_mv
 _FORMAT = "LIST (e.g. 80,120,160) or START:STOP:N (e.g. 80:200:13), in km/h"
 #: Most speeds of one study (each is a full random-response run per bars variant).
 MAX_SPEEDS = 1000
+#: Highest speed [km/h]: twice the fastest wheel–rail record (574.8 km/h, TGV, 2007); the track
+#: spectra are defined for wavelengths a railway has, which no faster vehicle would see.
+MAX_SPEED_KMH = 1200.0
 
 
 def parse_speeds(text: str) -> list[float]:
@@ -46,8 +49,10 @@ def parse_speeds(text: str) -> list[float]:
         speeds = list(np.linspace(start, stop, n))
     if len(speeds) > MAX_SPEEDS:
         raise ParameterError("--speeds", f"{len(speeds)} speeds", f"at most {MAX_SPEEDS}")
-    if not speeds or not all(math.isfinite(v) and v > 0 for v in speeds):
-        raise ParameterError("--speeds", text, f"every speed must be a finite number > 0 km/h; {_FORMAT}")
+    if not speeds or not all(math.isfinite(v) and 0 < v <= MAX_SPEED_KMH for v in speeds):
+        raise ParameterError(
+            "--speeds", text, f"every speed must be a finite number > 0 km/h, at most {MAX_SPEED_KMH:g} km/h; {_FORMAT}"
+        )
     if len(set(speeds)) != len(speeds):
         raise ParameterError("--speeds", text, "must not repeat a speed")
     return [float(v) for v in speeds]
@@ -82,8 +87,16 @@ def _progress(total: int, desc: str):
     help="Vertical comfort weighting: wb-en12299 (EN 12299 variant) or wb-iso (ISO 2631-4 / ISO 8041-1).",
 )
 @click.option("--time-domain", is_flag=True, help="Also run in the time domain and compute N_MVZ (EN 12299).")
-@click.option("--duration", type=float, default=300.0, show_default=True, help="Time-domain run length [s].")
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the random track profile.")
+@click.option(
+    "--duration",
+    type=Number(0, low_open=True, unit="s"),
+    default=300.0,
+    show_default=True,
+    help="Time-domain run length [s] (memory-limited).",
+)
+@click.option(
+    "--seed", type=Whole(0, 2**63 - 1), default=0, show_default=True, help="Seed of the random track profile (>= 0)."
+)
 @click.option("--out", "out", type=click.Path(file_okay=False), required=True, help="Output folder.")
 def comfort(vehicle, model, speeds, track, bars_variants, weighting, time_domain, duration, seed, out):
     """Ride comfort of the full vehicle on a random track against speed: CSV, plots and report.md."""
@@ -95,12 +108,18 @@ def comfort(vehicle, model, speeds, track, bars_variants, weighting, time_domain
     weight = get_weighting(weighting)
     if weight.name == "wd":
         raise ParameterError("--weighting", weighting, "must be a vertical weighting: wb-en12299 or wb-iso")
-    if time_domain and not (math.isfinite(duration) and duration > 0):
-        raise ParameterError("--duration", duration, "must be a finite number of seconds > 0")
     if time_domain and duration < 10:
         raise ParameterError("--duration", duration, "must be at least 10 s (two 5-s blocks of the N_MVZ percentile)")
     variants = tuple(dict.fromkeys(bars_variants)) or BARS_VARIANTS
-    check_output_folder(out)
+    check_outputs(folders={"--out": out})
+    if time_domain:
+        from antibend.model.vehicle import build_vehicle_system
+        from antibend.ride.timedomain import time_history_bytes
+
+        largest = build_vehicle_system(
+            vehicle, variants[-1], model.fidelity, modes=model.modes, elements=model.elements
+        )
+        check_memory("--duration", duration, time_history_bytes(largest, duration), "the time history")
 
     from antibend.studies.comfort import comfort_study
 

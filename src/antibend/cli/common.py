@@ -1,4 +1,9 @@
-"""Options shared by the commands: parameters, bars variant and fidelity."""
+"""Options shared by the commands: parameters, bars variant and fidelity; validated option types.
+
+Every command validates all of its options, output paths included, before it computes
+(see docs/reliability.md): numbers through :class:`Number` and :class:`Whole` (one-line
+errors naming the option), output files through :func:`check_outputs`.
+"""
 
 from __future__ import annotations
 
@@ -6,12 +11,100 @@ import functools
 
 import click
 
-from antibend.model.arrangements import BARS_VARIANTS, FIDELITIES, ModelChoice
-from antibend.parameters import ParameterError, Vehicle
+from antibend.model.arrangements import BARS_VARIANTS, FIDELITIES, MAX_MODES, ModelChoice, check_model_size
+from antibend.output.files import check_distinct_outputs, check_output_file, check_output_folder
+from antibend.parameters import Vehicle, check_integer, check_number
 from antibend.parameters.config import apply_overrides, load_vehicle
 from antibend.parameters.presets import PRESETS, get_preset
 
-__all__ = ["bars_option", "cli", "fidelity_options", "parameter_options"]
+__all__ = [
+    "Number",
+    "Whole",
+    "bars_option",
+    "check_outputs",
+    "cli",
+    "fidelity_options",
+    "option_name",
+    "parameter_options",
+]
+
+
+def option_name(param) -> str:
+    """The flag of a click parameter as the user types it (``--f-max``), for error messages."""
+    opts = getattr(param, "opts", None) or [getattr(param, "name", "value")]
+    return max(opts, key=len)
+
+
+class Number(click.ParamType):
+    """A real number option checked by :func:`antibend.parameters.check_number`: nan, inf and text refused.
+
+    Parameters
+    ----------
+    low, high : float, optional
+        Inclusive bounds (``low_open``: ``low < x``).
+    unit : str
+        Unit shown in the error.
+    """
+
+    name = "number"
+
+    def __init__(self, low=None, high=None, *, low_open=False, unit=""):
+        self.low, self.high, self.low_open, self.unit = low, high, low_open, unit
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, float):
+            text = value
+        else:
+            try:
+                text = float(str(value).strip())
+            except ValueError:
+                text = str(value)
+        return check_number(
+            option_name(param), text, low=self.low, high=self.high, low_open=self.low_open, unit=self.unit
+        )
+
+
+class Whole(click.ParamType):
+    """A whole-number option (``1e6`` accepted as 1000000) in ``[low, high]``."""
+
+    name = "integer"
+
+    def __init__(self, low=None, high=None):
+        self.low, self.high = low, high
+
+    def convert(self, value, param, ctx):
+        if not isinstance(value, int):
+            text = str(value).strip()
+            try:
+                value = int(text)
+            except ValueError:
+                try:
+                    value = float(text)
+                except ValueError:
+                    value = text
+        return check_integer(option_name(param), value, low=self.low, high=self.high)
+
+
+def check_outputs(files: dict | None = None, folders: dict | None = None, suffixes: dict | None = None) -> None:
+    """Check every output path of a command before it computes: writable, regular, all distinct.
+
+    Parameters
+    ----------
+    files : dict
+        Option → output file (None entries skipped).
+    folders : dict
+        Option → output folder.
+    suffixes : dict
+        Option → allowed endings of its file name.
+    """
+    files, folders, suffixes = files or {}, folders or {}, suffixes or {}
+    for key, path in files.items():
+        if path is not None:
+            check_output_file(path, key, suffixes.get(key))
+    for key, path in folders.items():
+        if path is not None:
+            check_output_folder(path, key)
+    check_distinct_outputs({**files, **folders})
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100})
@@ -74,16 +167,22 @@ def fidelity_options(func):
         show_default=True,
         help="Beam model: the article's one mode, N modes, or finite elements.",
     )
-    @click.option("--modes", type=int, default=6, show_default=True, help="Bending modes per beam (--fidelity modal).")
     @click.option(
-        "--elements", type=int, default=None, help="Carbody elements (--fidelity fe; default mesh converged)."
+        "--modes",
+        type=Whole(1, MAX_MODES),
+        default=6,
+        show_default=True,
+        help=f"Bending modes per beam (--fidelity modal; at most {MAX_MODES}).",
+    )
+    @click.option(
+        "--elements",
+        type=Whole(2),
+        default=None,
+        help="Carbody elements (--fidelity fe; default mesh converged; limited by memory).",
     )
     @functools.wraps(func)
     def wrapper(*args, fidelity, modes, elements, **kwargs):
-        if modes < 1:
-            raise ParameterError("--modes", modes, "must be a whole number >= 1")
-        if elements is not None and elements < 2:
-            raise ParameterError("--elements", elements, "must be a whole number >= 2")
+        check_model_size(fidelity, modes, elements, keys=("--modes", "--elements"))
         model = ModelChoice(fidelity, modes if fidelity == "modal" else 1, elements if fidelity == "fe" else None)
         return func(*args, model=model, **kwargs)
 

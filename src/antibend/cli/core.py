@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import difflib
 import json
 import math
 import time
@@ -10,13 +11,13 @@ from dataclasses import replace
 import click
 import numpy as np
 
-from antibend.analysis.frf import frequency_response
+from antibend.analysis.frf import MAX_FREQUENCY_HZ, frequency_response
 from antibend.analysis.modes import natural_modes
 from antibend.model.bodies import Point
-from antibend.output.files import atomic_write, check_output_folder, ensure_writable_file, staged_folder
-from antibend.parameters import ParameterError, parameter_keys
+from antibend.output.files import atomic_write, check_output_file, check_output_folder, staged_folder
+from antibend.parameters import ParameterError, check_memory, parameter_keys
 
-from .common import bars_option, cli, fidelity_options, parameter_options
+from .common import Number, Whole, bars_option, check_outputs, cli, fidelity_options, parameter_options
 
 __all__ = ["frf", "modes", "params", "reproduce"]
 
@@ -52,10 +53,14 @@ def _parse_point(system, text: str) -> Point:
         return named[text]
     body_name, sep, x = text.partition(":")
     bodies = {b.name: b for b in system.free_bodies}
-    if not sep or body_name not in bodies:
-        allowed = ", ".join([*named, *(f"{b}:X" for b in bodies)])
-        raise ParameterError("--point", text, f"must be one of {allowed} (X in m from the body's left end)")
-    body = bodies[body_name]
+    if not sep or body_name.strip() not in bodies:
+        allowed = [*named, *(f"{b}:X" for b in bodies)]
+        close = difflib.get_close_matches(text, [*named, *bodies], n=1, cutoff=0.5)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise ParameterError(
+            "--point", text, f"must be one of {', '.join(allowed)} (X in m from the body's left end){hint}"
+        )
+    body = bodies[body_name.strip()]
     try:
         xv = float(x)
     except ValueError:
@@ -68,12 +73,15 @@ def _parse_point(system, text: str) -> Point:
 def _parse_excitation(text: str):
     if text in ("symmetric", "antisymmetric"):
         return text
+    form = "must be symmetric, antisymmetric or two finite amplitudes A,B (not both zero)"
     try:
         values = [complex(v.replace(" ", "")) for v in text.split(",")]
     except ValueError:
         values = []
-    if len(values) != 2:
-        raise ParameterError("--excitation", text, "must be symmetric, antisymmetric or two amplitudes A,B")
+    finite = all(math.isfinite(v.real) and math.isfinite(v.imag) for v in values)
+    if len(values) != 2 or not finite or not any(values):
+        close = difflib.get_close_matches(text, ["symmetric", "antisymmetric"], n=1, cutoff=0.6)
+        raise ParameterError("--excitation", text, form + (f"; did you mean {close[0]}?" if close else ""))
     return values
 
 
@@ -84,9 +92,23 @@ def _parse_excitation(text: str):
 @click.option(
     "--point", "points", multiple=True, help="Output point: 'carbody centre', 'bars middle' or BODY:X [m]. Repeatable."
 )
-@click.option("--f-min", type=float, default=0.1, show_default=True, help="Lowest frequency [Hz].")
-@click.option("--f-max", type=float, default=100.0, show_default=True, help="Highest frequency [Hz].")
-@click.option("--n", "n_points", type=int, default=2000, show_default=True, help="Number of frequencies.")
+@click.option(
+    "--f-min",
+    type=Number(0, MAX_FREQUENCY_HZ, unit="Hz"),
+    default=0.1,
+    show_default=True,
+    help="Lowest frequency [Hz].",
+)
+@click.option(
+    "--f-max",
+    type=Number(0, MAX_FREQUENCY_HZ, low_open=True, unit="Hz"),
+    default=100.0,
+    show_default=True,
+    help=f"Highest frequency [Hz], at most {MAX_FREQUENCY_HZ:g}.",
+)
+@click.option(
+    "--n", "n_points", type=Whole(2), default=2000, show_default=True, help="Number of frequencies (memory-limited)."
+)
 @click.option(
     "--spacing", type=click.Choice(["log", "linear"]), default="log", show_default=True, help="Frequency spacing."
 )
@@ -105,24 +127,21 @@ def _parse_excitation(text: str):
 @click.option("--png", type=click.Path(dir_okay=False), help="Also plot |H| to this PNG.")
 def frf(vehicle, bars, model, points, f_min, f_max, n_points, spacing, excitation, quantity, undamped, out, png):
     """Frequency response at chosen points, to CSV (and optionally PNG)."""
-    if not (math.isfinite(f_min) and math.isfinite(f_max) and f_min >= 0):
-        raise ParameterError("--f-min/--f-max", (f_min, f_max), "must be finite and >= 0")
     if not f_min < f_max:
         raise ParameterError(
             "--f-min/--f-max", (f_min, f_max), "the range must not be empty or reversed (f_min < f_max)"
         )
     if spacing == "log" and f_min <= 0:
         raise ParameterError("--f-min", f_min, "must be > 0 with --spacing log")
-    if n_points < 2:
-        raise ParameterError("--n", n_points, "must be a whole number >= 2")
-    system = model.build(vehicle, bars, damped=not undamped)
-    pts = [_parse_point(system, p) for p in (points or ["carbody centre"])]
+    excitation = _parse_excitation(excitation)
+    check_outputs({"--out": out, "--png": png})
     names = list(points) if points else ["carbody centre"]
+    system = model.build(vehicle, bars, damped=not undamped)
+    # The frequency vector, its responses and the CSV text (~150 bytes a row and output).
+    check_memory("--n", n_points, n_points * (16 * 4 * system.n_dof + 200 * len(names)), "the frequency response")
+    pts = [_parse_point(system, p) for p in names]
     f = np.geomspace(f_min, f_max, n_points) if spacing == "log" else np.linspace(f_min, f_max, n_points)
-    for key, target in (("--out", out), ("--png", png)):
-        if target:
-            ensure_writable_file(target, key)
-    result = frequency_response(system, f, pts, _parse_excitation(excitation), quantity)
+    result = frequency_response(system, f, pts, excitation, quantity)
     result = replace(result, outputs=tuple(names))  # as the user typed them
     df = result.to_pandas()
     atomic_write(out, df.to_csv(float_format="%.12g"))
@@ -165,11 +184,14 @@ def params(vehicle, save):
     if save:
         from antibend.output.files import save_vehicle
 
-        ensure_writable_file(save, "--save")
+        check_output_file(save, "--save")
         save_vehicle(vehicle, save)
         click.echo(f"wrote {save}")
         return
     for key, info in parameter_keys().items():
         section, name = key.split(".")
         value = getattr(getattr(vehicle, section), name)
-        click.echo(f"{key:<32} {'' if value is None else f'{value:.6g}':>12} {info['unit']:<8} {info['doc']}")
+        click.echo(
+            f"{key:<32} {'' if value is None else f'{value:.6g}':>12} {info['unit']:<8} {info['doc']}"
+            f" (allowed: {info['allowed']})"
+        )

@@ -9,9 +9,9 @@ from pathlib import Path
 import click
 
 from antibend.output.files import atomic_write
-from antibend.parameters import ParameterError, require
+from antibend.parameters import ResourceLimit, require
 
-from .common import bars_option, cli, fidelity_options, parameter_options
+from .common import Whole, bars_option, check_outputs, cli, fidelity_options, parameter_options
 
 __all__ = ["sweep"]
 
@@ -40,8 +40,8 @@ def dataset_bytes(ds, path: Path) -> bytes | str:
 )
 @click.option("--out", "out", required=True, type=click.Path(dir_okay=False), help="Output file: .nc (netCDF) or .csv.")
 @click.option("--undamped", is_flag=True, help="Drop all damping (peaks are then the poles).")
-@click.option("--n-modes", "n_modes", type=int, default=None, help="Lowest modes to report (default all; fe: 12).")
-@click.option("--chunk", type=int, default=20_000, show_default=True, help="Designs per batched eigen-solve.")
+@click.option("--n-modes", "n_modes", type=Whole(1), default=None, help="Lowest modes to report (default all; fe: 12).")
+@click.option("--chunk", type=Whole(1), default=20_000, show_default=True, help="Designs per batched eigen-solve.")
 @click.option(
     "--scheduler", default=None, metavar="ADDRESS", help="Send chunks to this running dask.distributed scheduler."
 )
@@ -57,19 +57,15 @@ def sweep(vehicle, bars, model, grids, out, undamped, n_modes, chunk, scheduler,
     from antibend.analysis.sweep import parse_grid, plan_sweep, run_sweep
 
     path = Path(out)
-    if path.suffix not in _FORMATS:
-        raise ParameterError("--out", out, "must end in .nc (netCDF) or .csv")
-    if not path.parent.is_dir():
-        raise ParameterError("--out", out, "its folder does not exist")
-    if chunk < 1:
-        raise ParameterError("--chunk", chunk, "must be a whole number >= 1")
-    if n_modes is not None and n_modes < 1:
-        raise ParameterError("--n-modes", n_modes, "must be a whole number >= 1")
+    check_outputs({"--out": out}, suffixes={"--out": _FORMATS})
     if scheduler is not None:
         require("distributed", "--scheduler", "sweep")
     axes = [parse_grid(g) for g in grids]
     t0 = time.perf_counter()
-    plan = plan_sweep(vehicle, axes, bars, model, damped=not undamped, n_modes=n_modes)
+    try:
+        plan = plan_sweep(vehicle, axes, bars, model, damped=not undamped, n_modes=n_modes)
+    except ResourceLimit as err:  # name the options, not the library's argument
+        raise ResourceLimit("--grid", err.value, err.allowed) from None
     bar = None
     if not quiet and sys.stderr.isatty():
         try:

@@ -25,17 +25,20 @@ from typing import Literal
 from antibend.model.bodies import Body, FiniteElementBeam, ModalBeam, Point, PrescribedInputs
 from antibend.model.connectors import Connector, KelvinVoigt, LeverArmBar, RotationalSpring, Spring
 from antibend.model.system import System
-from antibend.parameters import ParameterError, Vehicle, check_choice
+from antibend.parameters import Vehicle, check_choice, check_integer, check_memory
 
 __all__ = [
     "BARS_VARIANTS",
     "DEFAULT_ELEMENTS",
     "FIDELITIES",
+    "MAX_MODES",
     "Arrangement",
     "ModelChoice",
     "beam_body",
     "build_system",
     "carbody_and_bars",
+    "check_model_size",
+    "model_bytes",
 ]
 
 BARS_VARIANTS = ("none", "spring", "beam")
@@ -88,15 +91,45 @@ class Arrangement:
     label: str
 
 
-def _check_model(bars, fidelity, modes, elements) -> int:
+#: Most bending modes per beam at ``fidelity="modal"``: the free–free mode functions
+#: (cosh of up to (n + 1/2) pi) overflow double precision from about mode 220, and past
+#: 100 modes the modal model costs more than the finite elements it converges to.
+MAX_MODES = 100
+
+
+def model_bytes(fidelity: str, modes: int, elements: int | None, bars: str = "beam") -> float:
+    """Estimated working memory of one model's eigen-decomposition [bytes].
+
+    The model has ``n`` coordinates (``2 (elements + 1)`` per meshed beam, ``modes + 2``
+    per modal beam); its damped modes come from a dense complex state matrix of order
+    ``2 n`` (16 bytes an entry), of which the solvers hold about ten copies.
+    """
+    beams = 1 if bars == "none" else 2
+    if fidelity == "fe":
+        n = 2.0 * ((DEFAULT_ELEMENTS if elements is None else elements) + 1) * beams
+    else:
+        n = ((modes if fidelity == "modal" else 1) + 2.0) * beams
+    return 10 * 16 * (2 * n) ** 2
+
+
+def check_model_size(fidelity: str, modes, elements, bars: str = "beam", keys=("modes", "elements")) -> tuple:
+    """``(modes, elements)`` checked: whole numbers in range, and a model that fits in memory.
+
+    ``keys`` are the names of the two arguments in errors (library arguments or CLI options).
+    """
+    modes = check_integer(keys[0], modes, low=1, high=MAX_MODES)
+    if elements is not None:
+        elements = check_integer(keys[1], elements, low=2)
+    if fidelity == "fe":
+        check_memory(keys[1], elements, model_bytes(fidelity, modes, elements, bars), "the finite-element model")
+    return modes, elements
+
+
+def _check_model(bars, fidelity, modes, elements) -> tuple[int, int]:
     check_choice("bars", bars, BARS_VARIANTS)
     check_choice("fidelity", fidelity, FIDELITIES)
-    if not (isinstance(modes, int) and modes >= 1):
-        raise ParameterError("modes", modes, "must be a whole number >= 1")
-    elements = DEFAULT_ELEMENTS if elements is None else elements
-    if not (isinstance(elements, int) and elements >= 2):
-        raise ParameterError("elements", elements, "must be a whole number >= 2")
-    return elements
+    modes, elements = check_model_size(fidelity, modes, elements, bars)
+    return modes, DEFAULT_ELEMENTS if elements is None else elements
 
 
 def carbody_and_bars(
@@ -135,7 +168,7 @@ def carbody_and_bars(
         ``suspension 2`` and the bars' connectors, points ``carbody centre``
         (and ``bars middle``).
     """
-    elements = _check_model(bars, fidelity, modes, elements)
+    modes, elements = _check_model(bars, fidelity, modes, elements)
     cb, sus, br = vehicle.carbody, vehicle.suspension, vehicle.bars
     l1, l2 = vehicle.support_positions
     element_size = cb.length / elements
@@ -222,7 +255,7 @@ def build_system(
         Inputs ``bogie 1`` (under ``suspension.position_1``) and ``bogie 2``;
         ``metadata["points"]`` names the points of interest.
     """
-    _check_model(bars, fidelity, modes, elements)
+    modes, elements = _check_model(bars, fidelity, modes, elements)
     inputs = PrescribedInputs("bogies", ("bogie 1", "bogie 2"))
     part = carbody_and_bars(vehicle, bars, fidelity, (inputs.at(0), inputs.at(1)), modes=modes, elements=elements)
     return System(

@@ -265,6 +265,10 @@ _HERMITE_MASS = np.array([[156, 22, 54, -13], [22, 4, 13, -3], [54, 13, 156, -22
 _HERMITE_STIFFNESS = np.array([[12, 6, -12, 6], [6, 4, -6, 2], [-12, -6, 12, -6], [6, 2, -6, 4]], float)
 
 
+#: Least distance between two nodes of a mesh, as a fraction of the element size [-].
+MIN_NODE_GAP = 0.1
+
+
 @dataclass(frozen=True, eq=False)
 class FiniteElementBeam(Body):
     r"""Free–free Euler–Bernoulli beam meshed with cubic Hermite elements.
@@ -305,7 +309,11 @@ class FiniteElementBeam(Body):
     def nodes(self) -> np.ndarray:
         """Node positions [m]."""
         fixed = np.unique(np.clip(np.r_[0.0, self.length, np.asarray(self.nodes_at, float)], 0, self.length))
-        fixed = fixed[np.r_[True, np.diff(fixed) > 1e-9 * self.length]]
+        # A connection closer than a tenth of an element to another node is not a node of its own:
+        # an element that short would make K ill-conditioned by (h / gap)^3; the connection is
+        # then inside an element, where the Hermite shape functions still place it exactly.
+        gap = max(1e-9 * self.length, MIN_NODE_GAP * min(self.element_size, self.length))
+        fixed = fixed[np.r_[True, np.diff(fixed) > gap]]
         fixed[-1] = self.length
         pieces = [fixed[:1]]
         for a, b in zip(fixed[:-1], fixed[1:]):

@@ -12,6 +12,7 @@ run that was killed (SIGKILL cannot be caught) are removed by the next run into 
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import shutil
 import tempfile
@@ -22,7 +23,10 @@ from antibend.parameters.config import dump_vehicle
 
 __all__ = [
     "TMP_PREFIX",
+    "OutputError",
     "atomic_write",
+    "check_distinct_outputs",
+    "check_output_file",
     "check_output_folder",
     "ensure_writable_dir",
     "ensure_writable_file",
@@ -34,23 +38,98 @@ __all__ = [
 TMP_PREFIX = ".antibend-tmp-"
 
 
-def ensure_writable_file(path, key: str = "--out") -> Path:
-    """Check that file ``path`` can be written: its folder exists and is writable."""
-    path = Path(path)
-    if path.is_dir():
-        raise ParameterError(key, str(path), "must be a file name, not a folder")
-    if not path.resolve().parent.is_dir():
-        raise ParameterError(key, str(path), "must be in an existing folder")
-    ensure_writable_dir(path.resolve().parent, key=key)
-    return path
+class OutputError(ParameterError):
+    """An output could not be written (full disk, file-size limit, …); nothing was changed."""
 
 
-def ensure_writable_dir(path, key: str = "--out") -> Path:
-    """Create folder ``path`` if needed; ParameterError if it cannot be written."""
+def _mode_read_only(path: Path) -> bool:
+    """No write permission bit at all: read-only even for a user (root) whom the OS would let write."""
+    return not (path.stat().st_mode & 0o222)
+
+
+def check_output_file(path, key: str = "--out", suffixes: tuple[str, ...] | None = None) -> Path:
+    """Check, before any computation, that the file ``path`` may be written by :func:`atomic_write`.
+
+    Allowed: a new name in an existing, writable folder, or an existing regular file
+    that is not read-only.  A symbolic link is followed: the file it points to is
+    replaced, the link is kept.
+
+    Parameters
+    ----------
+    path : str or Path
+        The output file.
+    key : str
+        The CLI option or library argument named in an error.
+    suffixes : tuple of str, optional
+        Allowed file-name endings (e.g. ``(".csv",)``).
+
+    Returns
+    -------
+    Path
+        The file that will be written (the link's target for a link).
+
+    Raises
+    ------
+    ParameterError
+        Empty name, a folder, a device or other non-regular file, a read-only file,
+        a missing or read-only folder, or a wrong suffix.
+    """
+    if path is None or str(path).strip() == "":
+        raise ParameterError(key, "" if path is None else str(path), "must name an output file")
+    given = Path(path)
+    target = Path(os.path.realpath(given))
+    if suffixes is not None and target.suffix.lower() not in suffixes and given.suffix.lower() not in suffixes:
+        raise ParameterError(key, str(given), f"must end in {' or '.join(suffixes)}")
+    if target.exists():
+        if target.is_dir():
+            raise ParameterError(key, str(given), "must be a file name, not a folder")
+        if not target.is_file():
+            raise ParameterError(
+                key, str(given), "must be a regular file or a new name (a device or pipe is not replaced)"
+            )
+        if _mode_read_only(target) or not os.access(target, os.W_OK):
+            raise ParameterError(
+                key, str(given), "is read-only: it is not replaced (make it writable or choose another name)"
+            )
+    elif given.is_symlink():
+        raise ParameterError(key, str(given), f"is a link to {os.readlink(given)}, which does not exist")
+    if not target.parent.is_dir():
+        raise ParameterError(key, str(given), "must be in an existing folder")
+    ensure_writable_dir(target.parent, key=key, create=False)
+    return target
+
+
+#: The older name of :func:`check_output_file`.
+ensure_writable_file = check_output_file
+
+
+def check_distinct_outputs(outputs: dict) -> None:
+    """Refuse two outputs that are the same file or folder (e.g. ``--out x.csv --png x.csv``).
+
+    Parameters
+    ----------
+    outputs : dict
+        Option or argument name → path (None entries are skipped).
+    """
+    seen: dict[str, str] = {}
+    for key, path in outputs.items():
+        if path is None or str(path) == "":
+            continue
+        real = os.path.realpath(path)
+        if real in seen:
+            raise ParameterError(key, str(path), f"is the same file as {seen[real]}: each output needs its own name")
+        seen[real] = key
+
+
+def ensure_writable_dir(path, key: str = "--out", create: bool = True) -> Path:
+    """Create folder ``path`` if needed (``create``); ParameterError if it cannot be written."""
     path = Path(path)
     try:
-        path.mkdir(parents=True, exist_ok=True)
-        with tempfile.NamedTemporaryFile(dir=path, prefix=".antibend-probe-"):
+        if create:
+            path.mkdir(parents=True, exist_ok=True)
+        if _mode_read_only(path):
+            raise PermissionError(13, "the folder is read-only")
+        with tempfile.NamedTemporaryFile(dir=path, prefix=f"{TMP_PREFIX}probe."):
             pass
     except OSError as err:
         raise ParameterError(key, str(path), f"must be a folder that can be written ({err.strerror})") from None
@@ -63,19 +142,41 @@ def _umask() -> int:
     return mask
 
 
-def atomic_write(path, data: str | bytes) -> Path:
-    """Write ``data`` to ``path`` so that a failure leaves no half-written file."""
-    path = Path(path)
+def atomic_write(path, data: str | bytes, key: str = "output") -> Path:
+    """Write ``data`` to ``path`` so that a failure leaves no half-written file.
+
+    The data go to a temporary sibling (``.antibend-tmp-NAME.*.tmp``), are flushed to
+    disk, and the temporary is renamed over ``path``; a link is followed (its target
+    is replaced).  A device, a folder or a read-only file is refused.
+
+    Raises
+    ------
+    ParameterError
+        ``path`` is not a regular file or new name (see :func:`check_output_file`).
+    OutputError
+        The write failed (full disk ``ENOSPC``, file-size limit ``EFBIG``, …); the
+        temporary is removed and an existing ``path`` is unchanged.
+    """
+    path = check_output_file(path, key)
     mode = "wb" if isinstance(data, bytes) else "w"
+    _remove_stale(path.parent, path.name)
     try:
-        fd, tmp = tempfile.mkstemp(dir=path.parent or ".", prefix=f"{TMP_PREFIX}{path.name}.", suffix=".tmp")
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f"{TMP_PREFIX}{path.name}.", suffix=".tmp")
     except OSError as err:
-        raise ParameterError("output", str(path), f"must be a file that can be written ({err.strerror})") from None
+        raise OutputError(key, str(path), f"must be a file that can be written ({err.strerror})") from None
     try:
         with os.fdopen(fd, mode, **({} if mode == "wb" else {"encoding": "utf-8", "newline": ""})) as fh:
             fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the file the usual mode
         os.replace(tmp, path)
+    except OSError as err:
+        Path(tmp).unlink(missing_ok=True)
+        reason = err.strerror or type(err).__name__
+        if err.errno == errno.EFBIG:
+            reason += ": the file-size limit (ulimit -f) is lower than the output"
+        raise OutputError(key, str(path), f"could not be written ({reason}); nothing was changed") from None
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
@@ -108,9 +209,9 @@ def check_output_folder(path, key: str = "--out") -> Path:
     ParameterError
         ``path`` is a file or a link, or its parent folder is missing or cannot be written.
     """
+    if path is None or str(path).strip() in ("", "."):
+        raise ParameterError(key, "" if path is None else str(path), "must name an output folder")
     path = Path(path)
-    if str(path) in ("", "."):
-        raise ParameterError(key, str(path), "must name an output folder")
     if path.exists() and (path.is_symlink() or not path.is_dir()):
         raise ParameterError(key, str(path), "must be a folder (or a new path), not a file or a link")
     parent = path.resolve().parent
@@ -155,7 +256,10 @@ def staged_folder(path, key: str = "--out"):
     except OSError as err:
         raise ParameterError(key, str(path), f"must be in a folder that can be written ({err.strerror})") from None
     try:
-        yield stage
+        try:
+            yield stage
+        except OutputError as err:
+            raise OutputError(key, str(path), f"{err.value}: {err.allowed}; the previous folder is unchanged") from None
         os.chmod(stage, 0o777 & ~_umask())
         old = None
         if path.exists():

@@ -13,7 +13,15 @@ from dataclasses import fields, replace
 from pathlib import Path
 from typing import Any
 
-from antibend.parameters.sections import OPTIONAL, ParameterError, Vehicle, parameter_keys, sections, unknown_key
+from antibend.parameters.sections import (
+    OPTIONAL,
+    CrossCheckError,
+    ParameterError,
+    Vehicle,
+    parameter_keys,
+    sections,
+    unknown_key,
+)
 
 __all__ = ["apply_overrides", "dump_vehicle", "load_vehicle", "parse_override", "update_vehicle"]
 
@@ -34,7 +42,18 @@ def update_vehicle(vehicle: Vehicle, values: dict[str, Any]) -> Vehicle:
         section, name = key.split(".", 1)
         grouped.setdefault(section, {})[name] = value
     changes = {s: replace(getattr(vehicle, s), **v) for s, v in grouped.items()}
-    return replace(vehicle, **changes)
+    try:
+        return replace(vehicle, **changes)
+    except CrossCheckError as err:
+        if err.key in values:
+            raise
+        changed = next((k for k in err.others if k in values), None)
+        if changed is None:
+            raise
+        # Name the key the user changed: it is what made the unchanged one wrong.
+        raise CrossCheckError(
+            changed, values[changed], f"leaves {err.key} = {err.value!r} wrong: {err.allowed}", (err.key,)
+        ) from None
 
 
 def parse_override(text: str) -> tuple[str, Any]:
@@ -77,14 +96,22 @@ def load_vehicle(path, base: Vehicle | None = None) -> Vehicle:
     secs = sections()
     values = {}
     for section, table in data.items():
-        if section not in secs or not isinstance(table, dict):
-            raise unknown_key(section, secs)
+        if section not in secs:
+            raise unknown_key(section, secs, option=f"config {path}")
+        if not isinstance(table, dict):
+            raise ParameterError(
+                f"{section} in {path}", table, f"must be a table [{section}] of keys (e.g. {section}.{_first(section)})"
+            )
         for key, value in table.items():
             values[f"{section}.{key}"] = value
     vehicle = update_vehicle(vehicle, values)
     if name is not None:
         vehicle = replace(vehicle, name=str(name))
     return vehicle
+
+
+def _first(section: str) -> str:
+    return next(k for k in parameter_keys() if k.startswith(f"{section}.")).split(".", 1)[1]
 
 
 def dump_vehicle(vehicle: Vehicle) -> dict[str, Any]:

@@ -19,16 +19,27 @@ import numbers
 from dataclasses import dataclass, field, fields
 from typing import Any
 
+import numpy as np
+
 __all__ = [
     "Bars",
     "Bogie",
     "Carbody",
+    "CrossCheckError",
+    "MIN_SUSPENSION_GAP",
     "Fastening",
     "MissingExtra",
     "ParameterError",
     "require",
     "check_choice",
+    "check_array",
+    "check_flag",
+    "check_integer",
+    "check_name",
+    "check_number",
+    "check_parameter",
     "check_positive",
+    "check_seed",
     "unknown_key",
     "Suspension",
     "Vehicle",
@@ -55,6 +66,28 @@ class ParameterError(ValueError):
         self.value = value
         self.allowed = allowed
         super().__init__(f"{key} = {value!r}: {allowed}")
+
+
+class CrossCheckError(ParameterError):
+    """Parameters that are each in range but do not fit together (e.g. a suspension off the carbody).
+
+    Parameters
+    ----------
+    key, value, allowed
+        As for :class:`ParameterError`: the key reported by default.
+    others : tuple of str
+        The other keys involved; :func:`antibend.parameters.config.update_vehicle`
+        names whichever of them the user changed.
+    """
+
+    def __init__(self, key: str, value: Any, allowed: str, others: tuple[str, ...] = ()):
+        super().__init__(key, value, allowed)
+        self.others = tuple(others)
+
+    @property
+    def keys(self) -> tuple[str, ...]:
+        """Every key involved, the reported one first."""
+        return (self.key, *self.others)
 
 
 class MissingExtra(ParameterError):
@@ -101,9 +134,129 @@ def check_choice(key: str, value, choices):
 
 def check_positive(key: str, value, unit: str = "") -> float:
     """``value`` as a float if it is a finite number > 0; else ParameterError naming ``key`` (and ``unit``)."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not (math.isfinite(value) and value > 0):
-        raise ParameterError(key, value, "must be a finite number > 0" + (f" [{unit}]" if unit else ""))
-    return float(value)
+    return check_number(key, value, low=0.0, low_open=True, unit=unit)
+
+
+def _is_real(value) -> bool:
+    """A real number (numpy scalars included) that is not a bool."""
+    return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
+
+
+def check_number(
+    key: str,
+    value,
+    *,
+    low: float | None = None,
+    high: float | None = None,
+    low_open: bool = False,
+    high_open: bool = False,
+    unit: str = "",
+    allow_inf: bool = False,
+) -> float:
+    """``value`` as a float if it is a real number in the range; else ParameterError naming ``key``.
+
+    Bools, text, None, nan and (unless ``allow_inf``) infinities are refused; numpy
+    scalars are accepted.  ``low``/``high`` are inclusive unless ``low_open``/``high_open``.
+    """
+    span = _range_text(low, high, low_open, high_open, allow_inf) + (f" [{unit}]" if unit else "")
+    if not _is_real(value):
+        raise ParameterError(key, value, f"must be a number, {span}")
+    try:
+        x = float(value)
+    except (OverflowError, ValueError):
+        raise ParameterError(key, value, f"must be {span}") from None
+    if math.isnan(x) or (math.isinf(x) and not allow_inf):
+        raise ParameterError(key, value, f"must be {span}")
+    if low is not None and (x < low or (low_open and x == low)):
+        raise ParameterError(key, value, f"must be {span}")
+    if high is not None and (x > high or (high_open and x == high)) and not (allow_inf and math.isinf(x) and x > 0):
+        raise ParameterError(key, value, f"must be {span}")
+    return x
+
+
+def check_integer(key: str, value, *, low: int | None = None, high: int | None = None) -> int:
+    """``value`` as an int if it is a whole number (numpy integers accepted) in ``[low, high]``."""
+    span = _range_text(low, high, False, False, False, whole=True)
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
+        if _is_real(value) and math.isfinite(float(value)) and float(value).is_integer():
+            value = int(value)
+        else:
+            raise ParameterError(key, value, f"must be {span}")
+    n = int(value)
+    if (low is not None and n < low) or (high is not None and n > high):
+        raise ParameterError(key, value, f"must be {span}")
+    return n
+
+
+def check_seed(key: str, value) -> int:
+    """A seed for :func:`numpy.random.default_rng`: a whole number from 0 to 2**63 - 1."""
+    return check_integer(key, value, low=0, high=2**63 - 1)
+
+
+def check_flag(key: str, value) -> bool:
+    """A bool (numpy bools accepted); ParameterError for anything else (e.g. the text ``"no"``)."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise ParameterError(key, value, "must be True or False")
+
+
+def _range_text(low, high, low_open, high_open, allow_inf, whole: bool = False) -> str:
+    kind = "a whole number" if whole else "a finite number"
+    if whole:
+        low, high = (None if b is None else _Whole(b) for b in (low, high))
+    if low is not None and high is not None:
+        text = f"{kind} from {low:g} to {high:g}"
+        if low_open or high_open:
+            text = f"{kind} with {low:g} {'<' if low_open else '<='} x {'<' if high_open else '<='} {high:g}"
+    elif low is not None:
+        text = f"{kind} {'>' if low_open else '>='} {low:g}"
+    elif high is not None:
+        text = f"{kind} {'<' if high_open else '<='} {high:g}"
+    else:
+        text = kind
+    return text + (", or inf" if allow_inf else "")
+
+
+class _Whole(int):
+    """An int that formats as itself under ``:g`` (2**63 - 1, not 9.22337e+18)."""
+
+    def __format__(self, spec):
+        return str(int(self))
+
+
+def check_array(key: str, values, *, low: float | None = None, high: float | None = None, min_size: int = 1):
+    """``values`` as a 1-D float array of finite numbers in ``[low, high]``, at least ``min_size`` of them."""
+    try:
+        arr = np.atleast_1d(np.asarray(values, dtype=float))
+    except (TypeError, ValueError, OverflowError):
+        raise ParameterError(key, _short(values), "must be a sequence of numbers") from None
+    if arr.ndim != 1:
+        raise ParameterError(key, _short(values), "must be a flat sequence of numbers")
+    if arr.size < min_size:
+        raise ParameterError(key, _short(values), f"must hold at least {min_size} number{'s' * (min_size > 1)}")
+    bad = ~np.isfinite(arr)
+    if low is not None:
+        bad |= arr < low
+    if high is not None:
+        bad |= arr > high
+    if bad.any():
+        raise ParameterError(key, float(arr[np.argmax(bad)]), f"every value must be {_range_text(low, high, 0, 0, 0)}")
+    return arr
+
+
+def _short(values) -> str:
+    text = repr(values)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def check_name(key: str, value, names) -> str:
+    """``value`` if it is one of ``names`` (text); else ParameterError with the closest name."""
+    names = list(names)
+    if isinstance(value, str) and value in names:
+        return value
+    close = _closest(value, names, 0.4) if isinstance(value, str) else None
+    hint = f"; did you mean {close!r}?" if close else ""
+    raise ParameterError(key, value, f"must be one of {', '.join(map(repr, names))}{hint}")
 
 
 def unknown_key(key: str, candidates, option: str | None = None) -> ParameterError:
@@ -113,37 +266,39 @@ def unknown_key(key: str, candidates, option: str | None = None) -> ParameterErr
     return ParameterError(option or key, key if option else "(unknown key)", f"is not a parameter; {hint}")
 
 
-# Range kinds used in field metadata.
-POSITIVE = "a finite number > 0"
-NONNEGATIVE = "a finite number >= 0"
-POSITIVE_OR_INF = "a number > 0, or inf"
+#: Suffix of the range of a key that may be left unset.
 OPTIONAL = " (or leave it unset)"
 
 
-def _param(default, unit: str, doc: str, check: str = POSITIVE):
-    return field(default=default, metadata={"unit": unit, "doc": doc, "check": check})
+def _param(default, unit: str, doc: str, low: float, high: float | None, *, low_open=False, inf=False, optional=False):
+    """A field with its unit, description and allowed range ``[low, high]`` (``low_open``: ``low < x``).
+
+    The ranges are physically generous: far wider than any railway vehicle, yet narrow
+    enough that every model stays well conditioned (see docs/reliability.md).
+    """
+    check = _range_text(low, high, low_open, False, inf) + (OPTIONAL if optional else "")
+    meta = {"unit": unit, "doc": doc, "check": check, "low": low, "high": high, "low_open": low_open, "inf": inf}
+    return field(default=default, metadata={**meta, "optional": optional})
 
 
-def _check_value(key: str, value: Any, check: str) -> float | None:
-    """Return ``value`` as a float after checking it against ``check``."""
-    optional = check.endswith(OPTIONAL)
+def check_parameter(key: str, value: Any, meta) -> float | None:
+    """``value`` checked against the range in the field metadata ``meta`` of parameter ``key``."""
     if value is None:
-        if optional:
+        if meta["optional"]:
             return None
-        raise ParameterError(key, value, f"must be {check}")
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ParameterError(key, value, f"must be a number, {check.removesuffix(OPTIONAL)}")
-    value = float(value)
-    base = check.removesuffix(OPTIONAL)
-    if math.isnan(value):
-        raise ParameterError(key, value, f"must be {check}")
-    if base == POSITIVE and not (math.isfinite(value) and value > 0):
-        raise ParameterError(key, value, f"must be {check}")
-    if base == NONNEGATIVE and not (math.isfinite(value) and value >= 0):
-        raise ParameterError(key, value, f"must be {check}")
-    if base == POSITIVE_OR_INF and not value > 0:
-        raise ParameterError(key, value, f"must be {check}")
-    return value
+        raise ParameterError(key, value, f"must be {meta['check']}")
+    if not _is_real(value):
+        raise ParameterError(key, value, f"must be a number, {meta['check']} [{meta['unit']}]")
+    try:
+        return check_number(
+            key, value, low=meta["low"], high=meta["high"], low_open=meta["low_open"], allow_inf=meta["inf"]
+        )
+    except ParameterError:
+        raise ParameterError(key, value, f"must be {meta['check']} [{meta['unit']}]") from None
+
+
+#: Least distance between the two suspension groups, as a fraction of the carbody length [-].
+MIN_SUSPENSION_GAP = 0.1
 
 
 class _Section:
@@ -153,7 +308,7 @@ class _Section:
 
     def __post_init__(self):
         for f in fields(self):
-            checked = _check_value(f"{self.section}.{f.name}", getattr(self, f.name), f.metadata["check"])
+            checked = check_parameter(f"{self.section}.{f.name}", getattr(self, f.name), f.metadata)
             object.__setattr__(self, f.name, checked)
 
 
@@ -176,11 +331,11 @@ class Carbody(_Section):
     """
 
     section = "carbody"
-    mass: float = _param(34_000.0, "kg", "carbody mass m_c")
-    length: float = _param(26.4, "m", "carbody length l_c")
-    bending_stiffness: float = _param(3.158e9, "N m^2", "bending stiffness E_c I_c")
+    mass: float = _param(34_000.0, "kg", "carbody mass m_c", 100.0, 1e7)
+    length: float = _param(26.4, "m", "carbody length l_c", 1.0, 100.0)
+    bending_stiffness: float = _param(3.158e9, "N m^2", "bending stiffness E_c I_c", 1e5, 1e16)
     material_damping: float = _param(
-        53.117e3 / 88.998e6, "s", "structural damping mu_c/E_c (modal damping / modal stiffness)", NONNEGATIVE
+        53.117e3 / 88.998e6, "s", "structural damping mu_c/E_c (modal damping / modal stiffness)", 0.0, 0.1
     )
 
 
@@ -200,10 +355,10 @@ class Suspension(_Section):
     """
 
     section = "suspension"
-    vertical_stiffness: float = _param(1.2e6, "N/m", "stiffness of one suspension group, 2 k_zc")
-    vertical_damping: float = _param(34.28e3, "N s/m", "damping of one suspension group, 2 c_zc", NONNEGATIVE)
-    position_1: float = _param(22.7, "m", "position l_c1 of suspension group 1 from the carbody's left end")
-    position_2: float = _param(3.7, "m", "position l_c2 of suspension group 2 from the carbody's left end")
+    vertical_stiffness: float = _param(1.2e6, "N/m", "stiffness of one suspension group, 2 k_zc", 1e3, 1e9)
+    vertical_damping: float = _param(34.28e3, "N s/m", "damping of one suspension group, 2 c_zc", 0.0, 1e7)
+    position_1: float = _param(22.7, "m", "position l_c1 of suspension group 1 from the carbody's left end", 0.0, 100.0)
+    position_2: float = _param(3.7, "m", "position l_c2 of suspension group 2 from the carbody's left end", 0.0, 100.0)
 
 
 @dataclass(frozen=True)
@@ -230,16 +385,16 @@ class Bars(_Section):
     """
 
     section = "bars"
-    length: float = _param(5.28, "m", "bar length l (distance between its supports)")
-    diameter: float = _param(0.17, "m", "bar diameter d")
-    youngs_modulus: float = _param(210e9, "Pa", "Young's modulus E")
-    density: float = _param(7850.0, "kg/m^3", "density of the bar steel")
+    length: float = _param(5.28, "m", "bar length l (distance between its supports)", 0.1, 100.0)
+    diameter: float = _param(0.17, "m", "bar diameter d", 0.005, 2.0)
+    youngs_modulus: float = _param(210e9, "Pa", "Young's modulus E", 1e9, 1e12)
+    density: float = _param(7850.0, "kg/m^3", "density of the bar steel", 0.1, 1e7)
     material_damping: float = _param(
-        860.0 / 30.33e6, "s", "structural damping mu/E (modal damping / modal stiffness)", NONNEGATIVE
+        860.0 / 30.33e6, "s", "structural damping mu/E (modal damping / modal stiffness)", 0.0, 0.001
     )
-    lever_arm: float = _param(1.2, "m", "distance h from the bars to the carbody neutral axis")
+    lever_arm: float = _param(1.2, "m", "distance h from the bars to the carbody neutral axis", 0.01, 10.0)
     centre_position: float | None = _param(
-        None, "m", "bar centre from the carbody's left end; unset keeps the bars centred", POSITIVE + OPTIONAL
+        None, "m", "bar centre from the carbody's left end; unset keeps the bars centred", 0.0, 100.0, optional=True
     )
 
     @property
@@ -283,17 +438,25 @@ class Fastening(_Section):
     """
 
     section = "fastening"
-    vertical_stiffness: float = _param(10e9, "N/m", "vertical stiffness k_z of one bar-end fastening", NONNEGATIVE)
+    vertical_stiffness: float = _param(10e9, "N/m", "vertical stiffness k_z of one bar-end fastening", 0.0, 1e12)
     longitudinal_factor: float = _param(
-        math.inf, "-", "K = k_x / k, longitudinal fastening over bar axial stiffness; inf is rigid", POSITIVE_OR_INF
+        math.inf,
+        "-",
+        "K = k_x / k, longitudinal fastening over bar axial stiffness; inf is rigid",
+        0.0,
+        None,
+        low_open=True,
+        inf=True,
     )
     rotational_stiffness: float | None = _param(
         None,
         "N m/rad",
         "rotational stiffness k_theta of one bar-end fastening; unset gives k_z b^2/12",
-        NONNEGATIVE + OPTIONAL,
+        0.0,
+        1e10,
+        optional=True,
     )
-    width_ratio: float = _param(1.3, "-", "fastening width over bar diameter, b/d")
+    width_ratio: float = _param(1.3, "-", "fastening width over bar diameter, b/d", 0.1, 10.0)
 
 
 @dataclass(frozen=True)
@@ -323,12 +486,14 @@ class Bogie(_Section):
     """
 
     section = "bogie"
-    mass: float = _param(2_615.0, "kg", "bogie frame mass m_b")
-    pitch_inertia: float = _param(1_476.0, "kg m^2", "bogie pitch inertia J_b about its centre")
-    wheelbase: float = _param(2.56, "m", "bogie wheelbase 2 a_b (distance between its two wheelsets)")
-    axle_box_stiffness: float = _param(1.2e6, "N/m", "primary vertical stiffness of ONE axle box k_zw (2 per wheelset)")
+    mass: float = _param(2_615.0, "kg", "bogie frame mass m_b", 100.0, 1e5)
+    pitch_inertia: float = _param(1_476.0, "kg m^2", "bogie pitch inertia J_b about its centre", 10.0, 1e6)
+    wheelbase: float = _param(2.56, "m", "bogie wheelbase 2 a_b (distance between its two wheelsets)", 0.5, 10.0)
+    axle_box_stiffness: float = _param(
+        1.2e6, "N/m", "primary vertical stiffness of ONE axle box k_zw (2 per wheelset)", 1e4, 1e13
+    )
     axle_box_damping: float = _param(
-        4.0e3, "N s/m", "primary vertical damping of ONE axle box c_zw (2 per wheelset)", NONNEGATIVE
+        4.0e3, "N s/m", "primary vertical damping of ONE axle box c_zw (2 per wheelset)", 0.0, 1e6
     )
 
     @property
@@ -363,18 +528,37 @@ class Vehicle:
         lc = self.carbody.length
         for key in ("position_1", "position_2"):
             value = getattr(self.suspension, key)
-            if not 0 <= value <= lc:
-                raise ParameterError(f"suspension.{key}", value, f"must lie on the carbody, 0 <= x <= {lc:g} m")
+            if not value <= lc:
+                raise CrossCheckError(
+                    f"suspension.{key}",
+                    value,
+                    f"must lie on the carbody, 0 <= x <= carbody.length = {lc:g} m",
+                    ("carbody.length",),
+                )
+        gap = abs(self.suspension.position_1 - self.suspension.position_2)
+        if gap < MIN_SUSPENSION_GAP * lc:
+            raise CrossCheckError(
+                "suspension.position_1",
+                self.suspension.position_1,
+                f"the suspension groups at {self.suspension.position_1:g} m and {self.suspension.position_2:g} m "
+                f"must be at least {MIN_SUSPENSION_GAP:g} × carbody.length = {MIN_SUSPENSION_GAP * lc:g} m apart "
+                "(closer groups leave the carbody's pitch unrestrained)",
+                ("suspension.position_2", "carbody.length"),
+            )
         if not self.bars.length < lc:
-            raise ParameterError("bars.length", self.bars.length, f"must be shorter than the carbody ({lc:g} m)")
+            raise CrossCheckError(
+                "bars.length", self.bars.length, f"must be shorter than carbody.length = {lc:g} m", ("carbody.length",)
+            )
         centre = self.bars_centre
         if centre - self.bars.length / 2 < 0 or centre + self.bars.length / 2 > lc:
             key = "bars.centre_position" if self.bars.centre_position is not None else "bars.length"
             value = getattr(self.bars, key.split(".")[1])
-            raise ParameterError(
+            raise CrossCheckError(
                 key,
                 value,
-                f"bar supports at {centre:g} ± {self.bars.length / 2:g} m must lie on the carbody (0–{lc:g} m)",
+                f"bar supports at {centre:g} ± {self.bars.length / 2:g} m must lie on the carbody "
+                f"(0 to carbody.length = {lc:g} m)",
+                ("bars.length", "bars.centre_position", "carbody.length"),
             )
 
     # Derived quantities -----------------------------------------------------------------

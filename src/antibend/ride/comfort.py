@@ -35,7 +35,7 @@ import numpy as np
 from scipy import signal
 from scipy.integrate import trapezoid
 
-from antibend.parameters import ParameterError, check_choice, check_positive
+from antibend.parameters import ParameterError, check_array, check_choice, check_number, check_positive
 
 __all__ = [
     "COMFORT_SCALE",
@@ -154,10 +154,17 @@ def get_weighting(name: str) -> Weighting:
 
 
 def _check_psd(frequency_hz, psd) -> tuple[np.ndarray, np.ndarray]:
-    f = np.asarray(frequency_hz, dtype=float)
-    g = np.asarray(psd, dtype=float)
-    if f.ndim != 1 or g.shape[0] != f.shape[0]:
+    f = check_array("frequency_hz", frequency_hz, low=0.0, min_size=2)
+    if np.any(np.diff(f) <= 0):
+        raise ParameterError("frequency_hz", f"{f.size} values", "must increase strictly")
+    try:
+        g = np.asarray(psd, dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterError("psd", "(not numbers)", "must be an array of numbers") from None
+    if g.ndim == 0 or g.shape[0] != f.shape[0]:
         raise ParameterError("psd", g.shape, f"must have one row per frequency ({f.shape[0]})")
+    if not np.all(np.isfinite(g)) or np.any(g < 0):
+        raise ParameterError("psd", "(a value)", "every value must be finite and >= 0 (a PSD is not negative)")
     return f, g
 
 
@@ -265,6 +272,7 @@ COMFORT_SCALE = ((1.0, "very comfortable"), (2.0, "comfortable"), (4.0, "medium"
 
 def comfort_scale(n_mv: float) -> str:
     """The EN 12299 wording for a mean comfort index (below 1 very comfortable … 5 and above very uncomfortable)."""
+    n_mv = check_number("n_mv", n_mv, low=0.0)
     for bound, words in COMFORT_SCALE:
         if n_mv < bound:
             return words

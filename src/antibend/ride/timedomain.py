@@ -42,12 +42,19 @@ import scipy.linalg
 from scipy import signal
 
 from antibend.model.system import System
-from antibend.parameters import ParameterError, check_positive
+from antibend.parameters import ParameterError, check_memory, check_positive, check_seed
 from antibend.ride.comfort import Weighting, get_weighting, mean_comfort_vertical
 from antibend.ride.random_response import default_outputs
 from antibend.ride.track import TrackProfile, TrackSpectrum, _check_speed, random_profile
 
-__all__ = ["N_MVZ_WEIGHTING", "TimeDomainResult", "acceleration_state_space", "simulate", "weighted_state_space"]
+__all__ = [
+    "N_MVZ_WEIGHTING",
+    "TimeDomainResult",
+    "acceleration_state_space",
+    "simulate",
+    "time_history_bytes",
+    "weighted_state_space",
+]
 
 #: The weighting that defines N_MVZ (EN 12299).
 N_MVZ_WEIGHTING = "wb-en12299"
@@ -201,6 +208,20 @@ class TimeDomainResult:
         )
 
 
+def time_history_bytes(system: System, duration_s: float, sample_rate_hz: float = 400.0) -> float:
+    """Estimated working memory of :func:`simulate` [bytes].
+
+    Per time step: the wheelset inputs, the profile's samples and harmonics, the
+    three weighted signals of every output and the states of the recursion, all
+    float64, with a factor 2 for temporaries.
+    """
+    n_steps = float(duration_s) * float(sample_rate_hz)
+    n_out = len(default_outputs(system))
+    n_inputs = system.n_inputs
+    per_step = 8 * (4 * n_inputs + 6 + 3 * n_out + 2 * system.n_dof + 8)
+    return 2.0 * n_steps * per_step
+
+
 def simulate(
     system: System,
     track: TrackSpectrum,
@@ -262,8 +283,11 @@ def simulate(
         raise ParameterError(
             "system", system.name, "must be a full vehicle (antibend.model.vehicle.build_vehicle_system)"
         )
+    if seed is not None:
+        seed = check_seed("seed", seed)
     weighting = get_weighting(weighting) if isinstance(weighting, str) else weighting
     outputs = default_outputs(system) if outputs is None else tuple(outputs)
+    check_memory("--duration", duration_s, time_history_bytes(system, duration_s, sample_rate_hz), "the time history")
     v = float(speed_m_per_s)
     dt = 1.0 / sample_rate_hz
     profile = random_profile(track, v * duration_s, v * dt, (v / f_hi, v / f_lo), seed, amplitudes)

@@ -40,7 +40,7 @@ import numpy as np
 
 from antibend.analysis.sweep.grid import GridAxis
 from antibend.model.arrangements import ModelChoice
-from antibend.parameters import ParameterError, Vehicle
+from antibend.parameters import ParameterError, Vehicle, check_integer, check_memory
 from antibend.parameters.config import update_vehicle
 
 __all__ = ["DEFAULT_CHUNK", "Block", "SweepPlan", "plan_sweep"]
@@ -341,8 +341,18 @@ def plan_sweep(
     if len(set(keys)) != len(keys):
         dup = next(k for k in keys if keys.count(k) > 1)
         raise ParameterError("--grid", dup, "each key may appear on one axis only")
+    if n_modes is not None:
+        n_modes = check_integer("n_modes", n_modes, low=1)
+    n_designs = math.prod(float(a.size) for a in axes)
+    # Each design keeps ~3 floats and a label per mode, and two peak values: >= 40 bytes even
+    # for one mode; the full estimate follows once the base model's size is known.
+    check_memory("grid", " × ".join(str(a.size) for a in axes), 40 * n_designs, "the sweep's result arrays")
     build = _builder(vehicle, bars, model, damped)
     base = build({})
+    reported = min(n_modes or base.n_dof, base.n_dof)
+    check_memory(
+        "grid", " × ".join(str(a.size) for a in axes), n_designs * (26 * reported + 16), "the sweep's result arrays"
+    )
     sig0, parts0 = _parts(base)
 
     scaling, shape, factors = [], [], []

@@ -12,7 +12,7 @@ from antibend.analysis.sweep.grid import GridAxis, parse_grid
 from antibend.analysis.sweep.plan import _STATE_ENTRIES, DEFAULT_CHUNK, SweepPlan, plan_sweep
 from antibend.analysis.sweep.solve import evaluate_chunk
 from antibend.model.arrangements import ModelChoice
-from antibend.parameters import ParameterError, Vehicle, require
+from antibend.parameters import ParameterError, Vehicle, check_integer, require
 
 __all__ = ["SweepResult", "run_sweep", "sweep"]
 
@@ -108,6 +108,7 @@ def run_sweep(
     ``progress`` is a callable taking the number of designs just finished (e.g. a
     tqdm bar's ``update``), or None.
     """
+    chunk = check_integer("chunk", chunk, low=1)
     # Bound the work arrays: ~_STATE_ENTRIES state-matrix entries per chunk (a few hundred MB in all).
     chunk = max(1, min(chunk, _STATE_ENTRIES // (2 * plan.n_dof) ** 2))
     tasks = plan.tasks(chunk)
@@ -220,6 +221,7 @@ def sweep(
     -------
     SweepResult
     """
+    chunk = check_integer("chunk", chunk, low=1)
     axes = [parse_grid(a) if isinstance(a, str) else a for a in axes]
     plan = plan_sweep(vehicle, axes, bars, model, damped=damped, n_modes=n_modes)
     return run_sweep(plan, chunk=chunk, scheduler=scheduler, progress=progress, workers=workers)
