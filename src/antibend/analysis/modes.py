@@ -83,8 +83,11 @@ def natural_modes(system: System) -> Modes:
         s_kept, s = s, s[order]
         fd = np.abs(s.imag)
         mag = np.abs(s)
+        # A pole is a rigid body's (no damping ratio) only if it is small against the undamped
+        # spectrum: against the largest pole, a fine mesh's overdamped element modes (|s| ~ 1e10)
+        # would take every low mode for one.
         with np.errstate(invalid="ignore", divide="ignore"):
-            zeta = np.where(mag > 1e-9 * max(1.0, mag.max()), -s.real / mag, np.nan)
+            zeta = np.where(mag > 1e-9 * max(1.0, omega.max()), -s.real / mag, np.nan)
         # An overdamped mode has two real poles with s1 s2 = w^2, s1 + s2 = -2 zeta w: pair the
         # one assigned above with the best-matching unassigned real pole.
         spare = [j for j in np.flatnonzero(s_kept.imag == 0) if j not in set(cols)]

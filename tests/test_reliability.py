@@ -1,0 +1,601 @@
+"""Nothing wrong, nothing lost: every input and fault a user can throw at the package.
+
+Ranges and cross-checks of the parameters, validation of every option and library
+argument, memory limits checked before allocating, outputs that are never damaged
+(devices, read-only files, links, a path given twice, full disks, file-size limits,
+signals), and a property-based run of the CLI over every key and option.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import errno
+import io
+import json
+import math
+import os
+import resource
+import signal
+import stat
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from antibend.analysis.frf import frequency_response
+from antibend.analysis.modes import natural_modes
+from antibend.analysis.peaks import response_peaks
+from antibend.cli import main
+from antibend.model.arrangements import MAX_MODES, build_system
+from antibend.output import files
+from antibend.output.files import TMP_PREFIX, OutputError, atomic_write, check_output_file, staged_folder
+from antibend.parameters import (
+    CrossCheckError,
+    ParameterError,
+    check_integer,
+    check_number,
+    load_vehicle,
+    memory_limit,
+    parameter_keys,
+    reference_vehicle,
+    sections,
+    update_vehicle,
+)
+from antibend.parameters.resources import MEMORY_ENV
+from antibend.ride.comfort import comfort_scale, weighted_rms
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def one_line_error(code, err, *words):
+    """Exit 2, one line on stderr naming ``words``, no traceback."""
+    assert code == 2, err
+    assert err.count("\n") == 1 and err.startswith("antibend"), err
+    assert "Traceback" not in err
+    for w in words:
+        assert w in err, (w, err)
+
+
+def _meta(key):
+    section, name = key.split(".")
+    return {f.name: f.metadata for f in dataclasses.fields(sections()[section])}[name]
+
+
+def _temporaries(folder):
+    return sorted(p.name for p in folder.iterdir() if p.name.startswith(TMP_PREFIX))
+
+
+# 1. Ranges and cross-checks ----------------------------------------------------------------
+
+
+@pytest.mark.parametrize("key", list(parameter_keys()))
+def test_every_key_has_a_documented_range_that_is_enforced(key, capsys):
+    meta = _meta(key)
+    assert meta["unit"] and meta["doc"] and meta["low"] is not None
+    code, out, _ = run(capsys, "params")
+    line = next(line for line in out.splitlines() if line.startswith(key + " "))
+    assert f"allowed: {meta['check']}" in line
+    below = meta["low"] - max(1.0, abs(meta["low"]))
+    with pytest.raises(ParameterError) as err:
+        update_vehicle(reference_vehicle(), {key: below})
+    assert err.value.key == key
+    if meta["high"] is not None:
+        with pytest.raises(ParameterError) as err:
+            update_vehicle(reference_vehicle(), {key: 2 * meta["high"]})
+        assert err.value.key == key
+    for bad in (math.nan, True, "1", -math.inf):
+        with pytest.raises(ParameterError) as err:
+            update_vehicle(reference_vehicle(), {key: bad})
+        assert err.value.key == key
+
+
+def test_numpy_scalars_are_accepted_and_bools_refused():
+    v = update_vehicle(reference_vehicle(), {"carbody.mass": np.float32(30_000), "bars.length": np.int64(5)})
+    assert v.carbody.mass == 30_000 and v.bars.length == 5.0 and isinstance(v.bars.length, float)
+    assert build_system(v, "beam", "modal", modes=np.int64(3)).n_dof == build_system(v, "beam", "modal", modes=3).n_dof
+    for bad in (True, np.bool_(True), 2.5, "3", None):
+        with pytest.raises(ParameterError, match="modes"):
+            build_system(v, "beam", "modal", modes=bad)
+    assert check_number("x", np.float64(2.0), low=0) == 2.0
+    assert check_integer("n", np.int32(7), low=1) == 7
+
+
+@pytest.mark.parametrize(
+    ("changes", "blamed"),
+    [
+        ({"carbody.length": 10.0}, "carbody.length"),  # leaves the suspension groups off the carbody
+        ({"carbody.length": 5.0}, "carbody.length"),
+        ({"suspension.position_1": 30.0}, "suspension.position_1"),
+        ({"bars.length": 26.4}, "bars.length"),
+        ({"bars.centre_position": 1.0}, "bars.centre_position"),
+    ],
+)
+def test_cross_checks_name_the_key_that_was_changed(changes, blamed):
+    with pytest.raises(CrossCheckError) as err:
+        update_vehicle(reference_vehicle(), changes)
+    assert err.value.key == blamed
+
+
+def test_tiny_carbody_length_names_the_carbody_length(capsys):
+    code, _, err = run(capsys, "modes", "--set", "carbody.length=1e-300")
+    one_line_error(code, err, "carbody.length")
+    assert "suspension" not in err
+
+
+def test_suspension_at_the_carbody_end_is_allowed_and_coincident_groups_are_refused():
+    # The range of a position is 0 <= x <= l_c, the same as the cross-check.
+    v = update_vehicle(reference_vehicle(), {"suspension.position_1": 0.0, "suspension.position_2": 26.4})
+    modes = natural_modes(build_system(v))
+    assert np.all(modes.natural_frequency_hz > 0) and np.all(modes.damping_ratio >= 0)
+    with pytest.raises(CrossCheckError) as err:
+        update_vehicle(reference_vehicle(), {"suspension.position_1": 3.7})
+    assert err.value.key == "suspension.position_1" and "suspension.position_2" in err.value.keys
+
+
+@pytest.mark.parametrize("fidelity", ["paper", "modal", "fe"])
+@pytest.mark.parametrize("changes", [{"bars.length": 26.3999}, {"bars.centre_position": 2.74}])
+def test_bars_at_the_carbody_ends_give_resolved_modes_at_every_fidelity(fidelity, changes):
+    v = update_vehicle(reference_vehicle(), changes)
+    modes = natural_modes(build_system(v, "beam", fidelity, modes=4))
+    assert np.all(modes.natural_frequency_hz > 0.1)
+    # Kelvin–Voigt material damping grows with frequency: a mesh's highest modes are overdamped.
+    assert np.all(modes.damping_ratio >= 0)
+    assert "carbody bending" in modes.label
+
+
+def test_finite_elements_are_continuous_as_a_support_reaches_the_carbody_end():
+    # Supports 0.05 mm from the ends (a connection inside an element) against supports on the
+    # end nodes (l = l_c (1 - 1e-10)): the geometry differs by 5e-5 m in 26.4 m, so the natural
+    # frequencies may differ by about that relative amount (sensitivity of order one), not more.
+    near = update_vehicle(reference_vehicle(), {"bars.length": 26.3999})
+    at = update_vehicle(reference_vehicle(), {"bars.length": 26.4 * (1 - 1e-10)})
+    f_near = natural_modes(build_system(near, "beam", "fe")).natural_frequency_hz
+    f_at = natural_modes(build_system(at, "beam", "fe")).natural_frequency_hz
+    np.testing.assert_allclose(f_near[:10], f_at[:10], rtol=1e-4)
+
+
+def test_toml_errors_name_the_section_and_survive_huge_integers(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("carbody = 5\n")
+    with pytest.raises(ParameterError) as err:
+        load_vehicle(bad)
+    assert "must be a table [carbody]" in str(err.value)
+    bad.write_text("[carbody]\nmass = " + "9" * 400 + "\n")
+    with pytest.raises(ParameterError) as err:
+        load_vehicle(bad)
+    assert err.value.key == "carbody.mass"
+
+
+# 2. Options and library arguments ----------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("args", "flag"),
+    [
+        (["--excitation", "nan,1"], "--excitation"),
+        (["--excitation", "inf,0"], "--excitation"),
+        (["--excitation", "0,0"], "--excitation"),
+        (["--f-max", "1e308"], "--f-max"),
+        (["--f-min", "nan"], "--f-min"),
+        (["--n", "1"], "--n"),
+        (["--n", "abc"], "--n"),
+        (["--point", "carbody centr"], "did you mean 'carbody centre'"),
+        (["--point", "carbody:nan"], "--point"),
+        (["--modes", "0"], "--modes"),
+        (["--modes", "2.5"], "--modes"),
+        (["--elements", "-3"], "--elements"),
+    ],
+)
+def test_frf_options_are_validated_before_anything_is_written(capsys, tmp_path, args, flag):
+    out = tmp_path / "h.csv"
+    code, _, err = run(capsys, "frf", *args, "--out", str(out))
+    one_line_error(code, err, flag)
+    assert not out.exists()
+
+
+def test_library_arguments_raise_parameter_errors_naming_them():
+    system = build_system(reference_vehicle())
+    for f in ([math.nan], [-1.0], [], [1e308], "abc", [[1.0, 2.0]]):
+        with pytest.raises(ParameterError) as err:
+            frequency_response(system, f)
+        assert err.value.key == "frequency_hz"
+    with pytest.raises(ParameterError, match="excitation"):
+        frequency_response(system, [1.0], excitation=[math.nan, 1.0])
+    with pytest.raises(ParameterError, match="did you mean 'carbody centre'"):
+        frequency_response(system, [1.0], points=["carbody centr"])
+    with pytest.raises(ParameterError) as err:
+        response_peaks(system, quantity="velocity")
+    assert err.value.key == "quantity"
+    with pytest.raises(ParameterError) as err:
+        response_peaks(system, f_min=math.nan)
+    assert err.value.key == "f_min"
+    for bad in (math.nan, -1.0, "low", True):
+        with pytest.raises(ParameterError) as err:
+            comfort_scale(bad)
+        assert err.value.key == "n_mv"
+    f = np.linspace(0.5, 80, 50)
+    with pytest.raises(ParameterError, match="psd"):
+        weighted_rms(f, -np.ones(50), "wb-en12299")
+    with pytest.raises(ParameterError, match="psd"):
+        weighted_rms(f, np.full(50, np.nan), "wb-en12299")
+
+
+def test_sweep_chunk_must_be_a_whole_number():
+    from antibend.analysis.sweep import sweep
+
+    for bad in (0, -1, 2.5, True):
+        with pytest.raises(ParameterError) as err:
+            sweep(reference_vehicle(), ["fastening.vertical_stiffness=1e8:1e9:2"], chunk=bad)
+        assert err.value.key == "chunk"
+
+
+def test_seed_and_duration_are_checked(capsys, tmp_path):
+    common = ["comfort", "--speeds", "100", "--track", "ore-low", "--out", str(tmp_path / "c")]
+    for args, flag in ((["--seed", "-1"], "--seed"), (["--time-domain", "--duration", "nan"], "--duration")):
+        code, _, err = run(capsys, *common, *args)
+        one_line_error(code, err, flag)
+    assert not (tmp_path / "c").exists()
+
+
+def test_an_impossible_speed_fails_before_anything_is_written(capsys, tmp_path):
+    out = tmp_path / "c"
+    code, _, err = run(capsys, "comfort", "--speeds", "100,1e300", "--track", "ore-low", "--out", str(out))
+    one_line_error(code, err, "--speeds")
+    assert list(tmp_path.iterdir()) == []
+
+
+# 3. Memory limits --------------------------------------------------------------------------
+
+
+def test_memory_limit_reads_the_environment(monkeypatch):
+    monkeypatch.setenv(MEMORY_ENV, "8G")
+    assert memory_limit() == 8 * 2**30
+    monkeypatch.setenv(MEMORY_ENV, "1.5M")
+    assert memory_limit() == int(1.5 * 2**20)
+    monkeypatch.setenv(MEMORY_ENV, "lots")
+    with pytest.raises(ParameterError, match=MEMORY_ENV):
+        memory_limit()
+    monkeypatch.delenv(MEMORY_ENV)
+    assert memory_limit() > 0
+
+
+@pytest.mark.parametrize(
+    ("argv", "flag"),
+    [
+        (["sweep", "--grid", "bars.diameter=0.1:0.2:100000", "--grid", "bars.length=4:5:100000"], "--grid"),
+        (["modes", "--fidelity", "fe", "--elements", "100000"], "--elements"),
+        (["frf", "--n", "1e9"], "--n"),
+        (["comfort", "--speeds", "100", "--track", "ore-low", "--time-domain", "--duration", "1e9"], "--duration"),
+    ],
+)
+def test_oversized_work_is_refused_in_one_line_naming_the_option_and_the_limit(capsys, tmp_path, argv, flag):
+    out = tmp_path / ("s.nc" if argv[0] == "sweep" else "out.csv" if argv[0] == "frf" else "c")
+    code, _, err = run(capsys, *argv, *([] if argv[0] == "modes" else ["--out", str(out)]))
+    one_line_error(code, err, flag, "would need about", "more than the limit", MEMORY_ENV)
+    assert not out.exists()
+
+
+def test_the_limit_can_be_lowered(capsys, tmp_path, monkeypatch):
+    monkeypatch.setenv(MEMORY_ENV, "1M")
+    code, _, err = run(capsys, "frf", "--n", "100000", "--out", str(tmp_path / "h.csv"))
+    one_line_error(code, err, "--n", "1 MiB")
+
+
+def test_too_many_modes_are_refused(capsys):
+    code, _, err = run(capsys, "modes", "--fidelity", "modal", "--modes", "100000")
+    one_line_error(code, err, "--modes", str(MAX_MODES))
+
+
+# 4. Outputs never damaged ------------------------------------------------------------------
+
+
+def _good(path, text="good\n"):
+    path.write_text(text)
+    return path
+
+
+def test_a_device_a_folder_and_a_path_given_twice_are_refused(capsys, tmp_path):
+    code, _, err = run(capsys, "frf", "--out", os.devnull)
+    one_line_error(code, err, "--out", "regular file")
+    assert stat.S_ISCHR(os.stat(os.devnull).st_mode)
+    code, _, err = run(capsys, "frf", "--out", str(tmp_path))
+    one_line_error(code, err, "--out")
+    same = _good(tmp_path / "same.csv")
+    code, _, err = run(capsys, "frf", "--out", str(same), "--png", str(same))
+    one_line_error(code, err, "--png", "same file")
+    assert same.read_text() == "good\n"
+
+
+def test_a_read_only_file_is_respected(capsys, tmp_path):
+    target = _good(tmp_path / "h.csv")
+    target.chmod(0o444)
+    code, _, err = run(capsys, "frf", "--out", str(target))
+    one_line_error(code, err, "--out", "read-only")
+    assert target.read_text() == "good\n" and _temporaries(tmp_path) == []
+
+
+def test_a_link_is_followed_and_kept(tmp_path):
+    real = _good(tmp_path / "real.csv")
+    link = tmp_path / "link.csv"
+    link.symlink_to(real)
+    atomic_write(link, "new\n")
+    assert link.is_symlink() and real.read_text() == "new\n"
+    dangling = tmp_path / "dangling.csv"
+    dangling.symlink_to(tmp_path / "nowhere" / "x.csv")
+    with pytest.raises(ParameterError, match="does not exist"):
+        check_output_file(dangling)
+
+
+@pytest.mark.parametrize("code_", [errno.ENOSPC, errno.EFBIG, errno.EIO])
+def test_a_failing_write_is_one_line_and_leaves_the_previous_file(capsys, tmp_path, monkeypatch, code_):
+    target = _good(tmp_path / "h.csv")
+    real_fdopen = os.fdopen
+
+    class Failing(io.RawIOBase):
+        def __init__(self, fh):
+            self.fh = fh
+
+        def write(self, data):
+            self.fh.write(data[: len(data) // 2])  # half of it reaches the disk
+            raise OSError(code_, os.strerror(code_))
+
+        def close(self):
+            self.fh.close()
+
+    monkeypatch.setattr(files.os, "fdopen", lambda fd, *a, **k: Failing(real_fdopen(fd, *a, **k)))
+    code, _, err = run(capsys, "frf", "--n", "50", "--out", str(target))
+    one_line_error(code, err, "nothing was changed", os.strerror(code_))
+    assert target.read_text() == "good\n" and _temporaries(tmp_path) == []
+
+
+def test_a_failing_write_inside_a_staged_folder_keeps_the_previous_folder(tmp_path, monkeypatch):
+    out = tmp_path / "run"
+    out.mkdir()
+    _good(out / "a.csv")
+    monkeypatch.setattr(files.os, "fsync", lambda fd: (_ for _ in ()).throw(OSError(errno.ENOSPC, "No space")))
+    with pytest.raises(OutputError) as err, staged_folder(out) as stage:
+        atomic_write(stage / "a.csv", "new")
+    assert str(out) in str(err.value) and "previous folder is unchanged" in str(err.value)
+    assert (out / "a.csv").read_text() == "good\n" and _temporaries(tmp_path) == []
+
+
+def _antibend(*argv, **kwargs):
+    code = "import sys; from antibend.cli import main; sys.exit(main(sys.argv[1:]))"
+    return subprocess.Popen(
+        [sys.executable, "-c", code, *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kwargs
+    )
+
+
+def test_a_file_size_limit_is_one_line_and_leaves_the_previous_file(tmp_path):
+    target = _good(tmp_path / "h.csv")
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (20_000, resource.RLIM_INFINITY))
+
+    proc = _antibend("frf", "--n", "2000", "--out", str(target), preexec_fn=limit)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 2, err
+    assert err.count("\n") == 1 and "File too large" in err and "Traceback" not in err
+    assert target.read_text() == "good\n" and _temporaries(tmp_path) == []
+
+
+def test_sweep_into_a_read_only_folder_fails_before_the_sweep(capsys, tmp_path, monkeypatch):
+    import antibend.analysis.sweep as sweep_api
+
+    folder = tmp_path / "ro"
+    folder.mkdir()
+    folder.chmod(0o555)
+    monkeypatch.setattr(sweep_api, "plan_sweep", lambda *a, **k: pytest.fail("the sweep ran"))
+    try:
+        code, _, err = run(capsys, "sweep", "--grid", "bars.length=4:5:2", "--out", str(folder / "s.nc"), "--quiet")
+    finally:
+        folder.chmod(0o755)
+    one_line_error(code, err, "--out", "read-only")
+
+
+def _wait_for_temporary(folder, proc, deadline=120.0):
+    """Poll until ``proc`` has created one of its temporaries in ``folder``; True if seen."""
+    start = time.monotonic()
+    while time.monotonic() - start < deadline and proc.poll() is None:
+        if _temporaries(folder):
+            return True
+        time.sleep(0.0005)
+    return False
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGKILL])
+def test_a_signal_during_a_large_write_leaves_the_previous_output_intact(tmp_path, sig):
+    target = _good(tmp_path / "big.csv")
+    # ~30 MB of CSV: the write is long enough to be interrupted in the middle.
+    argv = ("frf", "--n", "300000", "--point", "carbody centre", "--point", "bars middle", "--out", str(target))
+    for _attempt in range(5):
+        proc = _antibend(*argv)
+        seen = _wait_for_temporary(tmp_path, proc)
+        if seen and proc.poll() is None:
+            proc.send_signal(sig)
+        _, err = proc.communicate(timeout=120)
+        if seen and proc.returncode != 0:
+            break
+        _good(target)  # it finished before the signal: try again
+    else:
+        pytest.skip("the write always finished before the signal could be sent")
+    assert "Traceback" not in err
+    assert target.read_text() == "good\n"
+    if sig != signal.SIGKILL:
+        assert _temporaries(tmp_path) == []
+    # A killed run leaves its temporary; the next run removes it.
+    proc = _antibend("frf", "--n", "20", "--out", str(target))
+    proc.communicate(timeout=120)
+    assert proc.returncode == 0 and _temporaries(tmp_path) == []
+    assert target.read_text().startswith("frequency_hz")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL])
+def test_a_signal_during_a_staged_run_leaves_the_previous_folder_intact(tmp_path, sig):
+    out = tmp_path / "c"
+    out.mkdir()
+    _good(out / "comfort.csv")
+    argv = ("comfort", "--speeds", "100", "--track", "ore-low", "--bars", "none", "--out", str(out))
+    proc = _antibend(*argv)
+    seen = _wait_for_temporary(tmp_path, proc)
+    if not seen:
+        pytest.skip("the run finished before its staged folder was seen")
+    proc.send_signal(sig)
+    proc.communicate(timeout=120)
+    assert sorted(p.name for p in out.iterdir()) == ["comfort.csv"]
+    assert (out / "comfort.csv").read_text() == "good\n"
+    if sig != signal.SIGKILL:
+        assert _temporaries(tmp_path) == []
+    proc = _antibend(*argv)
+    proc.communicate(timeout=300)
+    assert proc.returncode == 0 and _temporaries(tmp_path) == []
+    assert "report.md" in {p.name for p in out.iterdir()}
+
+
+# 5. Property-based run over every key and option --------------------------------------------
+
+_KEYS = list(parameter_keys())
+
+
+def _in_range(key):
+    meta = _meta(key)
+    low = meta["low"] if meta["low"] > 0 else 1e-6 * (meta["high"] or 1.0)
+    high = meta["high"] or 1e6 * low
+    return st.floats(0, 1).map(lambda u: low * (high / low) ** u)
+
+
+_NASTY = st.sampled_from(["1e308", "-1e308", "1e-300", "0", "-1", "nan", "inf", "-inf", "abc", "", " "])
+
+
+@st.composite
+def _override(draw):
+    key = draw(st.sampled_from(_KEYS))
+    value = draw(st.one_of(_in_range(key).map(repr), _NASTY))
+    return f"{key}={value}"
+
+
+def _finite_json(doc):
+    if isinstance(doc, float):
+        return math.isfinite(doc)
+    if isinstance(doc, dict):
+        return all(_finite_json(v) for v in doc.values())
+    if isinstance(doc, list):
+        return all(_finite_json(v) for v in doc)
+    return True
+
+
+def _outcome(capsys, argv):
+    """Exit 0 or exit 2 with one line and no traceback; anything else fails."""
+    try:
+        code = main(argv)
+    except BaseException as err:  # noqa: BLE001 (what escapes is the failure being looked for)
+        pytest.fail(f"{argv}: {type(err).__name__}: {err}")
+    out, err = capsys.readouterr()
+    assert code in (0, 2), (argv, code, err)
+    if code == 2:
+        assert err.count("\n") == 1 and "Traceback" not in err, (argv, err)
+    return code, out
+
+
+@pytest.mark.slow
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(override=_override(), fidelity=st.sampled_from(["paper", "modal", "fe"]), bars=st.sampled_from(["none", "beam"]))
+def test_every_key_gives_finite_modes_or_one_line(capsys, override, fidelity, bars):
+    argv = ["modes", "--json", "--fidelity", fidelity, "--modes", "3", "--bars", bars, "--set", override]
+    code, out = _outcome(capsys, argv)
+    if code == 0:
+        doc = json.loads(out)
+        assert _finite_json(doc), (argv, out)
+        for m in doc["modes"]:
+            assert m["natural_frequency_hz"] >= 0, (argv, m)
+            assert m["damping_ratio"] is None or m["damping_ratio"] >= 0, (argv, m)
+            if m["damping_ratio"] is None:  # an undamped rigid body: no stiffness
+                assert m["natural_frequency_hz"] == 0, (argv, m)
+
+
+_FRF_OPTIONS = {
+    "--f-min": st.one_of(st.floats(0.01, 10).map(repr), _NASTY),
+    "--f-max": st.one_of(st.floats(10, 1e5).map(repr), _NASTY),
+    "--n": st.one_of(st.integers(2, 300).map(str), _NASTY),
+    "--excitation": st.one_of(
+        st.sampled_from(["symmetric", "antisymmetric", "1,0", "0,1j", "nan,1", "1", "symetric"]), _NASTY
+    ),
+    "--point": st.one_of(
+        st.sampled_from(["carbody centre", "bars middle", "carbody:0", "carbody:26.4", "bars:2.64", "carbody:30"]),
+        _NASTY,
+    ),
+    "--spacing": st.sampled_from(["log", "linear", "lin", ""]),
+    "--quantity": st.sampled_from(["displacement", "acceleration", "velocity"]),
+    "--modes": st.one_of(st.integers(1, 8).map(str), _NASTY),
+    "--elements": st.one_of(st.integers(2, 60).map(str), _NASTY),
+    "--fidelity": st.sampled_from(["paper", "modal", "fe", "exact"]),
+    "--bars": st.sampled_from(["none", "spring", "beam", "rods"]),
+    "--set": _override(),
+}
+
+
+@pytest.mark.slow
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(options=st.dictionaries(st.sampled_from(list(_FRF_OPTIONS)), st.none(), min_size=1, max_size=3), data=st.data())
+def test_every_frf_option_gives_a_finite_csv_or_one_line(capsys, tmp_path_factory, options, data):
+    folder = tmp_path_factory.mktemp("frf")
+    out = folder / "h.csv"
+    argv = ["frf", "--out", str(out), "--n", "40"]
+    for flag in options:
+        argv += [flag, data.draw(_FRF_OPTIONS[flag], label=flag)]
+    code, _ = _outcome(capsys, argv)
+    if code == 0:
+        with open(out, newline="") as fh:
+            rows = list(csv.reader(fh))
+        values = [float(x) for row in rows[1:] for x in row[1:]]
+        assert values and all(math.isfinite(x) for x in values), argv
+    else:
+        assert not out.exists()
+    assert _temporaries(folder) == []
+
+
+_COMFORT_OPTIONS = {
+    "--speeds": st.one_of(
+        st.sampled_from(["80,160", "100:200:3", "0", "100,100", "5:1:2", "1e300", "80:90:0"]), _NASTY
+    ),
+    "--track": st.sampled_from(["ore-low", "ore-high", "fra6", "fra9", "ore"]),
+    "--weighting": st.sampled_from(["wb-en12299", "wb-iso", "wd", "wb"]),
+    "--seed": st.one_of(st.integers(0, 2**40).map(str), _NASTY),
+    "--duration": st.one_of(st.floats(10, 20).map(repr), _NASTY),
+    "--set": _override(),
+}
+
+
+@pytest.mark.slow
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(options=st.dictionaries(st.sampled_from(list(_COMFORT_OPTIONS)), st.none(), max_size=2), data=st.data())
+def test_every_comfort_option_gives_finite_indices_or_one_line(capsys, tmp_path_factory, options, data):
+    folder = tmp_path_factory.mktemp("comfort")
+    out = folder / "c"
+    argv = ["comfort", "--bars", "none", "--out", str(out)]
+    values = {"--speeds": "120", "--track": "ore-low", **{f: data.draw(_COMFORT_OPTIONS[f], label=f) for f in options}}
+    for flag, value in values.items():
+        argv += [flag, value]
+    if "--duration" in options:
+        argv.append("--time-domain")
+    code, _ = _outcome(capsys, argv)
+    if code == 0:
+        with open(out / "comfort.csv", newline="") as fh:
+            rows = list(csv.DictReader(fh))
+        for row in rows:
+            for column in ("weighted_rms", "sperling_wz"):
+                assert math.isfinite(float(row[column])), (argv, row)
+    else:
+        assert not out.exists()
+    assert _temporaries(folder) == []
