@@ -31,7 +31,7 @@ from antibend.analysis.frf import frequency_response
 from antibend.analysis.modes import natural_modes
 from antibend.analysis.peaks import response_peaks
 from antibend.cli import main
-from antibend.model.arrangements import MAX_MODES, build_system
+from antibend.model.arrangements import FE_MAX_BENDING_STIFFNESS, MAX_MODES, build_system
 from antibend.output import files
 from antibend.output.files import TMP_PREFIX, OutputError, atomic_write, check_output_file, staged_folder
 from antibend.parameters import (
@@ -161,6 +161,19 @@ def test_finite_elements_are_continuous_as_a_support_reaches_the_carbody_end():
     f_near = natural_modes(build_system(near, "beam", "fe")).natural_frequency_hz
     f_at = natural_modes(build_system(at, "beam", "fe")).natural_frequency_hz
     np.testing.assert_allclose(f_near[:10], f_at[:10], rtol=1e-4)
+
+
+@pytest.mark.parametrize("bars", ["none", "beam"])
+def test_the_stiffest_carbody_meshed_has_resolved_poles_and_a_stiffer_one_is_refused(bars):
+    v = update_vehicle(reference_vehicle(), {"carbody.bending_stiffness": FE_MAX_BENDING_STIFFNESS})
+    modes = natural_modes(build_system(v, bars, "fe"))
+    assert np.all(modes.damping_ratio >= 0) and np.all(modes.natural_frequency_hz > 0)
+    stiffer = update_vehicle(reference_vehicle(), {"carbody.bending_stiffness": 3 * FE_MAX_BENDING_STIFFNESS})
+    with pytest.raises(ParameterError) as err:
+        build_system(stiffer, bars, "fe")
+    assert err.value.key == "carbody.bending_stiffness"
+    modes = natural_modes(build_system(stiffer, bars, "paper"))
+    assert np.all(modes.damping_ratio >= 0)
 
 
 def test_toml_errors_name_the_section_and_survive_huge_integers(tmp_path):

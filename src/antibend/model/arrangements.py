@@ -25,11 +25,12 @@ from typing import Literal
 from antibend.model.bodies import Body, FiniteElementBeam, ModalBeam, Point, PrescribedInputs
 from antibend.model.connectors import Connector, KelvinVoigt, LeverArmBar, RotationalSpring, Spring
 from antibend.model.system import System
-from antibend.parameters import Vehicle, check_choice, check_integer, check_memory
+from antibend.parameters import ParameterError, Vehicle, check_choice, check_integer, check_memory
 
 __all__ = [
     "BARS_VARIANTS",
     "DEFAULT_ELEMENTS",
+    "FE_MAX_BENDING_STIFFNESS",
     "FIDELITIES",
     "MAX_MODES",
     "Arrangement",
@@ -91,6 +92,10 @@ class Arrangement:
     label: str
 
 
+#: Stiffest carbody meshed at ``fidelity="fe"`` [N m²]: from about 3e15 N m² (a thousand times the
+#: reference vehicle's) the element modes' poles, up to ~1e8 Hz, leave the carbody bounce's pole
+#: unresolved (a spurious negative damping ratio); tests/test_reliability.py checks the bound.
+FE_MAX_BENDING_STIFFNESS = 1e15
 #: Most bending modes per beam at ``fidelity="modal"``: the free–free mode functions
 #: (cosh of up to (n + 1/2) pi) overflow double precision from about mode 220, and past
 #: 100 modes the modal model costs more than the finite elements it converges to.
@@ -170,6 +175,13 @@ def carbody_and_bars(
     """
     modes, elements = _check_model(bars, fidelity, modes, elements)
     cb, sus, br = vehicle.carbody, vehicle.suspension, vehicle.bars
+    if fidelity == "fe" and cb.bending_stiffness > FE_MAX_BENDING_STIFFNESS:
+        raise ParameterError(
+            "carbody.bending_stiffness",
+            cb.bending_stiffness,
+            f"must be at most {FE_MAX_BENDING_STIFFNESS:g} N m^2 at fidelity fe (a stiffer mesh's element modes "
+            "leave its lowest poles unresolved); fidelity paper and modal take the full range",
+        )
     l1, l2 = vehicle.support_positions
     element_size = cb.length / elements
     common = dict(fidelity=fidelity, modes=modes, element_size=element_size)

@@ -94,10 +94,11 @@ def check_memory(option: str, value, n_bytes: float, what: str) -> float:
     """
     limit = memory_limit()
     if not n_bytes <= limit:
+        source = f"from {MEMORY_ENV}" if os.environ.get(MEMORY_ENV, "").strip() else "available memory"
         raise ResourceLimit(
             option,
             value,
             f"{what} would need about {format_bytes(n_bytes)}, more than the limit of {format_bytes(limit)} "
-            f"(available memory; set {MEMORY_ENV} to change it)",
+            f"({source}; set {MEMORY_ENV} to change it)",
         )
     return float(n_bytes)
