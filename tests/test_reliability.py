@@ -259,6 +259,14 @@ def test_seed_and_duration_are_checked(capsys, tmp_path):
     assert not (tmp_path / "c").exists()
 
 
+def test_an_undamped_vehicle_on_a_random_track_is_refused_not_nan(capsys, tmp_path):
+    zero = [f"{k}=0" for k in ("suspension.vertical_damping", "bogie.axle_box_damping", "carbody.material_damping")]
+    argv = ["comfort", "--speeds", "120", "--track", "ore-low", "--bars", "none", "--out", str(tmp_path / "c")]
+    code, _, err = run(capsys, *argv, *[a for z in zero for a in ("--set", z)])
+    one_line_error(code, err, "no damping", "suspension.vertical_damping")
+    assert not (tmp_path / "c").exists()
+
+
 def test_an_impossible_speed_fails_before_anything_is_written(capsys, tmp_path):
     out = tmp_path / "c"
     code, _, err = run(capsys, "comfort", "--speeds", "100,1e300", "--track", "ore-low", "--out", str(out))
@@ -295,6 +303,21 @@ def test_oversized_work_is_refused_in_one_line_naming_the_option_and_the_limit(c
     code, _, err = run(capsys, *argv, *([] if argv[0] == "modes" else ["--out", str(out)]))
     one_line_error(code, err, flag, "would need about", "more than the limit", MEMORY_ENV)
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["modes", "--fidelity", "fe", "--elements", "9" * 400],
+        ["frf", "--n", "9" * 400, "--out", "h.csv"],
+        ["sweep", "--grid", "bars.length=4:5:" + "9" * 400, "--out", "s.nc"],
+    ],
+)
+def test_sizes_with_hundreds_of_digits_are_one_line(capsys, tmp_path, monkeypatch, argv):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run(capsys, *argv)
+    one_line_error(code, err, "more than the limit")
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_the_limit_can_be_lowered(capsys, tmp_path, monkeypatch):
@@ -610,5 +633,53 @@ def test_every_comfort_option_gives_finite_indices_or_one_line(capsys, tmp_path_
             for column in ("weighted_rms", "sperling_wz"):
                 assert math.isfinite(float(row[column])), (argv, row)
     else:
+        assert not out.exists()
+    assert _temporaries(folder) == []
+
+
+_SWEEP_OPTIONS = {
+    "--chunk": st.one_of(st.integers(1, 50).map(str), _NASTY),
+    "--n-modes": st.one_of(st.integers(1, 6).map(str), _NASTY),
+    "--bars": st.sampled_from(["none", "spring", "beam"]),
+    "--set": _override(),
+}
+_GRIDS = st.one_of(
+    st.sampled_from(
+        [
+            "fastening.vertical_stiffness=1e6:1e11:4:log",
+            "bars.length=4:6:3",
+            "carbody.mass=3e4:4e4:2",
+            "bars.length=4:60:3",
+            "carbody.mass=-1:1:2",
+            "fastening.vertical_stiffness=0:1e9:3:log",
+            "carbody.mas=1:2:2",
+            "bars.length=4:5:0",
+            "bars.length=nan:5:2",
+        ]
+    ),
+    _NASTY,
+)
+
+
+@pytest.mark.slow
+@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    grid=_GRIDS,
+    options=st.dictionaries(st.sampled_from(list(_SWEEP_OPTIONS)), st.none(), max_size=2),
+    suffix=st.sampled_from([".nc", ".csv", ".txt"]),
+    data=st.data(),
+)
+def test_every_sweep_option_gives_finite_frequencies_or_one_line(capsys, tmp_path_factory, grid, options, suffix, data):
+    folder = tmp_path_factory.mktemp("sweep")
+    out = folder / f"s{suffix}"
+    argv = ["sweep", "--quiet", "--grid", grid, "--out", str(out)]
+    for flag in options:
+        argv += [flag, data.draw(_SWEEP_OPTIONS[flag], label=flag)]
+    code, _ = _outcome(capsys, argv)
+    if code == 0 and suffix == ".csv":
+        with open(out, newline="") as fh:
+            rows = list(csv.DictReader(fh))
+        assert rows and all(math.isfinite(float(r["natural_frequency_hz"])) for r in rows), argv
+    elif code != 0:
         assert not out.exists()
     assert _temporaries(folder) == []

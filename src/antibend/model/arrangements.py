@@ -111,10 +111,10 @@ def model_bytes(fidelity: str, modes: int, elements: int | None, bars: str = "be
     """
     beams = 1 if bars == "none" else 2
     if fidelity == "fe":
-        n = 2.0 * ((DEFAULT_ELEMENTS if elements is None else elements) + 1) * beams
+        n = 2 * ((DEFAULT_ELEMENTS if elements is None else int(elements)) + 1) * beams
     else:
-        n = ((modes if fidelity == "modal" else 1) + 2.0) * beams
-    return 10 * 16 * (2 * n) ** 2
+        n = ((int(modes) if fidelity == "modal" else 1) + 2) * beams
+    return 10 * 16 * (2 * n) ** 2  # exact in Python ints, however large
 
 
 def check_model_size(fidelity: str, modes, elements, bars: str = "beam", keys=("modes", "elements")) -> tuple:

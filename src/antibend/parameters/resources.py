@@ -10,6 +10,7 @@ anything is allocated.  The limit is the memory the machine has available
 
 from __future__ import annotations
 
+import math
 import os
 import re
 
@@ -30,6 +31,10 @@ class ResourceLimit(ParameterError):
 
 def format_bytes(n: float) -> str:
     """``n`` bytes in binary units, e.g. ``'447 GiB'``."""
+    try:
+        n = float(n)
+    except OverflowError:  # an int with hundreds of digits
+        n = math.inf
     for unit in ("B", "KiB", "MiB", "GiB", "TiB", "PiB"):
         if abs(n) < 1024 or unit == "PiB":
             return f"{n:.3g} {unit}"
@@ -77,8 +82,8 @@ def check_memory(option: str, value, n_bytes: float, what: str) -> float:
         The CLI option or library argument that sets the size (named in the error).
     value : object
         Its value.
-    n_bytes : float
-        Estimated working memory [bytes] (a float: estimates may overflow an int64).
+    n_bytes : int or float
+        Estimated working memory [bytes] (a Python int may exceed any float).
     what : str
         What is allocated, e.g. ``"the sweep's result arrays"``.
 

@@ -122,6 +122,14 @@ def wheelset_transfer(system: System, frequency_hz=None, outputs=None) -> Wheels
         raise ParameterError(
             "system", system.name, "must be a full vehicle (antibend.model.vehicle.build_vehicle_system)"
         )
+    if not np.any(system.damping):
+        # Without damping the response to a random track is unbounded at every natural frequency.
+        raise ParameterError(
+            "suspension.vertical_damping",
+            0.0,
+            "the vehicle has no damping at all, so its random response is unbounded: give "
+            "suspension.vertical_damping, bogie.axle_box_damping or a material damping a value > 0",
+        )
     f = response_frequencies(system) if frequency_hz is None else np.asarray(frequency_hz, dtype=float)
     outputs = default_outputs(system) if outputs is None else tuple(outputs)
     values = np.empty((len(f), len(outputs), system.n_inputs), dtype=complex)

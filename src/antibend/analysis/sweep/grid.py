@@ -65,7 +65,7 @@ def parse_grid(text: str) -> GridAxis:
         raise ParameterError("--grid", text, "N must be a whole number >= 1") from None
     if n < 1:
         raise ParameterError("--grid", text, "N must be a whole number >= 1")
-    check_memory("--grid", text, 8.0 * n, "the grid axis")
+    check_memory("--grid", text, 8 * n, "the grid axis")
     if len(parts) == 4:
         if start <= 0 or stop <= 0:
             raise ParameterError("--grid", text, "a log grid needs START > 0 and STOP > 0")
