@@ -438,11 +438,11 @@ def test_sweep_into_a_read_only_folder_fails_before_the_sweep(capsys, tmp_path, 
     one_line_error(code, err, "--out", "read-only")
 
 
-def _wait_for_temporary(folder, proc, deadline=120.0):
-    """Poll until ``proc`` has created one of its temporaries in ``folder``; True if seen."""
+def _wait_for_temporary(folder, proc, name, deadline=120.0):
+    """Poll until ``proc`` has created the temporary of output ``name`` in ``folder``; True if seen."""
     start = time.monotonic()
     while time.monotonic() - start < deadline and proc.poll() is None:
-        if _temporaries(folder):
+        if any(p.startswith(f"{TMP_PREFIX}{name}.") for p in _temporaries(folder)):
             return True
         time.sleep(0.0005)
     return False
@@ -456,7 +456,7 @@ def test_a_signal_during_a_large_write_leaves_the_previous_output_intact(tmp_pat
     argv = ("frf", "--n", "300000", "--point", "carbody centre", "--point", "bars middle", "--out", str(target))
     for _attempt in range(5):
         proc = _antibend(*argv)
-        seen = _wait_for_temporary(tmp_path, proc)
+        seen = _wait_for_temporary(tmp_path, proc, "big.csv")
         if seen and proc.poll() is None:
             proc.send_signal(sig)
         _, err = proc.communicate(timeout=120)
@@ -484,7 +484,7 @@ def test_a_signal_during_a_staged_run_leaves_the_previous_folder_intact(tmp_path
     _good(out / "comfort.csv")
     argv = ("comfort", "--speeds", "100", "--track", "ore-low", "--bars", "none", "--out", str(out))
     proc = _antibend(*argv)
-    seen = _wait_for_temporary(tmp_path, proc)
+    seen = _wait_for_temporary(tmp_path, proc, "c")
     if not seen:
         pytest.skip("the run finished before its staged folder was seen")
     proc.send_signal(sig)

@@ -83,11 +83,13 @@ def natural_modes(system: System) -> Modes:
         s_kept, s = s, s[order]
         fd = np.abs(s.imag)
         mag = np.abs(s)
-        # A pole is a rigid body's (no damping ratio) only if it is small against the undamped
-        # spectrum: against the largest pole, a fine mesh's overdamped element modes (|s| ~ 1e10)
-        # would take every low mode for one.
+        # A rigid body's pole (no damping ratio) is small against the largest pole AND its undamped
+        # frequency is rounding against the highest (eigh resolves omega^2 to ~eps omega_max^2, so
+        # rigid modes come out below ~1e-8 omega_max): with the first test alone, a mesh's overdamped
+        # element modes (|s| up to ~1e10) would take every low mode for a rigid one.
         with np.errstate(invalid="ignore", divide="ignore"):
-            zeta = np.where(mag > 1e-9 * max(1.0, omega.max()), -s.real / mag, np.nan)
+            rigid = (mag <= 1e-9 * max(1.0, mag.max())) & (omega <= 1e-8 * max(1.0, omega.max()))
+            zeta = np.where(~rigid, -s.real / mag, np.nan)
         # An overdamped mode has two real poles with s1 s2 = w^2, s1 + s2 = -2 zeta w: pair the
         # one assigned above with the best-matching unassigned real pole.
         spare = [j for j in np.flatnonzero(s_kept.imag == 0) if j not in set(cols)]

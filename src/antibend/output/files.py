@@ -16,6 +16,7 @@ import errno
 import os
 import shutil
 import tempfile
+import time
 from pathlib import Path
 
 from antibend.parameters import ParameterError, Vehicle
@@ -192,8 +193,17 @@ def save_vehicle(vehicle: Vehicle, path) -> Path:
     return atomic_write(path, text)
 
 
+#: A write probe older than this was left by a killed run [s] (a live probe lasts microseconds).
+_STALE_PROBE_S = 60.0
+
+
 def _remove_stale(parent: Path, name: str) -> None:
-    """Remove the temporary files and folders that an earlier, killed run left for ``name``."""
+    """Remove the temporary files and folders that an earlier, killed run left for ``name`` (and old probes)."""
+    now = time.time()
+    for probe in parent.glob(f"{TMP_PREFIX}probe.*"):
+        with contextlib.suppress(OSError):
+            if now - probe.lstat().st_mtime > _STALE_PROBE_S:
+                probe.unlink()
     for stale in parent.glob(f"{TMP_PREFIX}{name}.*"):
         if stale.is_dir() and not stale.is_symlink():
             shutil.rmtree(stale, ignore_errors=True)
