@@ -152,6 +152,7 @@ def test_bars_at_the_carbody_ends_give_resolved_modes_at_every_fidelity(fidelity
     assert "carbody bending" in modes.label
 
 
+@pytest.mark.slow
 def test_finite_elements_are_continuous_as_a_support_reaches_the_carbody_end():
     # Supports 0.05 mm from the ends (a connection inside an element) against supports on the
     # end nodes (l = l_c (1 - 1e-10)): the geometry differs by 5e-5 m in 26.4 m, so the natural
