@@ -252,6 +252,18 @@ def test_sweep_chunk_must_be_a_whole_number():
         assert err.value.key == "chunk"
 
 
+def test_a_profile_seed_is_a_whole_number_from_zero():
+    from antibend.ride.track import get_track, random_profile
+
+    track = get_track("ore-low")
+    for bad in (-1, 1.5, "7", True, math.nan):
+        with pytest.raises(ParameterError) as err:
+            random_profile(track, 100.0, 0.25, (1.0, 50.0), bad)
+        assert err.value.key == "seed"
+    same = [random_profile(track, 100.0, 0.25, (1.0, 50.0), s).elevation() for s in (np.int64(3), 3)]
+    np.testing.assert_array_equal(*same)
+
+
 def test_seed_and_duration_are_checked(capsys, tmp_path):
     common = ["comfort", "--speeds", "100", "--track", "ore-low", "--out", str(tmp_path / "c")]
     for args, flag in ((["--seed", "-1"], "--seed"), (["--time-domain", "--duration", "nan"], "--duration")):

@@ -36,7 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from antibend.parameters import ParameterError, check_choice, check_positive
+from antibend.parameters import ParameterError, check_choice, check_positive, check_seed
 
 __all__ = ["TRACKS", "TrackProfile", "TrackSpectrum", "get_track", "random_profile"]
 
@@ -261,6 +261,8 @@ def random_profile(
         )
     if amplitudes not in ("fixed", "rayleigh"):
         raise ParameterError("amplitudes", amplitudes, "must be fixed or rayleigh")
+    if seed is not None and not isinstance(seed, np.random.Generator):
+        seed = check_seed("seed", seed)
     rng = np.random.default_rng(seed)
     n = int(math.ceil(length / spacing - 1e-9))
     period = n * spacing
