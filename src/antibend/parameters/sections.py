@@ -6,8 +6,9 @@ the dataclass is built, and raises :class:`ParameterError` naming the key
 (``section.field``), the value and what is allowed.
 
 The sections and their symbols follow Apostol, Mazilu & Dumitriu, *Study on the
-dynamic response of the carbody–anti-bending bars system* (see
-``shared/spec/model.md`` §2 for the corrected model).
+dynamic response of the carbody–anti-bending bars system*, Technologies 13(1), 31
+(2025), §2.  The ranges, the cross-checks and why they are what they are:
+docs/reliability.md.
 """
 
 from __future__ import annotations
