@@ -208,7 +208,7 @@ BASE = ["design", "--track", "ore-low", "--speeds", "80:200:7", "--fidelity", "p
     [
         (["--vary", "bars.lenght=4:9"], "--vary", "bars.length"),
         (["--vary", "bars.length=9:4"], "--vary", "LOW < HIGH"),
-        (["--vary", "bars.diameter=-0.1:0.2"], "--vary", "> 0"),
+        (["--vary", "bars.diameter=-0.1:0.2"], "--vary", "from 0.005 to 2"),
         (["--vary", "bars.length=4:40"], "--vary", "not allowed"),
         (["--vary", "bars.length=4:9", "--vary", "bars.length=5:6"], "--vary", "once"),
         (["--vary", "bars.length=4:9", "--objective", "comfrt"], "--objective", "comfort"),

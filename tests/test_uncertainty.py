@@ -126,9 +126,10 @@ def test_distribution_maps_unit_samples_by_its_ppf(text, frozen):
     "text, needle",
     [
         ("carbody.mass=normal:34000:-10", "SD > 0"),
-        ("carbody.mass=normal:34000:10000", "must be > 0"),  # MEAN − 6 SD < 0
-        ("carbody.mass=uniform:-1:5", "must be > 0"),
-        ("carbody.material_damping=uniform:-1e-4:5e-4", "must be >= 0"),
+        ("carbody.mass=normal:34000:10000", "must be a finite number from 100 to 1e+07"),  # MEAN − 6 SD < 0
+        ("carbody.mass=uniform:-1:5", "must be a finite number from 100 to 1e+07"),
+        ("carbody.mass=uniform:3e4:2e7", "must be a finite number from 100 to 1e+07"),
+        ("carbody.material_damping=uniform:-1e-4:5e-4", "must be a finite number from 0 to 0.1"),
         ("carbody.mass=uniform:5:1", "LOW < HIGH"),
         ("carbody.mass=uniforn:1:2", "did you mean uniform"),
         ("carbody.mass=gaussian:1:2", "must be one of normal"),
@@ -365,7 +366,7 @@ def test_cli_comfort_names_track_and_weighting(tmp_path, capsys):
     "extra, needle",
     [
         (["--dist", "carbody.mass=normal:34000:-1"], "SD > 0"),
-        (["--dist", "bars.length=uniform:-1:6"], "must be > 0"),
+        (["--dist", "bars.length=uniform:-1:6"], "must be a finite number from 0.1 to 100"),
         (["--dist", "bars.length=weibull:1:2"], "must be one of"),
         (["--dist", "carbody.mass=uniform:3e4:4e4"], "one distribution only"),
         (["--samples", "100"], "power of 2"),

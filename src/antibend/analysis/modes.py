@@ -209,14 +209,30 @@ def pair_poles(lam: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, 
     return s, partner, choice
 
 
-def damping_ratios(s: np.ndarray, partner: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def damping_ratios(s: np.ndarray, partner: np.ndarray, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Damped angular frequencies ``|Im s|`` [rad/s] and damping ratios [-] of paired poles (B, n).
 
-    ``ζ = -Re s/|s|``; for an overdamped mode ``ζ = -(s₁ + s₂)/(2√(s₁s₂))``; NaN at a pole at zero.
+    Parameters
+    ----------
+    s : ndarray
+        Paired poles (B, n) [rad/s].
+    partner : ndarray
+        The real partner pole of an overdamped mode, NaN otherwise (B, n) [rad/s].
+    omega : ndarray
+        Undamped angular frequencies of the same modes (B, n) [rad/s].
+
+    ``ζ = -Re s/|s|``; for an overdamped mode ``ζ = -(s₁ + s₂)/(2√(s₁s₂))``; NaN for a rigid
+    body: its pole is small against the largest pole AND its undamped frequency is rounding
+    against the highest (eigh resolves ω² to ~eps ω_max², so rigid modes come out below
+    ~1e-8 ω_max) — with the first test alone, a fine mesh's overdamped element modes
+    (|s| up to ~1e10) would make every low mode look rigid.
     """
     mag = np.abs(s)
     with np.errstate(invalid="ignore", divide="ignore"):
-        zeta = np.where(mag > 1e-9 * np.maximum(1.0, mag.max(axis=1, keepdims=True)), -s.real / mag, np.nan)
+        rigid = (mag <= 1e-9 * np.maximum(1.0, mag.max(axis=1, keepdims=True))) & (
+            omega <= 1e-8 * np.maximum(1.0, omega.max(axis=1, keepdims=True))
+        )
+        zeta = np.where(~rigid, -s.real / mag, np.nan)
         over = np.isfinite(partner) & (s.real * partner > 0)
         zeta = np.where(over, -(s.real + partner) / (2 * np.sqrt(np.abs(s.real * partner))), zeta)
     return np.abs(s.imag), zeta
@@ -259,7 +275,7 @@ def natural_modes(system: System, *, threshold: float = MIXED_THRESHOLD) -> Mode
     else:
         lam, v, _ = damped_poles(omega, np.swapaxes(phi, -1, -2) @ c @ phi)
         s, partner, _ = pair_poles(lam, v)
-        fd, zeta = damping_ratios(s, partner)
+        fd, zeta = damping_ratios(s, partner, omega)
     chars = characters(system)
     shares = energy_shares(chars.projector @ phi[0])
     kind = classify(shares, threshold)

@@ -121,22 +121,42 @@ class Distribution:
         """Values for unit samples ``unit`` in (0, 1) by the percent-point function [unit of key]."""
         return self.frozen.ppf(unit)
 
-    def check_range(self, allowed: str, option: str = "--dist") -> None:
-        """Raise ParameterError (``option``) if the distribution can produce a value outside ``allowed``.
+    def highest(self) -> float:
+        """The largest value the distribution produces (``MEAN + 6 SD`` for a normal one; the
+        ``1 − 1e-9`` quantile, where sampling clips, for a lognormal one) [unit of key]."""
+        p = self.parameters
+        if self.kind == "normal":
+            return p[0] + NORMAL_TAIL_SD * p[1]
+        if self.kind == "lognormal":
+            return float(self.frozen.ppf(1.0 - 1e-9))
+        return p[-1]
 
-        ``allowed`` is a key's range text from :func:`antibend.parameters.parameter_keys`.
+    def check_range(self, entry: dict, option: str = "--dist") -> None:
+        """Raise ParameterError (``option``) if the distribution can produce a value outside the key's range.
+
+        Parameters
+        ----------
+        entry : dict
+            The key's entry of :func:`antibend.parameters.parameter_keys` (``low``, ``high``,
+            ``low_open``, ``allowed``).
+        option : str
+            Name of the argument, for the error message.
         """
-        low = self.lowest()
-        positive, nonnegative = "> 0" in allowed, ">= 0" in allowed
+        low, high, low_open = entry["low"], entry["high"], entry["low_open"]
+        lowest, highest = self.lowest(), self.highest()
         # A lognormal never reaches its lower bound 0; the other kinds reach theirs.
-        bad = (positive and not (low > 0 or (self.kind == "lognormal" and low >= 0))) or (nonnegative and low < 0)
-        if bad:
-            bound = "> 0" if positive else ">= 0"
+        too_low = low is not None and (lowest < low or (low_open and lowest == low and self.kind != "lognormal"))
+        too_high = high is not None and highest > high
+        if too_low or too_high:
             hint = (
-                f" (a normal one down to MEAN − {NORMAL_TAIL_SD:g} SD; use lognormal)" if self.kind == "normal" else ""
+                f" (a normal one from MEAN − {NORMAL_TAIL_SD:g} SD to MEAN + {NORMAL_TAIL_SD:g} SD; use lognormal)"
+                if self.kind == "normal"
+                else ""
             )
             raise ParameterError(
-                option, f"{self.key}={self.text}", f"{self.key} must be {bound}: every value must be{hint} {bound}"
+                option,
+                f"{self.key}={self.text}",
+                f"{self.key} must be {entry['allowed']}: every value must be{hint} in range",
             )
 
 
@@ -176,5 +196,5 @@ def parse_distribution(text: str, option: str = "--dist") -> Distribution:
         dist = Distribution(key, kind, values)
     except ParameterError as err:
         raise ParameterError(option, text, err.allowed) from None
-    dist.check_range(keys[key]["allowed"], option)
+    dist.check_range(keys[key], option)
     return dist

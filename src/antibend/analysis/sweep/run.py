@@ -12,7 +12,7 @@ from antibend.analysis.sweep.grid import GridAxis, parse_grid
 from antibend.analysis.sweep.plan import _STATE_ENTRIES, DEFAULT_CHUNK, SweepPlan, plan_sweep
 from antibend.analysis.sweep.solve import evaluate_chunk
 from antibend.model.arrangements import ModelChoice
-from antibend.parameters import ParameterError, Vehicle, require
+from antibend.parameters import ParameterError, Vehicle, check_integer, require
 
 __all__ = ["SweepResult", "evaluate_plan", "label_codes", "run_sweep", "sweep"]
 
@@ -205,6 +205,7 @@ def run_sweep(
     ``progress`` is a callable taking the number of designs just finished (e.g. a
     tqdm bar's ``update``), or None.
     """
+    chunk = check_integer("chunk", chunk, low=1)
     res = evaluate_plan(plan, chunk=chunk, scheduler=scheduler, progress=progress, workers=workers)
     codes, labels = label_codes(res["mode_primary"], res["mode_secondary"], res["mode_mixed"], plan.labels)
     return SweepResult(
@@ -264,6 +265,7 @@ def sweep(
     -------
     SweepResult
     """
+    chunk = check_integer("chunk", chunk, low=1)
     axes = [parse_grid(a) if isinstance(a, str) else a for a in axes]
     plan = plan_sweep(vehicle, axes, bars, model, damped=damped, n_modes=n_modes)
     return run_sweep(plan, chunk=chunk, scheduler=scheduler, progress=progress, workers=workers)

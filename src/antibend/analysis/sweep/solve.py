@@ -151,7 +151,7 @@ def evaluate_chunk(plan: SweepPlan, task: tuple[int, int, int], detail: bool = F
     if damped:
         s, partner = joined("s"), joined("partner")
         s = np.take_along_axis(s, order, axis=1)
-        wd, zeta = damping_ratios(s, np.take_along_axis(partner, order, axis=1))
+        wd, zeta = damping_ratios(s, np.take_along_axis(partner, order, axis=1), omega)
         fd = wd / (2 * np.pi)
     else:
         s = 1j * omega
