@@ -44,7 +44,7 @@ import tracemalloc
 
 import numpy as np
 
-from antibend.analysis.frf import _resolve_points, frequency_response
+from antibend.analysis.frf import frequency_response, point_rows
 from antibend.analysis.modes import natural_modes
 from antibend.analysis.peaks import carbody_bending_peak
 from antibend.analysis.sweep import GridAxis, parse_grid, plan_sweep, run_sweep
@@ -89,8 +89,8 @@ def state_space(system, u):
     # x1 = q, x2 = q' - M^-1 b1 u  =>  x1' = x2 + M^-1 b1 u,  x2' = -M^-1 K x1 - M^-1 C x2 + M^-1 (b0 - C M^-1 b1) u
     a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ k, -minv @ c]])
     b = np.concatenate([minv @ b1, minv @ (b0 - c @ minv @ b1)])[:, None]
-    pts, _ = _resolve_points(system, ["carbody centre"])
-    cc = np.concatenate([system.output_rows(pts)[0], np.zeros(n)])[None, :]
+    rows, _ = point_rows(system, ["carbody centre"])
+    cc = np.concatenate([rows[0], np.zeros(n)])[None, :]
     return a, b, cc, np.zeros((1, 1))
 
 
@@ -98,8 +98,8 @@ def bench_frf(quick):
     print("\n(a) FRF of the carbody centre, 0.1–100 Hz, article's model with damping")
     system = build_system(reference_vehicle(), "beam")
     u = np.array([1.0, 1.0])
-    pts, _ = _resolve_points(system, ["carbody centre"])
-    row_c = system.output_rows(pts)[0]
+    rows, _ = point_rows(system, ["carbody centre"])
+    row_c = rows[0]
     n_total = 10**6 if quick else 10**7
     f = np.linspace(0.1, 100.0, n_total)
     t_ours, mem_ours, h = measure(lambda: frequency_response(system, f, method="modal").values[:, 0], repeat=3)

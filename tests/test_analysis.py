@@ -20,7 +20,7 @@ def oscillator(mass, stiffness, damping):
         KelvinVoigt(body.at(0.0), inputs.at(0), stiffness / 2, damping / 2),
         KelvinVoigt(body.at(2.0), inputs.at(1), stiffness / 2, damping / 2),
     )
-    return System((body, inputs), cons, "oscillator", metadata={"points": {"centre": body.at(1.0)}})
+    return System((body, inputs), cons, "oscillator", points={"centre": body.at(1.0)})
 
 
 @settings(max_examples=30, deadline=None)

@@ -193,7 +193,7 @@ def test_static_response_follows_the_bogies(values, bars, excitation):
     """At 0 Hz the whole system follows the bogies rigidly: H = 1 (or the rigid pitch) everywhere."""
     v = update_vehicle(Vehicle(), values)
     s = build_system(v, bars)
-    points = list(s.metadata["points"].values())
+    points = list(s.points.values())
     h = frequency_response(s, [0.0], points, excitation).values[0]
     z1, z2 = (1.0, 1.0) if excitation == "symmetric" else (1.0, -1.0)
     x1, x2 = v.suspension.position_1, v.suspension.position_2

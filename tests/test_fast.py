@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from antibend.analysis.frf import _resolve_points, _transfer, frequency_response
+from antibend.analysis.frf import _transfer, frequency_response, point_rows
 from antibend.analysis.modal import modal_transfer, pole_residue
 from antibend.analysis.modes import natural_modes
 from antibend.analysis.peaks import response_peaks
@@ -33,9 +33,8 @@ def _compare(system, excitation=(1.0, 1.0), names=None):
     measures where the zero sits).
     """
     if names is None:
-        names = [p for p in ("carbody centre", "bars middle") if p in system.metadata["points"]]
-    pts, _ = _resolve_points(system, names)
-    rows = system.output_rows(pts)
+        names = [p for p in ("carbody centre", "bars middle") if p in system.points]
+    rows, _ = point_rows(system, names)
     fn = natural_modes(system).damped_frequency_hz
     fn = fn[fn > 0]
     f = F_BAND[np.min(np.abs(F_BAND[:, None] / fn[None, :] - 1.0), axis=1) > 0.05]
@@ -107,8 +106,8 @@ def test_frequency_response_methods_agree():
 
 def test_derivatives_match_finite_differences():
     system = build_system(reference_vehicle(), "beam")
-    pts, _ = _resolve_points(system, ["carbody centre"])
-    form = pole_residue(system, system.output_rows(pts), np.array([1.0, 1.0]))
+    rows, _ = point_rows(system, ["carbody centre"])
+    form = pole_residue(system, rows, np.array([1.0, 1.0]))
     w, dw = 2 * np.pi * 7.3, 1e-4
     h, dh, d2h = form.derivatives([w - dw, w, w + dw])
     np.testing.assert_allclose(dh[1], (h[2] - h[0]) / (2 * dw), rtol=1e-6)
@@ -118,8 +117,8 @@ def test_derivatives_match_finite_differences():
 
 def test_undamped_poles_are_the_natural_frequencies():
     system = build_system(reference_vehicle(), "beam", damped=False)
-    pts, _ = _resolve_points(system, ["carbody centre"])
-    form = pole_residue(system, system.output_rows(pts), np.array([1.0, 1.0]))
+    rows, _ = point_rows(system, ["carbody centre"])
+    form = pole_residue(system, rows, np.array([1.0, 1.0]))
     modes = natural_modes(system)
     np.testing.assert_allclose(form.omega_n / (2 * np.pi), modes.natural_frequency_hz, rtol=1e-10)
 
@@ -139,8 +138,8 @@ def test_numpy_and_numexpr_sums_agree(monkeypatch):
     import antibend.analysis.modal as fast
 
     system = build_system(with_fastening(reference_vehicle(), longitudinal_factor=2.0), "beam", "modal", modes=2)
-    pts, _ = _resolve_points(system, ["carbody centre", "bars middle"])
-    form = pole_residue(system, system.output_rows(pts), np.array([1.0, -0.5]))
+    rows, _ = point_rows(system, ["carbody centre", "bars middle"])
+    form = pole_residue(system, rows, np.array([1.0, -0.5]))
     w = 2 * np.pi * np.geomspace(0.1, 100.0, 3000)
     fused = form.evaluate(w)
     monkeypatch.setattr(fast, "_numexpr", lambda: None)

@@ -124,7 +124,7 @@ def test_static_response(vehicle, bars, fidelity):
     # At 0 Hz the vehicle follows the track rigidly: all wheelsets up by 1 -> everything up by 1;
     # one wheelset up by 1 -> its bogie pivot by 1/2, the other by 0, the carbody centre by 1/4.
     system = _build(vehicle, bars, fidelity)
-    pts = list(system.metadata["points"])
+    pts = list(system.points)
     all_up = frequency_response(system, [0.0], pts, [1, 1, 1, 1]).values[0]
     np.testing.assert_allclose(all_up, 1.0, rtol=1e-9)
     for j in range(4):
@@ -162,7 +162,7 @@ def test_bogie_parameters_are_keys_and_replaceable(vehicle):
 def test_front_is_the_bogie_at_the_larger_position(vehicle):
     swapped = update_vehicle(vehicle, {"suspension.position_1": 3.7, "suspension.position_2": 22.7})
     a, b = build_vehicle_system(vehicle, "none"), build_vehicle_system(swapped, "none")
-    assert a.metadata["points"][POSITIONS["front"]].x == b.metadata["points"][POSITIONS["front"]].x == 22.7
+    assert a.points[POSITIONS["front"]].x == b.points[POSITIONS["front"]].x == 22.7
     f = [1.0, 5.0]
     for pos in POSITIONS.values():
         np.testing.assert_allclose(

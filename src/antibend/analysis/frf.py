@@ -20,10 +20,75 @@ from ..model.bodies import Point
 from ..model.system import System
 from ..parameters import ParameterError
 
-__all__ = ["FRF_METHODS", "excitation_vector", "frequency_response"]
+__all__ = ["FRF_METHODS", "crowded_frequencies", "excitation_vector", "frequency_response", "point_rows"]
 
 #: Complex entries per chunk of the batched solve (bounds memory to ~ 16 × this bytes).
 _CHUNK_ENTRIES = 4_000_000
+
+
+def crowded_frequencies(
+    f_min: float,
+    f_max: float,
+    damped_frequency_hz,
+    damping_ratio=0.0,
+    *,
+    n: int = 2000,
+    offsets=None,
+    min_width: float = 1e-9,
+) -> np.ndarray:
+    """A log grid over ``[f_min, f_max]`` [Hz] crowded around every resonance.
+
+    Around each damped frequency ``f_d`` with damping ratio ``zeta`` the grid gets
+    the points ``f_d (1 + w t)`` for each ``t`` of ``offsets``, with the relative
+    half-width ``w = max(|zeta|, min_width)``: a base-excited mode's peak is about
+    ``2 zeta f_d`` wide, so a few ``w`` either side resolve it.  The one grid of the
+    package that crowds resonances: it brackets the peaks of
+    :func:`antibend.analysis.peaks.response_peaks`, resolves the PSD integrals of
+    :mod:`antibend.ride.random_response` and shows undamped poles on plots.
+
+    Parameters
+    ----------
+    f_min, f_max : float
+        Band [Hz], ``0 <= f_min < f_max`` (the log grid starts at
+        ``max(f_min, 1e-3)``; both ends are included).
+    damped_frequency_hz : array_like
+        Damped natural frequencies ``f_d`` [Hz]; values ``<= 0`` (rigid-body or
+        overdamped modes) and NaN are skipped.
+    damping_ratio : array_like or float
+        Damping ratio ``zeta`` of each mode [-] (NaN is taken as 0).
+    n : int
+        Points of the log grid [-].
+    offsets : array_like, optional
+        Offsets ``t`` in half-widths [-]; default 81 points spanning ``-8 … 8``.
+    min_width : float
+        Smallest relative half-width ``w`` [-], for (nearly) undamped modes.
+
+    Returns
+    -------
+    numpy.ndarray
+        Sorted, unique frequencies [Hz] within ``[f_min, f_max]``.
+
+    Examples
+    --------
+    >>> f = crowded_frequencies(0.1, 100.0, [8.0], [0.02], n=100)
+    >>> int(np.sum(np.abs(f - 8.0) <= 8 * 0.02 * 8.0))
+    81
+    """
+    f_min, f_max = float(f_min), float(f_max)
+    if not (np.isfinite(f_min) and np.isfinite(f_max) and 0 <= f_min < f_max):
+        raise ParameterError("f_min, f_max", (f_min, f_max), "must satisfy 0 <= f_min < f_max, finite [Hz]")
+    n = int(n)
+    if n < 2:
+        raise ParameterError("n", n, "must be at least 2")
+    t = np.linspace(-8.0, 8.0, 81) if offsets is None else np.asarray(offsets, dtype=float).ravel()
+    fd = np.atleast_1d(np.asarray(damped_frequency_hz, dtype=float))
+    zeta = np.broadcast_to(np.nan_to_num(np.asarray(damping_ratio, dtype=float)), fd.shape)
+    keep = np.isfinite(fd) & (fd > 0)
+    fd, zeta = fd[keep], zeta[keep]
+    width = np.maximum(np.abs(zeta), float(min_width))
+    crowd = fd[:, None] * (1 + width[:, None] * t[None, :])
+    f = np.unique(np.concatenate([np.geomspace(max(f_min, 1e-3), f_max, n), [f_min, f_max], crowd.ravel()]))
+    return f[(f >= f_min) & (f <= f_max)]
 
 
 def excitation_vector(system: System, excitation) -> tuple[np.ndarray, str]:
@@ -46,19 +111,62 @@ def excitation_vector(system: System, excitation) -> tuple[np.ndarray, str]:
     return u, "inputs " + ", ".join(f"{a:g}" for a in u)
 
 
-def _resolve_points(system: System, points) -> tuple[list[Point], list[str]]:
-    named = system.metadata.get("points", {})
+def point_rows(
+    system: System, points: Sequence, kind: str = "displacement", argument: str = "points"
+) -> tuple[np.ndarray, list[str]]:
+    """Output rows over the free coordinates for named points or :class:`Point` objects.
+
+    Parameters
+    ----------
+    system : System
+        The assembled model.
+    points : sequence of str or Point
+        Names from ``system.points`` (``"carbody centre"``, ``"bars middle"``, …)
+        or :class:`~antibend.model.bodies.Point` objects on free bodies.
+    kind : {"displacement", "rotation"}
+        Rows of the vertical displacement [m per unit coordinate] or of the
+        rotation [rad per unit coordinate] at each point.
+    argument : str
+        Name of the caller's argument, used in the error message.
+
+    Returns
+    -------
+    rows : ndarray, shape (n_points, n_dof)
+        One row per point.
+    names : list of str
+        The names given, or ``"<body> x=<x>"`` for a :class:`Point`.
+
+    Raises
+    ------
+    ParameterError
+        A name is not one of ``system.points``.
+
+    Examples
+    --------
+    >>> from antibend import build_system, reference_vehicle
+    >>> rows, names = point_rows(build_system(reference_vehicle(), "beam"), ["carbody centre"])
+    >>> rows.shape, names
+    ((1, 4), ['carbody centre'])
+    """
+    if isinstance(points, str | Point):
+        points = [points]
+    named = system.points
     out, names = [], []
     for p in points:
         if isinstance(p, str):
             if p not in named:
-                raise ParameterError("output", p, f"must be one of {', '.join(named)} or a Point")
+                allowed = ", ".join(named) or "(the system names no points)"
+                raise ParameterError(argument, p, f"must be one of {allowed} or a Point")
             out.append(named[p])
             names.append(p)
-        else:
+        elif isinstance(p, Point):
             out.append(p)
             names.append(f"{p.body.name} x={p.x:g}")
-    return out, names
+        else:
+            raise ParameterError(argument, p, "must be a point name or a Point")
+    if kind not in ("displacement", "rotation"):
+        raise ParameterError("kind", kind, "must be displacement or rotation")
+    return system.output_rows(out, kind), names
 
 
 def _transfer(system: System, omega: np.ndarray, rows: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -113,7 +221,7 @@ def frequency_response(
     frequency_hz : array_like
         Frequencies [Hz].
     points : sequence of str or Point
-        Outputs: names from ``system.metadata["points"]`` (``"carbody centre"``,
+        Outputs: names from ``system.points`` (``"carbody centre"``,
         ``"bars middle"``) or :class:`~antibend.model.bodies.Point` objects.
     excitation : str or sequence
         ``"symmetric"``, ``"antisymmetric"`` or one complex amplitude per input.
@@ -135,8 +243,7 @@ def frequency_response(
         raise ParameterError("quantity", quantity, "must be displacement or acceleration")
     f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
     u, desc = excitation_vector(system, excitation)
-    pts, names = _resolve_points(system, points)
-    rows = system.output_rows(pts)
+    rows, names = point_rows(system, points)
     omega = 2 * np.pi * f
     h = _transfer_by(system, omega, rows, u, method)
     if quantity == "acceleration":

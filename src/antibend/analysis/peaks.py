@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import brentq
 
-from antibend.analysis.frf import _resolve_points, _response_and_slope, _transfer_by, excitation_vector
+from antibend.analysis.frf import _response_and_slope, _transfer_by, crowded_frequencies, excitation_vector, point_rows
 from antibend.analysis.modes import natural_modes
 from antibend.analysis.results import ModeNotFound, Peak
 
@@ -43,8 +43,8 @@ def response_peaks(
     if not (np.isfinite(f_min) and np.isfinite(f_max) and 0 <= f_min < f_max):
         raise ParameterError("frequency range", (f_min, f_max), "must satisfy 0 <= f_min < f_max, finite")
     u, _ = excitation_vector(system, excitation)
-    (pt,), (name,) = _resolve_points(system, [point])
-    row = system.output_rows([pt])[0]
+    rows, (name,) = point_rows(system, [point], argument="point")
+    row = rows[0]
     modes = natural_modes(system)
     if not np.any(system.damping):
         # H(w) = sum_i r_i / (w_i^2 - w^2): a pole is a peak unless its residue vanishes.
@@ -53,13 +53,7 @@ def response_peaks(
         fn = modes.natural_frequency_hz
         keep = seen & (fn > 0) & (fn >= f_min) & (fn <= f_max)
         return [Peak(float(f), float("inf"), name) for f in fn[keep]]
-    grid = [np.geomspace(max(f_min, 1e-3), f_max, 2000), [f_min, f_max]]
-    for fd, z in zip(modes.damped_frequency_hz, np.nan_to_num(modes.damping_ratio)):
-        if fd > 0:
-            width = max(abs(z), 1e-9) * fd
-            grid.append(fd + width * np.linspace(-8, 8, 81))
-    f = np.unique(np.concatenate(grid))
-    f = f[(f >= f_min) & (f <= f_max)]
+    f = crowded_frequencies(f_min, f_max, modes.damped_frequency_hz, modes.damping_ratio)
     # Points closer than rounding would let noise pass for a local maximum.
     f = f[np.r_[True, np.diff(f) > 1e-9 * f[1:]]]
     omega = 2 * np.pi * f

@@ -47,7 +47,7 @@ def modes(vehicle, bars, model, as_json, undamped):
 
 
 def _parse_point(system, text: str) -> Point:
-    named = system.metadata["points"]
+    named = system.points
     if text in named:
         return named[text]
     body_name, sep, x = text.partition(":")

@@ -15,7 +15,7 @@ from antibend.model.bodies import FiniteElementBeam, ModalBeam, Point, Prescribe
 from antibend.model.connectors import KelvinVoigt, LeverArmBar, RotationalSpring, Spring
 from antibend.model.reduction import reduce_system
 from antibend.model.system import System
-from antibend.model.vehicle import POSITIONS, build_vehicle_system, wheelset_delays
+from antibend.model.vehicle import POSITIONS, VehicleSystem, build_vehicle_system, wheelset_delays
 
 __all__ = [
     "BARS_VARIANTS",
@@ -36,5 +36,6 @@ __all__ = [
     "build_system",
     "build_vehicle_system",
     "reduce_system",
+    "VehicleSystem",
     "wheelset_delays",
 ]

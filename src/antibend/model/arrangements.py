@@ -220,7 +220,7 @@ def build_system(
     -------
     System
         Inputs ``bogie 1`` (under ``suspension.position_1``) and ``bogie 2``;
-        ``metadata["points"]`` names the points of interest.
+        ``points`` names the points of interest.
     """
     _check_model(bars, fidelity, modes, elements)
     inputs = PrescribedInputs("bogies", ("bogie 1", "bogie 2"))
@@ -230,7 +230,7 @@ def build_system(
         part.connectors,
         name=part.label,
         damped=damped,
-        metadata={"points": part.points, "vehicle": vehicle, "bars": bars, "fidelity": fidelity},
+        points=part.points,
     )
 
 

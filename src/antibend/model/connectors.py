@@ -5,7 +5,7 @@ system's coordinates (prescribed inputs included): a spring of stiffness ``k``
 adds :math:`k\,r r^T` to the stiffness, a damper :math:`c\,r r^T` to the damping.
 What distinguishes the kinds is only how ``r`` is formed from the bodies' rows:
 
-* :class:`Spring`, :class:`Damper`, :class:`KelvinVoigt` — vertical, between the
+* :class:`Spring`, :class:`KelvinVoigt` — vertical, between the
   displacements of two points (``b=None``: to the ground);
 * :class:`RotationalSpring` — between the rotations (slopes) of two points;
 * :class:`LeverArmBar` — an axial bar fixed at lever arm ``h`` below the neutral
@@ -22,7 +22,7 @@ import numpy as np
 
 from antibend.model.bodies import Point
 
-__all__ = ["Connector", "Damper", "KelvinVoigt", "LeverArmBar", "RotationalSpring", "Spring"]
+__all__ = ["Connector", "KelvinVoigt", "LeverArmBar", "RotationalSpring", "Spring"]
 
 
 class Connector:
@@ -77,11 +77,6 @@ class KelvinVoigt(Connector):
 def Spring(a: Point, b: Point | None, stiffness: float, name: str = "") -> KelvinVoigt:
     """Vertical spring of ``stiffness`` [N/m] between ``a`` and ``b``."""
     return KelvinVoigt(a, b, stiffness=stiffness, name=name)
-
-
-def Damper(a: Point, b: Point | None, damping: float, name: str = "") -> KelvinVoigt:
-    """Vertical viscous damper of ``damping`` [N s/m] between ``a`` and ``b``."""
-    return KelvinVoigt(a, b, damping=damping, name=name)
 
 
 @dataclass(frozen=True, eq=False)

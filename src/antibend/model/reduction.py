@@ -144,7 +144,7 @@ class ReducedBody(Body):
 
 def _points_on(system: System, body: Body) -> list[Point]:
     pts = [p for con in system.connectors for p in con.points() if p.body is body]
-    pts += [p for p in system.metadata.get("points", {}).values() if p.body is body]
+    pts += [p for p in system.points.values() if p.body is body]
     return pts
 
 
@@ -203,10 +203,9 @@ def reduce_system(
     for con in system.connectors:
         changes = {f.name: move(getattr(con, f.name)) for f in dataclasses.fields(con)}
         connectors.append(dataclasses.replace(con, **changes))
-    metadata = dict(system.metadata)
-    metadata["points"] = {name: move(p) for name, p in system.metadata.get("points", {}).items()}
-    metadata["reduced"] = True
+    points = {name: move(p) for name, p in system.points.items()}
     bodies = tuple(replaced.get(id(b), b) for b in system.bodies)
-    return System(
-        bodies, tuple(connectors), name=system.name + ", Craig–Bampton", damped=system.damped, metadata=metadata
+    # replace keeps the system's type (a full vehicle stays one, with its wheelset delays)
+    return dataclasses.replace(
+        system, bodies=bodies, connectors=tuple(connectors), name=system.name + ", Craig–Bampton", points=points
     )

@@ -14,8 +14,10 @@ Outputs are rows over ``q`` (displacement or rotation of a point).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
 from functools import cached_property
+from types import MappingProxyType
 
 import numpy as np
 
@@ -39,19 +41,27 @@ class System:
         Description of the arrangement (for reports).
     damped : bool
         False drops every damping term (the article's undamped studies).
+    points : mapping of str to Point, optional
+        Named points of interest (outputs by name, e.g. ``"carbody centre"``);
+        stored as a read-only mapping.  None: no named points.
     """
 
     bodies: tuple[Body, ...]
     connectors: tuple[Connector, ...]
     name: str = ""
     damped: bool = True
-    metadata: dict = field(default_factory=dict)
+    points: Mapping[str, Point] | None = None
 
     def __post_init__(self):
         names = [b.name for b in self.bodies]
         if len(set(names)) != len(names):
             raise ValueError(f"body names must be unique, got {names}")
         known = set(map(id, self.bodies))
+        points = MappingProxyType(dict(self.points or {}))
+        for name, p in points.items():
+            if id(p.body) not in known:
+                raise ValueError(f"point {name!r} lies on body {p.body.name!r}, not in the system")
+        object.__setattr__(self, "points", points)
         for c in self.connectors:
             for p in c.points():
                 if id(p.body) not in known:

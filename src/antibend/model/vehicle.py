@@ -21,6 +21,8 @@ vehicle with bogie spacing ``2 a_c`` and wheelbase ``2 a_b``.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from antibend.model.arrangements import BarsVariant, Fidelity, _check_model, carbody_and_bars
@@ -29,16 +31,40 @@ from antibend.model.connectors import KelvinVoigt
 from antibend.model.system import System
 from antibend.parameters import ParameterError, Vehicle
 
-__all__ = ["POSITIONS", "WHEELSETS", "build_vehicle_system", "wheelset_delays"]
+__all__ = ["POSITIONS", "WHEELSETS", "VehicleSystem", "build_vehicle_system", "wheelset_delays", "wheelset_positions"]
 
 #: Names of the prescribed inputs, in the order they meet the track.
 WHEELSETS = ("wheelset 1", "wheelset 2", "wheelset 3", "wheelset 4")
-#: Comfort positions on the carbody floor and their point names in ``metadata["points"]``.
+#: Comfort positions on the carbody floor and their point names in :attr:`System.points`.
 POSITIONS = {
     "centre": "carbody centre",
     "front": "carbody above front bogie",
     "rear": "carbody above rear bogie",
 }
+
+
+@dataclass(frozen=True, eq=False)
+class VehicleSystem(System):
+    """A :class:`~antibend.model.system.System` whose inputs are wheelsets following one track.
+
+    Parameters
+    ----------
+    bodies, connectors, name, damped, points
+        As for :class:`~antibend.model.system.System`.
+    wheelset_delays : tuple of float
+        Distance ``d_j`` [m] by which each input (wheelset, in the order of the
+        inputs) lags the leading one on the track: input ``j`` sees the profile
+        ``eta(V t - d_j)``.  One per input.
+    """
+
+    wheelset_delays: tuple[float, ...] = ()
+
+    def __post_init__(self):
+        super().__post_init__()
+        delays = tuple(float(d) for d in np.atleast_1d(np.asarray(self.wheelset_delays, float)))
+        if len(delays) != self.n_inputs:
+            raise ValueError(f"wheelset_delays has {len(delays)} values for {self.n_inputs} inputs")
+        object.__setattr__(self, "wheelset_delays", delays)
 
 
 def _bogie_layout(vehicle: Vehicle) -> tuple[tuple[float, int], tuple[float, int]]:
@@ -69,7 +95,7 @@ def build_vehicle_system(
     modes: int = 1,
     elements: int | None = None,
     damped: bool = True,
-) -> System:
+) -> VehicleSystem:
     """Assemble the full vehicle of ``vehicle``: carbody and bars, two bogies, four wheelset inputs.
 
     Parameters
@@ -90,12 +116,12 @@ def build_vehicle_system(
 
     Returns
     -------
-    System
+    VehicleSystem
         Free bodies ``carbody`` (``bars``), ``front bogie``, ``rear bogie``;
         inputs :data:`WHEELSETS` (vertical wheelset displacements [m]).
-        ``metadata["points"]`` has ``carbody centre``, ``carbody above front
+        ``points`` has ``carbody centre``, ``carbody above front
         bogie``, ``carbody above rear bogie`` (and ``bars middle``);
-        ``metadata["wheelset_delays"]`` the delays ``d_j`` [m].
+        ``wheelset_delays`` the delays ``d_j`` [m].
 
     Raises
     ------
@@ -143,17 +169,11 @@ def build_vehicle_system(
     points = dict(part.points)
     points[POSITIONS["front"]] = carbody.at(xf)
     points[POSITIONS["rear"]] = carbody.at(xr)
-    return System(
+    return VehicleSystem(
         (*part.bodies, front, rear, wheelsets),
         (*part.connectors, *primary),
         name=f"full vehicle, {part.label}",
         damped=damped,
-        metadata={
-            "points": points,
-            "vehicle": vehicle,
-            "bars": bars,
-            "fidelity": fidelity,
-            "wheelset_positions": wheelset_positions(vehicle),
-            "wheelset_delays": wheelset_delays(vehicle),
-        },
+        points=points,
+        wheelset_delays=tuple(wheelset_delays(vehicle)),
     )

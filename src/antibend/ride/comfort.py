@@ -10,7 +10,7 @@ Weightings (ISO 2631-1/-4, ISO 8041-1, EN 12299) are analog filters
 * a–v transition :math:`H_t = K(1 + s/w_3)/(1 + s/(Q_4 w_4) + (s/w_4)^2)`;
 * upward step :math:`H_s = (w_5/w_6)^2 (1 + s/(Q_5 w_5) + (s/w_5)^2)/(1 + s/(Q_6 w_6) + (s/w_6)^2)`.
 
-They are built as :class:`scipy.signal.TransferFunction` objects (s in rad/s)
+They are built as numerator and denominator polynomials in s (rad/s)
 from these formulas.  :data:`WEIGHTINGS` holds ``wb-iso`` (ISO 2631-4 / ISO
 8041-1), ``wb-en12299`` (the EN 12299 variant) and ``wd``.
 
@@ -104,10 +104,6 @@ class Weighting:
             num = np.polymul(num, [1.0, w5 / self.q5, w5**2])
             den = np.polymul(den, [1.0, w6 / self.q6, w6**2])
         return num, den
-
-    def transfer_function(self) -> signal.TransferFunction:
-        """``W(s)`` as a :class:`scipy.signal.TransferFunction` (s in rad/s)."""
-        return signal.TransferFunction(*self.polynomials())
 
     def response(self, frequency_hz) -> np.ndarray:
         """Complex ``W(i 2 pi f)`` [-] at ``frequency_hz`` [Hz]."""

@@ -25,10 +25,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import trapezoid
 
-from antibend.analysis.frf import frequency_response
+from antibend.analysis.frf import crowded_frequencies, frequency_response
 from antibend.analysis.modes import natural_modes
 from antibend.model.system import System
-from antibend.model.vehicle import POSITIONS
+from antibend.model.vehicle import POSITIONS, VehicleSystem
 from antibend.parameters import ParameterError
 from antibend.ride.track import TrackSpectrum, _check_speed
 
@@ -49,7 +49,7 @@ DEFAULT_BAND_HZ = (0.1, 100.0)
 def default_outputs(system: System) -> tuple[str, ...]:
     """The carbody floor at the centre and above each bogie, and the bars' middle if there are bars."""
     names = [POSITIONS[p] for p in ("centre", "front", "rear")]
-    if "bars middle" in system.metadata.get("points", {}):
+    if "bars middle" in system.points:
         names.append("bars middle")
     return tuple(names)
 
@@ -63,15 +63,11 @@ def response_frequencies(system: System, band_hz=DEFAULT_BAND_HZ, n: int = 1500)
     """
     f_lo, f_hi = band_hz
     if not (0 < f_lo < f_hi and np.isfinite(f_hi)):
-        raise ParameterError("band", band_hz, "must satisfy 0 < f_min < f_max, finite [Hz]")
-    grids = [np.geomspace(f_lo, f_hi, n)]
+        raise ParameterError("band_hz", band_hz, "must satisfy 0 < f_min < f_max, finite [Hz]")
     modes = natural_modes(system)
-    for fd, z in zip(modes.damped_frequency_hz, np.nan_to_num(modes.damping_ratio)):
-        if f_lo < fd < f_hi:
-            width = max(abs(z), 1e-4) * fd
-            grids.append(fd + width * np.linspace(-6, 6, 61))
-    f = np.unique(np.concatenate(grids))
-    return f[(f >= f_lo) & (f <= f_hi)]
+    return crowded_frequencies(
+        f_lo, f_hi, modes.damped_frequency_hz, modes.damping_ratio, n=n, offsets=np.linspace(-6, 6, 61), min_width=1e-4
+    )
 
 
 @dataclass(frozen=True)
@@ -118,7 +114,7 @@ def wheelset_transfer(system: System, frequency_hz=None, outputs=None) -> Wheels
     outputs : sequence of str, optional
         Point names; default :func:`default_outputs`.
     """
-    if "wheelset_delays" not in system.metadata:
+    if not isinstance(system, VehicleSystem):
         raise ParameterError(
             "system", system.name, "must be a full vehicle (antibend.model.vehicle.build_vehicle_system)"
         )
@@ -129,7 +125,7 @@ def wheelset_transfer(system: System, frequency_hz=None, outputs=None) -> Wheels
         unit = np.zeros(system.n_inputs)
         unit[j] = 1.0
         values[:, :, j] = frequency_response(system, f, outputs, unit, "acceleration").values
-    return WheelsetTransfer(f, values, outputs, np.asarray(system.metadata["wheelset_delays"], float), system.name)
+    return WheelsetTransfer(f, values, outputs, np.asarray(system.wheelset_delays, float), system.name)
 
 
 @dataclass(frozen=True)

@@ -41,7 +41,9 @@ import numpy as np
 import scipy.linalg
 from scipy import signal
 
+from antibend.analysis.frf import point_rows
 from antibend.model.system import System
+from antibend.model.vehicle import VehicleSystem
 from antibend.parameters import ParameterError, check_positive
 from antibend.ride.comfort import Weighting, get_weighting, mean_comfort_vertical
 from antibend.ride.random_response import default_outputs
@@ -64,12 +66,9 @@ def acceleration_state_space(system: System, outputs) -> tuple[np.ndarray, ...]:
     system : System
         Assembled model (inputs: the prescribed coordinates).
     outputs : sequence of str or Point
-        Output points (names from ``system.metadata["points"]``).
+        Output points (names from ``system.points``, or Points).
     """
-    from antibend.analysis.frf import _resolve_points
-
-    pts, _ = _resolve_points(system, outputs)
-    rows = system.output_rows(pts)
+    rows, _ = point_rows(system, outputs, argument="outputs")
     m, c, k = system.mass, system.damping, system.stiffness
     ku, cu = system.input_stiffness, system.input_damping
     n = system.n_dof
@@ -258,7 +257,7 @@ def simulate(
         raise ParameterError("band_hz", band_hz, f"must satisfy 0 < f_min < f_max <= {sample_rate_hz / 2:g} Hz")
     if duration_s * f_lo < 1:
         raise ParameterError("--duration", duration_s, f"must be at least 1/f_min = {1 / f_lo:g} s for the band")
-    if "wheelset_delays" not in system.metadata:
+    if not isinstance(system, VehicleSystem):
         raise ParameterError(
             "system", system.name, "must be a full vehicle (antibend.model.vehicle.build_vehicle_system)"
         )
@@ -267,7 +266,7 @@ def simulate(
     v = float(speed_m_per_s)
     dt = 1.0 / sample_rate_hz
     profile = random_profile(track, v * duration_s, v * dt, (v / f_hi, v / f_lo), seed, amplitudes)
-    delays = np.asarray(system.metadata["wheelset_delays"], float)
+    delays = np.asarray(system.wheelset_delays, float)
     u = np.column_stack([profile.elevation(lag=d) for d in delays])
     # EN 12299's Wb rides along for N_MVZ when another weighting is asked for.
     weightings = [weighting] + ([] if weighting.name == N_MVZ_WEIGHTING else [get_weighting(N_MVZ_WEIGHTING)])

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy.optimize import brentq
 
-from antibend.analysis.frf import frequency_response
+from antibend.analysis.frf import crowded_frequencies, frequency_response
 from antibend.analysis.modes import natural_modes
 from antibend.analysis.peaks import carbody_bending_peak, response_peaks
 from antibend.analysis.results import FrequencyResponse, ModeNotFound
@@ -105,14 +105,9 @@ def resonance_grid(systems, f_min: float, f_max: float, n: int = 4000) -> np.nda
     Undamped FRFs are infinite at their poles; the crowding (relative offsets
     1e-2 … 1e-8) makes each spike visible on a plot at any scale.
     """
-    f = [np.geomspace(f_min, f_max, n)]
     offsets = np.concatenate([-np.logspace(-2, -8, 13), np.logspace(-8, -2, 13)])
-    for s in systems:
-        for fn in natural_modes(s).damped_frequency_hz:
-            if f_min < fn < f_max:
-                f.append(fn * (1 + offsets))
-    f = np.unique(np.concatenate(f))
-    return f[(f >= f_min) & (f <= f_max)]
+    fd = np.concatenate([natural_modes(s).damped_frequency_hz for s in systems])
+    return crowded_frequencies(f_min, f_max, fd, 0.0, n=n, offsets=offsets, min_width=1.0)
 
 
 def _curves(systems: dict[str, System], f, point: str, params: dict[str, dict]) -> list[Curve]:

@@ -234,10 +234,6 @@ class ConvergenceResult:
 
         return pd.DataFrame(self.rows), pd.DataFrame(self.orders)
 
-    def select(self, **match) -> list[dict]:
-        """Rows whose fields equal ``match``."""
-        return [r for r in self.rows if all(r[k] == v for k, v in match.items())]
-
     def order(self, case: str, model: str, mode: str = "carbody bending") -> float:
         """Fitted order for one case, model and mode."""
         for o in self.orders:

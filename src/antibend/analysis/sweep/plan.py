@@ -374,7 +374,7 @@ def plan_sweep(
         if sig[0] != sig0[0] or sig[2:] != sig0[2:]:
             raise ParameterError("--grid", ", ".join(axes[i].key for i in shape), "changes the model's size")
         parts_list.append(parts)
-        rows.append(s.output_rows([s.metadata["points"]["carbody centre"]])[0])
+        rows.append(s.output_rows([s.points["carbody centre"]])[0])
         lab = _labelling(s)
         if lab is None:
             raise ParameterError("--fidelity", model.fidelity, "mode labels cannot be computed for this model")
