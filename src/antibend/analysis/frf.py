@@ -71,8 +71,8 @@ def crowded_frequencies(
     Examples
     --------
     >>> f = crowded_frequencies(0.1, 100.0, [8.0], [0.02], n=100)
-    >>> int(np.sum(np.abs(f - 8.0) <= 8 * 0.02 * 8.0))
-    81
+    >>> bool(np.all(np.isin(8.0 * (1 + 0.02 * np.linspace(-8, 8, 81)), f)))
+    True
     """
     f_min, f_max = float(f_min), float(f_max)
     if not (np.isfinite(f_min) and np.isfinite(f_max) and 0 <= f_min < f_max):
@@ -146,7 +146,7 @@ def point_rows(
     >>> from antibend import build_system, reference_vehicle
     >>> rows, names = point_rows(build_system(reference_vehicle(), "beam"), ["carbody centre"])
     >>> rows.shape, names
-    ((1, 4), ['carbody centre'])
+    ((1, 6), ['carbody centre'])
     """
     if isinstance(points, str | Point):
         points = [points]

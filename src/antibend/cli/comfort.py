@@ -53,6 +53,14 @@ def parse_speeds(text: str) -> list[float]:
     return [float(v) for v in speeds]
 
 
+def _as_flag(flag: str, function, *args):
+    """``function(*args)``, its :class:`ParameterError` naming the command-line ``flag`` instead."""
+    try:
+        return function(*args)
+    except ParameterError as err:
+        raise ParameterError(flag, err.value, err.allowed) from None
+
+
 def _progress(total: int, desc: str):
     try:
         from tqdm import tqdm
@@ -91,8 +99,8 @@ def comfort(vehicle, model, speeds, track, bars_variants, weighting, time_domain
     from antibend.ride.track import get_track
 
     speeds_kmh = parse_speeds(speeds)
-    spectrum = get_track(track)
-    weight = get_weighting(weighting)
+    spectrum = _as_flag("--track", get_track, track)
+    weight = _as_flag("--weighting", get_weighting, weighting)
     if weight.name == "wd":
         raise ParameterError("--weighting", weighting, "must be a vertical weighting: wb-en12299 or wb-iso")
     if time_domain and not (math.isfinite(duration) and duration > 0):

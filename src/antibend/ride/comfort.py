@@ -145,8 +145,23 @@ WEIGHTINGS: dict[str, Weighting] = {
 
 
 def get_weighting(name: str) -> Weighting:
-    """The weighting called ``name``; :class:`ParameterError` with the closest name otherwise."""
-    return WEIGHTINGS[check_choice("--weighting", name, tuple(WEIGHTINGS))]
+    """The weighting called ``name``.
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`WEIGHTINGS`: ``wb-iso``, ``wb-en12299``, ``wd``.
+
+    Returns
+    -------
+    Weighting
+
+    Raises
+    ------
+    ParameterError
+        An unknown ``name`` (the closest known one is suggested).
+    """
+    return WEIGHTINGS[check_choice("name", name, tuple(WEIGHTINGS))]
 
 
 def _check_psd(frequency_hz, psd) -> tuple[np.ndarray, np.ndarray]:

@@ -29,8 +29,8 @@ from antibend.analysis.frf import crowded_frequencies, frequency_response
 from antibend.analysis.modes import natural_modes
 from antibend.model.system import System
 from antibend.model.vehicle import POSITIONS, VehicleSystem
-from antibend.parameters import ParameterError
-from antibend.ride.track import TrackSpectrum, _check_speed
+from antibend.parameters import ParameterError, check_positive
+from antibend.ride.track import TrackSpectrum
 
 __all__ = [
     "DEFAULT_BAND_HZ",
@@ -96,7 +96,7 @@ class WheelsetTransfer:
 
     def combined(self, speed_m_per_s: float) -> np.ndarray:
         r"""``sum_j H_rj exp(-i omega d_j / V)`` [(m/s²)/m], (n_freq, n_outputs)."""
-        _check_speed(speed_m_per_s)
+        check_positive("speed_m_per_s", speed_m_per_s, "m/s")
         omega = 2 * np.pi * self.frequency_hz
         phase = np.exp(-1j * np.outer(omega, self.delays_m) / speed_m_per_s)
         return np.einsum("foj,fj->fo", self.values, phase)
@@ -214,8 +214,16 @@ def random_response(
         Track irregularity (one-sided spatial PSD).
     speed_m_per_s : float
         Running speed ``V`` [m/s].
-    frequency_hz, outputs
-        As in :func:`wheelset_transfer` (ignored for a ``WheelsetTransfer``).
+    frequency_hz : array_like, optional
+        Frequencies [Hz], as in :func:`wheelset_transfer`; only with a ``System``
+        (a ``WheelsetTransfer`` carries its own).
+    outputs : sequence of str, optional
+        Point names, as in :func:`wheelset_transfer`; only with a ``System``.
+
+    Raises
+    ------
+    ParameterError
+        ``frequency_hz`` or ``outputs`` given with a ``WheelsetTransfer``.
 
     Returns
     -------
@@ -232,7 +240,13 @@ def random_response(
     >>> r.outputs[0], bool(r.rms()[0] > 0)
     ('carbody centre', True)
     """
-    transfer = system if isinstance(system, WheelsetTransfer) else wheelset_transfer(system, frequency_hz, outputs)
+    if isinstance(system, WheelsetTransfer):
+        for name, value in (("frequency_hz", frequency_hz), ("outputs", outputs)):
+            if value is not None:
+                raise ParameterError(name, value, "must be left out with a WheelsetTransfer (it carries its own)")
+        transfer = system
+    else:
+        transfer = wheelset_transfer(system, frequency_hz, outputs)
     h = transfer.combined(speed_m_per_s)
     g_track = track.temporal_psd_hz(transfer.frequency_hz, speed_m_per_s)
     return RandomResponse(

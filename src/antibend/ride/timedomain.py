@@ -47,7 +47,7 @@ from antibend.model.vehicle import VehicleSystem
 from antibend.parameters import ParameterError, check_positive
 from antibend.ride.comfort import Weighting, get_weighting, mean_comfort_vertical
 from antibend.ride.random_response import default_outputs
-from antibend.ride.track import TrackProfile, TrackSpectrum, _check_speed, random_profile
+from antibend.ride.track import TrackProfile, TrackSpectrum, random_profile
 
 __all__ = ["N_MVZ_WEIGHTING", "TimeDomainResult", "acceleration_state_space", "simulate", "weighted_state_space"]
 
@@ -247,8 +247,8 @@ def simulate(
     -------
     TimeDomainResult
     """
-    _check_speed(speed_m_per_s)
-    check_positive("--duration", duration_s, "s")
+    check_positive("speed_m_per_s", speed_m_per_s, "m/s")
+    check_positive("duration_s", duration_s, "s")
     check_positive("sample_rate_hz", sample_rate_hz, "Hz")
     if np.shape(band_hz) != (2,):
         raise ParameterError("band_hz", band_hz, "must be two frequencies (f_min, f_max) [Hz]")
@@ -256,7 +256,7 @@ def simulate(
     if not (0 < f_lo < f_hi <= sample_rate_hz / 2):
         raise ParameterError("band_hz", band_hz, f"must satisfy 0 < f_min < f_max <= {sample_rate_hz / 2:g} Hz")
     if duration_s * f_lo < 1:
-        raise ParameterError("--duration", duration_s, f"must be at least 1/f_min = {1 / f_lo:g} s for the band")
+        raise ParameterError("duration_s", duration_s, f"must be at least 1/f_min = {1 / f_lo:g} s for the band")
     if not isinstance(system, VehicleSystem):
         raise ParameterError(
             "system", system.name, "must be a full vehicle (antibend.model.vehicle.build_vehicle_system)"

@@ -84,7 +84,7 @@ class TrackSpectrum:
 
     def temporal_psd(self, omega_rad_per_s, speed_m_per_s: float) -> np.ndarray:
         """One-sided PSD of the profile seen at speed ``V``, ``S(omega / V) / V`` [m²/(rad/s)]."""
-        _check_speed(speed_m_per_s)
+        check_positive("speed_m_per_s", speed_m_per_s, "m/s")
         omega = np.asarray(omega_rad_per_s, dtype=float)
         return self.spatial_psd(omega / speed_m_per_s) / speed_m_per_s
 
@@ -119,10 +119,6 @@ class TrackSpectrum:
         return float(hi - lo)
 
 
-def _check_speed(speed: float) -> None:
-    check_positive("speed", speed, "m/s")
-
-
 _ORE_CUTOFF, _ORE_LOWER = 0.8246, 0.0206
 _FRA_CUTOFF, _FRA_K = 0.8245, 0.25
 #: FRA class coefficients ``A_v`` [cm² rad/m], classes 1 to 6.
@@ -145,8 +141,23 @@ TRACKS: dict[str, TrackSpectrum] = {
 
 
 def get_track(name: str) -> TrackSpectrum:
-    """The spectrum called ``name``; :class:`ParameterError` with the closest name otherwise."""
-    return TRACKS[check_choice("--track", name, tuple(TRACKS))]
+    """The spectrum called ``name``.
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`TRACKS`: ``ore-low``, ``ore-high``, ``fra1`` … ``fra6``.
+
+    Returns
+    -------
+    TrackSpectrum
+
+    Raises
+    ------
+    ParameterError
+        An unknown ``name`` (the closest known one is suggested).
+    """
+    return TRACKS[check_choice("name", name, tuple(TRACKS))]
 
 
 @dataclass(frozen=True)

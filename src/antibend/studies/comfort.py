@@ -57,6 +57,29 @@ class ComfortStudy:
     bending_hz: dict = field(default_factory=dict)
     bars_middle_rms: dict = field(default_factory=dict)
 
+    def to_pandas(self):
+        """The rows as a :class:`pandas.DataFrame`, one per (speed, bars, position).
+
+        Columns ``speed_kmh`` [km/h], ``bars``, ``position``, ``weighted_rms``
+        [m/s²], ``sperling_wz`` [-], ``n_mvz`` [-], ``rms`` [m/s²] and
+        ``td_weighted_rms`` [m/s²]; ``attrs`` holds :attr:`settings` (track,
+        weighting, model, vehicle).
+        """
+        import pandas as pd
+
+        frame = pd.DataFrame(self.rows)
+        frame.attrs.update(self.settings)
+        return frame
+
+    def plot(self):
+        """The comfort indices against speed at the three positions (:meth:`speed_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        return self.speed_figure()
+
     def value(self, speed_kmh: float, bars: str, position: str, key: str):
         for r in self.rows:
             if r["speed_kmh"] == speed_kmh and r["bars"] == bars and r["position"] == position:
