@@ -1,4 +1,4 @@
-"""The one assembly against the matrices of shared/spec/model.md §6, limits, and invariants."""
+"""The one assembly against the matrices of Apostol, Mazilu & Dumitriu 2025 (corrected, docs/model.md), limits, and invariants."""
 
 import math
 
@@ -58,7 +58,7 @@ def test_symmetric_set_matches_spec(vehicle, kz, factor):
     kt, ke, h = v.rotational_stiffness, v.effective_axial_stiffness, v.bars.lever_arm
     e, b, bp, g, gp = c["eps"], c["beta"], c["betap"], c["gamma"], c["gammap"]
     m, br = v.carbody.mass, v.bars.mass
-    # shared/spec/model.md §6, symmetric set q = [z_c, T_c, z, T].
+    # Apostol, Mazilu & Dumitriu 2025, symmetric set (corrected: docs/model.md) q = [z_c, T_c, z, T].
     k_spec = np.array(
         [
             [4 * (kzc + kz), 4 * (e * kzc + b * kz), -4 * kz, -4 * g * kz],
@@ -95,7 +95,7 @@ def test_antisymmetric_set_matches_spec(vehicle, kz):
     kzc, czc = v.suspension.vertical_stiffness / 2, v.suspension.vertical_damping / 2
     a_c = (v.suspension.position_1 - v.suspension.position_2) / 2
     lb, kt = v.bars.length, v.rotational_stiffness
-    # shared/spec/model.md §6, antisymmetric set q = [theta_c, theta].
+    # Apostol, Mazilu & Dumitriu 2025, antisymmetric set (corrected: docs/model.md) q = [theta_c, theta].
     coupling = lb**2 * kz + 4 * kt
     k_spec = np.array([[4 * a_c**2 * kzc + coupling, -coupling], [-coupling, coupling]])
     m_spec = np.diag([v.carbody.mass * v.carbody.length**2 / 12, 2 * v.bars.mass * lb**2 / 12])

@@ -9,7 +9,7 @@ from antibend.model.beam import free_free_roots, modal_integrals, mode_shape
 
 
 def test_roots_match_published_values():
-    # shared/spec/model.md §3 (and any vibration handbook): roots of cos(l) cosh(l) = 1, 6 decimals.
+    # Free–free beam (docs/model.md; any vibration handbook): roots of cos(l) cosh(l) = 1, 6 decimals.
     published = [4.730041, 7.853205, 10.995608, 14.137165]
     np.testing.assert_allclose(free_free_roots(4), published, atol=5e-7)
 
@@ -64,7 +64,7 @@ def test_modes_are_mutually_orthogonal():
 
 
 def test_article_shape_values(vehicle):
-    # shared/spec/model.md §3: eps, beta, beta', gamma, gamma', Y_c(l_c/2) printed to 4–5 significant digits.
+    # Apostol, Mazilu & Dumitriu 2025 (docs/model.md, shape values): eps, beta, beta', gamma, gamma', Y_c(l_c/2) printed to 4–5 significant digits.
     lam = free_free_roots(1)[0]
     lc, lb = vehicle.carbody.length, vehicle.bars.length
     l1, l2 = vehicle.support_positions
@@ -84,7 +84,7 @@ def test_article_shape_values(vehicle):
 def test_article_modal_constants(vehicle):
     """The article's modal masses and stiffnesses, within the rounding of the inputs it used.
 
-    shared/spec/model.md §2–3: m_mc = 35 224 kg, m_m = 975 kg follow from int Y^2 ~ 1.036 L (printed to
+    Apostol, Mazilu & Dumitriu 2025 (docs/model.md): m_mc = 35 224 kg, m_m = 975 kg follow from int Y^2 ~ 1.036 L (printed to
     4 digits: ±0.0005 L); k_mc = 88.998 MN/m and k_m = 30.33 MN/m match lambda = 4.73 (3 decimals:
     ±0.0005, i.e. ±4.2e-4 relative on lambda^4).  The exact values differ by less than these roundings.
     """

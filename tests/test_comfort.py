@@ -29,7 +29,7 @@ from antibend.ride.track import TRACKS
 
 def test_wb_iso_reference_gains():
     wb = WEIGHTINGS["wb-iso"]
-    # shared/spec/vehicle.md §4: Wb (ISO) 0.3853 at 1 Hz, 1.054 at 6.310 Hz, 0.1154 at 100 Hz, 0.8126 at 100 rad/s.
+    # ISO 2631-4 / ISO 8041-1 (docs/vehicle.md): Wb (ISO) 0.3853 at 1 Hz, 1.054 at 6.310 Hz, 0.1154 at 100 Hz, 0.8126 at 100 rad/s.
     assert wb.gain_at(1.0) == pytest.approx(0.3853, abs=5e-5)
     assert wb.gain_at(6.310) == pytest.approx(1.054, abs=5e-4)
     assert wb.gain_at(100.0) == pytest.approx(0.1154, abs=5e-5)
@@ -37,7 +37,7 @@ def test_wb_iso_reference_gains():
 
 
 def test_sperling_weighting_values():
-    # shared/spec/vehicle.md §4: B_z at 1, 4, 16 Hz is 0.4891, 0.7728, 0.2768.
+    # Sperling's weighting (docs/vehicle.md): B_z at 1, 4, 16 Hz is 0.4891, 0.7728, 0.2768.
     np.testing.assert_allclose(sperling_weighting([1.0, 4.0, 16.0]), [0.4891, 0.7728, 0.2768], atol=5e-5)
 
 
@@ -364,7 +364,7 @@ def test_comfort_scales_with_the_track_level(system):
     np.testing.assert_allclose(sperling_index(f, hi.psd) / sperling_index(f, lo.psd), ratio ** (1 / 6.67), rtol=1e-12)
 
 
-# shared/spec/vehicle.md §4, table of weighting parameters (f1 f2 f3 f4 Q4 f5 Q5 f6 Q6 K), as printed.
+# ISO 2631-4 / ISO 8041-1 and EN 12299 (table in docs/vehicle.md), weighting parameters (f1 f2 f3 f4 Q4 f5 Q5 f6 Q6 K), as printed.
 WEIGHTING_TABLE = {
     "wb-iso": (0.4, 100, 16, 16, 0.55, 2.5, 0.90, 4.0, 0.95, 1.024),
     "wb-en12299": (0.4, 100, 16, 16, 0.63, 2.5, 0.80, 4.0, 0.80, 1.024),

@@ -38,7 +38,7 @@ def _free_beam_roots(n_elements: int, n_modes: int = 3, length=2.0, mass=10.0, e
 
 
 def test_fe_free_free_beam_matches_analytic_roots():
-    # shared/spec/model.md §3: roots of cos(l) cosh(l) = 1, printed to 6 decimals.
+    # Free–free beam (docs/model.md; any vibration handbook): roots of cos(l) cosh(l) = 1, printed to 6 decimals.
     printed = np.array([4.730041, 7.853205, 10.995608])
     lam = _free_beam_roots(128)
     # Half a unit of the 6th decimal, plus the FE error of 128 elements: by the h^4 law (next

@@ -20,7 +20,7 @@ def test_required_keys_exist():
 
 
 def test_derived_bar_quantities(vehicle):
-    # shared/spec/model.md §2: I = 4.0998e-5 m^4, m = 941 kg, k = 902.76 MN/m, supports 15.84 / 10.56 m.
+    # Apostol, Mazilu & Dumitriu 2025, reference parameters (docs/model.md): I = 4.0998e-5 m^4, m = 941 kg, k = 902.76 MN/m, supports 15.84 / 10.56 m.
     assert vehicle.bars.second_moment == pytest.approx(4.0998e-5, abs=5e-10)
     assert vehicle.bars.mass == pytest.approx(941, abs=0.5)
     assert vehicle.bars.axial_stiffness == pytest.approx(902.76e6, abs=0.005e6)

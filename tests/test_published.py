@@ -1,4 +1,4 @@
-"""The natural frequencies published by Apostol, Mazilu & Dumitriu (shared/spec/model.md §7)."""
+"""The natural frequencies published by Apostol, Mazilu & Dumitriu (Technologies 2025, 13(1), 31, Section 4; docs/model.md)."""
 
 import math
 

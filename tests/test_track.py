@@ -14,12 +14,12 @@ TEN_METRES = 2 * math.pi / 10  # rad/m
 
 
 def test_ore_low_at_ten_metres():
-    # shared/spec/vehicle.md §2: ORE B176 low level at a 10 m wavelength, 6.4547e-7 m²/(rad/m).
+    # ORE B176 (docs/vehicle.md): low level at a 10 m wavelength, 6.4547e-7 m²/(rad/m).
     assert TRACKS["ore-low"].spatial_psd(TEN_METRES) == pytest.approx(6.4547e-7, abs=5e-12)
 
 
 def test_ore_high_in_cyclic_units():
-    # shared/spec/vehicle.md §2 (published tables): ORE high, S(n) = 2 pi S(Omega),
+    # ORE B176 published tables (docs/vehicle.md): ORE high, S(n) = 2 pi S(Omega),
     # 4.0897e-4 m³ at n = 0.02 and 1.0863e-5 m³ at n = 0.1 cycles/m.
     s = TRACKS["ore-high"].spatial_psd_cyclic([0.02, 0.1])
     assert s[0] == pytest.approx(4.0897e-4, abs=5e-9)
@@ -27,12 +27,12 @@ def test_ore_high_in_cyclic_units():
 
 
 def test_fra_class_6_at_ten_metres():
-    # shared/spec/vehicle.md §2: FRA class 6 at 10 m, 0.0136 cm²/(rad/m).
+    # FRA classes (docs/vehicle.md): class 6 at 10 m, 0.0136 cm²/(rad/m).
     assert TRACKS["fra6"].spatial_psd(TEN_METRES) * 1e4 == pytest.approx(0.0136, abs=5e-5)
 
 
 def test_fra_classes_scale_with_their_coefficients():
-    # Same shape, A_v = 1.2107 … 0.0339 cm² rad/m (shared/spec/vehicle.md §2).
+    # Same shape, A_v = 1.2107 … 0.0339 cm² rad/m (FRA classes, docs/vehicle.md).
     av = [1.2107, 1.0181, 0.6816, 0.5376, 0.2095, 0.0339]
     ratios = [TRACKS[f"fra{i}"].spatial_psd(0.3) / TRACKS["fra6"].spatial_psd(0.3) for i in range(1, 7)]
     np.testing.assert_allclose(ratios, np.array(av) / av[-1], rtol=1e-12)

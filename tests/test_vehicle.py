@@ -81,7 +81,7 @@ def test_stiff_primary_gives_the_carbody_on_its_secondary_suspension(vehicle):
 
 
 def test_wheelset_delays(vehicle):
-    # shared/spec/vehicle.md §1: d_j = 0, 2 a_b, 2 a_c, 2 a_c + 2 a_b with 2 a_c = 19 m, 2 a_b = 2.56 m.
+    # docs/vehicle.md: d_j = 0, 2 a_b, 2 a_c, 2 a_c + 2 a_b with 2 a_c = 19 m, 2 a_b = 2.56 m.
     np.testing.assert_allclose(wheelset_delays(vehicle), [0.0, 2.56, 19.0, 21.56], atol=1e-12)
 
 
@@ -102,7 +102,7 @@ def test_wheelbase_filter_at_the_centre(vehicle, bars, fidelity):
 
 
 def test_wheelbase_filter_zeros_at_160_kmh(vehicle):
-    # shared/spec/vehicle.md §3: with 2 a_c = 19 m and 2 a_b = 2.56 m the bounce filter
+    # docs/vehicle.md (random response): with 2 a_c = 19 m and 2 a_b = 2.56 m the bounce filter
     # cos(w a_b/V) cos(w a_c/V) has zeros at 1.170 Hz and 8.68 Hz at 160 km/h.
     speed = 160 / 3.6
     d = wheelset_delays(vehicle)
@@ -146,7 +146,7 @@ def test_carbody_and_bars_are_the_article_arrangement(vehicle, bars, fidelity):
 
 def test_bogie_parameters_are_keys_and_replaceable(vehicle):
     assert vehicle.bogie == manchester_benchmark_bogie()
-    # shared/spec/vehicle.md §1: 1.2 MN/m and 4 kN s/m per axle box -> 2.4 MN/m and 8 kN s/m per wheelset.
+    # Iwnicki 1998 (docs/vehicle.md): 1.2 MN/m and 4 kN s/m per axle box -> 2.4 MN/m and 8 kN s/m per wheelset.
     assert vehicle.bogie.wheelset_stiffness == 2.4e6 and vehicle.bogie.wheelset_damping == 8e3
     heavy = apply_overrides(vehicle, ["bogie.pitch_inertia=2952"])
     f = natural_modes(build_vehicle_system(heavy, "none", damped=False))

@@ -96,6 +96,14 @@ def excitation_vector(system: System, excitation) -> tuple[np.ndarray, str]:
 
     ``"symmetric"`` is ``z_b1 = z_b2``, ``"antisymmetric"`` ``z_b1 = -z_b2`` (two
     inputs); otherwise a sequence of one complex amplitude per input.
+
+    Parameters
+    ----------
+    system : System
+        The assembled model.
+    excitation : str or sequence of complex
+        ``"symmetric"`` (``z_b1 = z_b2``), ``"antisymmetric"`` (``z_b1 = -z_b2``) or one
+        complex amplitude per input [m].
     """
     if isinstance(excitation, str):
         if system.n_inputs != 2 and excitation in ("symmetric", "antisymmetric"):

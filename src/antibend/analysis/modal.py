@@ -162,6 +162,13 @@ class PoleResidue:
 
         With numexpr installed the damped sum is evaluated as one fused,
         multi-threaded expression per output; otherwise in cache-sized numpy chunks.
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies [rad/s].
+        chunk : int
+            Frequencies per evaluated block (bounds memory) [-].
         """
         omega = np.ascontiguousarray(np.atleast_1d(np.asarray(omega, dtype=float)))
         if not self.undamped and _numexpr() is not None:
@@ -224,7 +231,13 @@ class PoleResidue:
         return out
 
     def derivatives(self, omega) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        r""":math:`H`, :math:`dH/d\omega` and :math:`d^2H/d\omega^2` at ``omega`` [rad/s], each (n_freq, n_outputs)."""
+        r""":math:`H`, :math:`dH/d\omega` and :math:`d^2H/d\omega^2` at ``omega`` [rad/s], each (n_freq, n_outputs).
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies [rad/s].
+        """
         omega = np.atleast_1d(np.asarray(omega, dtype=float))
         d = 1.0 / (1j * omega[:, None] - self.poles[None, :])
         h = d @ self.residues
@@ -240,6 +253,13 @@ def undamped_modes(m, k) -> tuple[np.ndarray, np.ndarray]:
     large for the low modes of a model with stiff connections (a 10 GN/m fastening
     gives ~1e-9 relative on the bounce mode); the Rayleigh quotient of the computed
     vector is accurate to second order in the vector's error (~1e-12).
+
+    Parameters
+    ----------
+    m : numpy.ndarray
+        Mass matrix (n, n) [kg, kg m, kg m²].
+    k : numpy.ndarray
+        Stiffness matrix (n, n) [N/m, N, N m].
     """
     _, phi = scipy.linalg.eigh(k, m)
     mm = np.einsum("ir,ij,jr->r", phi, m, phi)
@@ -327,6 +347,17 @@ def modal_transfer(system: System, omega, rows: np.ndarray, u: np.ndarray) -> tu
 
     A complex ``u`` is split into its real and imaginary parts (the conjugate-pair
     sum assumes a real input).
+
+    Parameters
+    ----------
+    system : System
+        The assembled model.
+    omega : array_like
+        Angular frequencies [rad/s].
+    rows : numpy.ndarray
+        Output rows (n_rows, n_dof) [m per unit coordinate].
+    u : numpy.ndarray
+        Input amplitudes, one per input [m].
 
     Returns
     -------

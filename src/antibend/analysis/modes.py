@@ -19,7 +19,13 @@ __all__ = ["natural_modes", "state_space_poles"]
 
 
 def state_space_poles(system: System) -> tuple[np.ndarray, np.ndarray]:
-    """Poles ``s`` and displacement parts of the eigenvectors of the first-order model."""
+    """Poles ``s`` and displacement parts of the eigenvectors of the first-order model.
+
+    Parameters
+    ----------
+    system : System
+        The assembled model.
+    """
     n = system.n_dof
     m, c, k = system.mass, system.damping, system.stiffness
     a = np.zeros((2 * n, 2 * n))

@@ -189,6 +189,12 @@ def carbody_bending_peak(system: System) -> Peak:
     maximum (exact, by root-finding) nearest to its damped frequency, within
     :data:`PEAK_WINDOW` half-bandwidths of it.
 
+    Parameters
+    ----------
+    system : System
+        A carbody–bars model (:func:`antibend.model.arrangements.build_system`) with
+        damping.
+
     Raises
     ------
     ModeNotFound

@@ -139,6 +139,8 @@ class FrequencyResponse:
         ``"displacement"`` or ``"acceleration"``.
     excitation : str
         Description of the input combination.
+    metadata : dict
+        Description of the model (e.g. ``system``).
     """
 
     frequency_hz: np.ndarray
@@ -178,7 +180,15 @@ class FrequencyResponse:
         )
 
     def plot(self, ax=None, **kwargs):
-        """Plot ``|H|`` on a log amplitude axis; returns the axes."""
+        """Plot ``|H|`` on a log amplitude axis; returns the axes.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw on (default: a new figure's).
+        **kwargs
+            Passed to :meth:`matplotlib.axes.Axes.semilogy`.
+        """
         import matplotlib.pyplot as plt
 
         ax = ax or plt.gca()

@@ -26,7 +26,13 @@ MAX_SPEEDS = 1000
 
 
 def parse_speeds(text: str) -> list[float]:
-    """Speeds [km/h] from ``"80,120,160"`` or ``"80:200:13"`` (N equally spaced, both ends included)."""
+    """Speeds [km/h] from ``"80,120,160"`` or ``"80:200:13"`` (N equally spaced, both ends included).
+
+    Parameters
+    ----------
+    text : str
+        ``LIST`` (``80,120,160``) or ``START:STOP:N`` (``80:200:13``) [km/h].
+    """
     text = text.strip()
     parts = text.split(":")
     try:

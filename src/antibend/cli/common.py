@@ -28,7 +28,13 @@ def _load(preset: str, config, overrides) -> Vehicle:
 
 
 def parameter_options(func):
-    """Add ``--preset``, ``--config`` and ``--set``; pass ``vehicle`` to the command."""
+    """Add ``--preset``, ``--config`` and ``--set``; pass ``vehicle`` to the command.
+
+    Parameters
+    ----------
+    func : callable
+        The click command function.
+    """
 
     @click.option(
         "--preset",
@@ -54,7 +60,13 @@ def parameter_options(func):
 
 
 def bars_option(func):
-    """Add ``--bars``; pass ``bars`` to the command."""
+    """Add ``--bars``; pass ``bars`` to the command.
+
+    Parameters
+    ----------
+    func : callable
+        The click command function.
+    """
     return click.option(
         "--bars",
         type=click.Choice(BARS_VARIANTS),
@@ -65,7 +77,13 @@ def bars_option(func):
 
 
 def fidelity_options(func):
-    """Add ``--fidelity``, ``--modes``, ``--elements``; pass ``model`` (a ModelChoice)."""
+    """Add ``--fidelity``, ``--modes``, ``--elements``; pass ``model`` (a ModelChoice).
+
+    Parameters
+    ----------
+    func : callable
+        The click command function.
+    """
 
     @click.option(
         "--fidelity",

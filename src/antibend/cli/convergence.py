@@ -22,7 +22,13 @@ def _fmt(x, spec: str) -> str:
 
 
 def convergence_figure(result):
-    """Log–log relative error of the carbody bending and the bars' modes against ``h`` and ``N``."""
+    """Log–log relative error of the carbody bending and the bars' modes against ``h`` and ``N``.
+
+    Parameters
+    ----------
+    result : ConvergenceResult
+        A :func:`antibend.studies.convergence.convergence_study` result.
+    """
     import numpy as np
     from matplotlib.figure import Figure
 
@@ -79,7 +85,19 @@ def convergence_figure(result):
 
 
 def convergence_markdown(vehicle, result, summary, elapsed: float) -> str:
-    """The Markdown summary of a convergence run."""
+    """The Markdown summary of a convergence run.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The parameters the study ran on.
+    result : ConvergenceResult
+        The study.
+    summary : list of dict
+        Per case, :func:`antibend.studies.convergence.case_summary`.
+    elapsed : float
+        Run time [s].
+    """
     import numpy as np
 
     from antibend.model.arrangements import DEFAULT_ELEMENTS

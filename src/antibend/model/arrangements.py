@@ -14,11 +14,12 @@
 
 The two bars move identically, so they are one body with twice the mass and
 bending stiffness of one bar, and every fastening connector carries both bars
-(``2 k_z``, ``2 k_theta``, ``2 k_e``), as in ``shared/spec/model.md`` §5.
+(``2 k_z``, ``2 k_theta``, ``2 k_e``), as in docs/model.md (forces in the connections).
 """
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass
 from typing import Literal
 
@@ -60,7 +61,29 @@ def beam_body(
     element_size: float,
     nodes_at: tuple[float, ...],
 ) -> Body:
-    """A free–free beam body at the requested fidelity."""
+    """A free–free beam body at the requested fidelity.
+
+    Parameters
+    ----------
+    name : str
+        Body name.
+    length : float
+        Beam length [m].
+    mass : float
+        Beam mass [kg].
+    bending_stiffness : float
+        ``E I`` [N m²].
+    material_damping : float
+        ``mu/E`` [s] (stiffness-proportional damping).
+    fidelity : {"paper", "modal", "fe"}
+        Beam model.
+    modes : int
+        Bending modes at ``fidelity="modal"`` [-].
+    element_size : float
+        Largest element length at ``fidelity="fe"`` [m].
+    nodes_at : tuple of float
+        Positions that must be nodes (connections, outputs) [m].
+    """
     if fidelity == "fe":
         return FiniteElementBeam(name, length, mass, bending_stiffness, material_damping, element_size, tuple(nodes_at))
     return ModalBeam(name, length, mass, bending_stiffness, material_damping, 1 if fidelity == "paper" else modes)
@@ -91,10 +114,11 @@ class Arrangement:
 def _check_model(bars, fidelity, modes, elements) -> int:
     check_choice("bars", bars, BARS_VARIANTS)
     check_choice("fidelity", fidelity, FIDELITIES)
-    if not (isinstance(modes, int) and modes >= 1):
+    # numpy integers are whole numbers too; True is not a number of modes
+    if not (isinstance(modes, numbers.Integral) and not isinstance(modes, bool) and modes >= 1):
         raise ParameterError("modes", modes, "must be a whole number >= 1")
     elements = DEFAULT_ELEMENTS if elements is None else elements
-    if not (isinstance(elements, int) and elements >= 2):
+    if not (isinstance(elements, numbers.Integral) and not isinstance(elements, bool) and elements >= 2):
         raise ParameterError("elements", elements, "must be a whole number >= 2")
     return elements
 
@@ -253,6 +277,17 @@ class ModelChoice:
     elements: int | None = None
 
     def build(self, vehicle: Vehicle, bars: str, damped: bool = True) -> System:
+        """The carbody–bars system of ``vehicle`` in this model (:func:`build_system`).
+
+        Parameters
+        ----------
+        vehicle : Vehicle
+            Parameters.
+        bars : {"none", "spring", "beam"}
+            Bars variant.
+        damped : bool
+            Keep the suspension and structural damping.
+        """
         return build_system(vehicle, bars, self.fidelity, modes=self.modes, elements=self.elements, damped=damped)
 
     @property

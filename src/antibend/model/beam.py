@@ -3,7 +3,7 @@ r"""Bending modes of a free–free uniform Euler–Bernoulli beam.
 The eigenvalues :math:`\lambda_n = \alpha_n L` are the positive roots of
 :math:`\cos\lambda \cosh\lambda = 1`, and the mode shapes are normalised as in
 Apostol, Mazilu & Dumitriu (their Eqs. 8–9, with the sign typo of the last
-bracket corrected, ``shared/spec/model.md`` §3):
+bracket corrected, docs/model.md, free–free modes):
 
 .. math::
 

@@ -36,7 +36,15 @@ __all__ = ["Body", "FiniteElementBeam", "ModalBeam", "Point", "PrescribedInputs"
 
 @dataclass(frozen=True)
 class Point:
-    """A point ``x`` [m] on ``body`` (from the body's left end); ``x`` is the input index for inputs."""
+    """A point ``x`` [m] on ``body`` (from the body's left end); ``x`` is the input index for inputs.
+
+    Parameters
+    ----------
+    body : Body
+        The body.
+    x : float
+        Position from the body's left end [m] (the input index for prescribed inputs).
+    """
 
     body: Body
     x: float
@@ -44,7 +52,19 @@ class Point:
 
 @dataclass(frozen=True)
 class ShapeComponent:
-    """Part of a mode held by one shape of one body (for labelling modes)."""
+    """Part of a mode held by one shape of one body (for labelling modes).
+
+    Parameters
+    ----------
+    body : str
+        Body name.
+    shape : str
+        Shape name (``bounce``, ``pitch``, ``bending`` …).
+    symmetric : bool
+        Whether the shape is symmetric about the body's centre.
+    kinetic_energy : float
+        Fraction of the mode's kinetic energy in this shape [-].
+    """
 
     body: str
     shape: str
@@ -70,7 +90,13 @@ class Body:
     coordinate_names: tuple[str, ...] = ()
 
     def at(self, x: float) -> Point:
-        """The point ``x`` [m] of this body."""
+        """The point ``x`` [m] of this body.
+
+        Parameters
+        ----------
+        x : float
+            Position along the body [m], from its left end.
+        """
         return Point(self, float(x))
 
     def mass_matrix(self) -> np.ndarray:
@@ -83,15 +109,35 @@ class Body:
         raise NotImplementedError
 
     def displacement_rows(self, x) -> np.ndarray:
-        """Rows (len(x), n_dof) giving the vertical displacement at ``x``."""
+        """Rows (len(x), n_dof) giving the vertical displacement at ``x``.
+
+        Parameters
+        ----------
+        x : float or array_like
+            Position(s) along the body [m], from its left end (an input index for
+            prescribed inputs).
+        """
         raise NotImplementedError
 
     def rotation_rows(self, x) -> np.ndarray:
-        """Rows (len(x), n_dof) giving the rotation (slope) at ``x``."""
+        """Rows (len(x), n_dof) giving the rotation (slope) at ``x``.
+
+        Parameters
+        ----------
+        x : float or array_like
+            Position(s) along the body [m], from its left end (an input index for
+            prescribed inputs).
+        """
         raise NotImplementedError
 
     def shape_components(self, phi: np.ndarray) -> list[ShapeComponent]:
-        """Split the body's part ``phi`` of a mode into named shapes, by kinetic energy."""
+        """Split the body's part ``phi`` of a mode into named shapes, by kinetic energy.
+
+        Parameters
+        ----------
+        phi : numpy.ndarray
+            The body's part of a mode shape (its coordinates) [-].
+        """
         raise NotImplementedError
 
 
@@ -109,6 +155,8 @@ class RigidBody(Body):
         Mass [kg].
     pitch_inertia : float
         Pitch moment of inertia about the centre [kg m²].
+    coordinate_names : tuple of str
+        Names of the two coordinates (bounce [m], pitch [rad]).
     """
 
     name: str
@@ -407,6 +455,15 @@ class PrescribedInputs(Body):
     ``Point(inputs, j)`` is input ``j``; the assembly puts these coordinates on the
     right-hand side: a connector of stiffness ``k`` and damping ``c`` to input
     ``j`` adds ``(k + i w c) r_j`` to the force.
+
+    Parameters
+    ----------
+    name : str
+        Body name.
+    coordinate_names : tuple of str
+        One name per prescribed coordinate (input).
+    length : float
+        Unused length [m] (0: inputs have no extent).
     """
 
     name: str

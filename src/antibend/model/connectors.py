@@ -11,7 +11,7 @@ What distinguishes the kinds is only how ``r`` is formed from the bodies' rows:
 * :class:`LeverArmBar` — an axial bar fixed at lever arm ``h`` below the neutral
   axis of a beam between two of its sections: its elongation is
   :math:`h\,(u'(x_a) - u'(x_b))` (the anti-bending bars' longitudinal action,
-  ``shared/spec/model.md`` §5).
+  docs/model.md, forces in the connections).
 """
 
 from __future__ import annotations
@@ -33,7 +33,14 @@ class Connector:
     name: str = ""
 
     def relative_row(self, row) -> np.ndarray:
-        """The row ``r`` given ``row(point, kind)`` → global row over all coordinates."""
+        """The row ``r`` given ``row(point, kind)`` → global row over all coordinates.
+
+        Parameters
+        ----------
+        row : callable
+            ``row(point, kind)`` → the global row over all coordinates of a point's
+            displacement or rotation (``kind``), supplied by the assembly.
+        """
         raise NotImplementedError
 
     def points(self) -> tuple[Point, ...]:
@@ -75,13 +82,37 @@ class KelvinVoigt(Connector):
 
 
 def Spring(a: Point, b: Point | None, stiffness: float, name: str = "") -> KelvinVoigt:
-    """Vertical spring of ``stiffness`` [N/m] between ``a`` and ``b``."""
+    """Vertical spring of ``stiffness`` [N/m] between ``a`` and ``b``.
+
+    Parameters
+    ----------
+    a : Point
+        First point.
+    b : Point or None
+        Second point (None: the ground).
+    stiffness : float
+        Vertical stiffness [N/m].
+    name : str
+        Connector name.
+    """
     return KelvinVoigt(a, b, stiffness=stiffness, name=name)
 
 
 @dataclass(frozen=True, eq=False)
 class RotationalSpring(Connector):
-    """Rotational spring of ``stiffness`` [N m/rad] between the slopes at ``a`` and ``b``."""
+    """Rotational spring of ``stiffness`` [N m/rad] between the slopes at ``a`` and ``b``.
+
+    Parameters
+    ----------
+    a : Point
+        First point.
+    b : Point or None
+        Second point (None: the ground).
+    stiffness : float
+        Rotational stiffness [N m/rad].
+    name : str
+        Connector name.
+    """
 
     a: Point
     b: Point | None

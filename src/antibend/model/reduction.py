@@ -149,7 +149,13 @@ def _points_on(system: System, body: Body) -> list[Point]:
 
 
 def fixed_interface_counts(system: System) -> dict[str, int]:
-    """Fixed-interface modes kept per reduced body of ``system`` (by body name)."""
+    """Fixed-interface modes kept per reduced body of ``system`` (by body name).
+
+    Parameters
+    ----------
+    system : System
+        A model, typically from :func:`reduce_system`.
+    """
     return {
         b.name: sum(n.startswith("fixed-interface") for n in b.coordinate_names)
         for b in system.bodies

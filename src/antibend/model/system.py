@@ -96,7 +96,13 @@ class System:
         return self._layout[2]
 
     def body(self, name: str) -> Body:
-        """The body called ``name``."""
+        """The body called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            Body name.
+        """
         for b in self.bodies:
             if b.name == name:
                 return b
@@ -107,7 +113,13 @@ class System:
         return tuple(b for b in self.bodies if not b.prescribed)
 
     def slice(self, body: Body | str) -> slice:
-        """The slice of ``body``'s coordinates in the free (or prescribed) vector."""
+        """The slice of ``body``'s coordinates in the free (or prescribed) vector.
+
+        Parameters
+        ----------
+        body : Body or str
+            The body or its name.
+        """
         if isinstance(body, str):
             body = self.body(body)
         start = self._layout[0][id(body)]
@@ -133,6 +145,13 @@ class System:
 
         ``points`` is a sequence of :class:`Point` on free bodies; ``kind`` is
         ``"displacement"`` [m/m] or ``"rotation"`` [rad/m].
+
+        Parameters
+        ----------
+        points : sequence of Point
+            Points on free bodies (names: :func:`antibend.analysis.frf.point_rows`).
+        kind : {"displacement", "rotation"}
+            Rows of the vertical displacement [m] or of the rotation [rad] per unit coordinate.
         """
         rows = np.zeros((len(points), self.n_dof))
         for i, p in enumerate(points):
@@ -183,7 +202,13 @@ class System:
         return -self._matrices[1][:n, n:]
 
     def input_force(self, omega) -> np.ndarray:
-        """Harmonic force per unit input, ``(n_freq, n_dof, n_inputs)``, at ``omega`` [rad/s]."""
+        """Harmonic force per unit input, ``(n_freq, n_dof, n_inputs)``, at ``omega`` [rad/s].
+
+        Parameters
+        ----------
+        omega : float or array_like
+            Angular frequencies [rad/s].
+        """
         omega = np.atleast_1d(omega)
         return self.input_stiffness[None] + 1j * omega[:, None, None] * self.input_damping[None]
 
@@ -218,5 +243,11 @@ class System:
         return out
 
     def with_damping(self, enabled: bool) -> System:
-        """The same system with its damping kept (True) or removed (False)."""
+        """The same system with its damping kept (True) or removed (False).
+
+        Parameters
+        ----------
+        enabled : bool
+            Keep (True) or drop (False) every damping term.
+        """
         return replace(self, damped=enabled)

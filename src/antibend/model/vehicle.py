@@ -1,6 +1,6 @@
 r"""The full passenger vehicle: carbody and bars on two bogies on four wheelsets.
 
-``shared/spec/vehicle.md`` §1.  The carbody – bars part is the same arrangement
+docs/vehicle.md (the full vehicle).  The carbody – bars part is the same arrangement
 as the article's model (:func:`antibend.model.arrangements.carbody_and_bars`, any bars
 variant and fidelity); its secondary suspension now hangs on two rigid bogies
 (:class:`~antibend.model.bodies.RigidBody`, bounce and pitch) instead of prescribed
@@ -75,14 +75,26 @@ def _bogie_layout(vehicle: Vehicle) -> tuple[tuple[float, int], tuple[float, int
 
 
 def wheelset_positions(vehicle: Vehicle) -> np.ndarray:
-    """Positions of wheelsets 1–4 along the carbody [m] (from its left end; 1 leads)."""
+    """Positions of wheelsets 1–4 along the carbody [m] (from its left end; 1 leads).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    """
     (xf, _), (xr, _) = _bogie_layout(vehicle)
     ab = vehicle.bogie.wheelbase / 2
     return np.array([xf + ab, xf - ab, xr + ab, xr - ab])
 
 
 def wheelset_delays(vehicle: Vehicle) -> np.ndarray:
-    """Distances ``d_j`` [m] by which wheelsets 1–4 lag the leading one (``d_1 = 0``)."""
+    """Distances ``d_j`` [m] by which wheelsets 1–4 lag the leading one (``d_1 = 0``).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    """
     x = wheelset_positions(vehicle)
     return x[0] - x
 

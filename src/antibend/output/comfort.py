@@ -12,7 +12,15 @@ __all__ = ["comparison_figure", "report_markdown"]
 
 
 def comparison_figure(studies: dict[str, ComfortStudy], key: str = "weighted_rms"):
-    """``key`` against speed at the three positions for several studies (one row per study)."""
+    """``key`` against speed at the three positions for several studies (one row per study).
+
+    Parameters
+    ----------
+    studies : dict of str to ComfortStudy
+        The studies, by row title.
+    key : str
+        Comfort column: ``weighted_rms``, ``sperling_wz`` or ``n_mvz``.
+    """
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(10, 2.9 * len(studies)), layout="constrained")
@@ -82,7 +90,13 @@ def _findings(study: ComfortStudy) -> list[str]:
 
 
 def report_markdown(study: ComfortStudy) -> str:
-    """The report of a comfort study as Markdown."""
+    """The report of a comfort study as Markdown.
+
+    Parameters
+    ----------
+    study : ComfortStudy
+        The study.
+    """
     s = study.settings
     lines = [
         "# Ride comfort on a random track",

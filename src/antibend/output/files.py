@@ -35,7 +35,15 @@ TMP_PREFIX = ".antibend-tmp-"
 
 
 def ensure_writable_file(path, key: str = "--out") -> Path:
-    """Check that file ``path`` can be written: its folder exists and is writable."""
+    """Check that file ``path`` can be written: its folder exists and is writable.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The path.
+    key : str
+        Name of the argument or flag that gave ``path`` (for the error message).
+    """
     path = Path(path)
     if path.is_dir():
         raise ParameterError(key, str(path), "must be a file name, not a folder")
@@ -46,7 +54,15 @@ def ensure_writable_file(path, key: str = "--out") -> Path:
 
 
 def ensure_writable_dir(path, key: str = "--out") -> Path:
-    """Create folder ``path`` if needed; ParameterError if it cannot be written."""
+    """Create folder ``path`` if needed; ParameterError if it cannot be written.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The path.
+    key : str
+        Name of the argument or flag that gave ``path`` (for the error message).
+    """
     path = Path(path)
     try:
         path.mkdir(parents=True, exist_ok=True)
@@ -64,7 +80,15 @@ def _umask() -> int:
 
 
 def atomic_write(path, data: str | bytes) -> Path:
-    """Write ``data`` to ``path`` so that a failure leaves no half-written file."""
+    """Write ``data`` to ``path`` so that a failure leaves no half-written file.
+
+    Parameters
+    ----------
+    path : str or path-like
+        File to write.
+    data : str or bytes
+        Contents (text or binary).
+    """
     path = Path(path)
     mode = "wb" if isinstance(data, bytes) else "w"
     try:
@@ -83,7 +107,15 @@ def atomic_write(path, data: str | bytes) -> Path:
 
 
 def save_vehicle(vehicle: Vehicle, path) -> Path:
-    """Write ``vehicle`` to a TOML file (atomically); loading it back gives an equal vehicle."""
+    """Write ``vehicle`` to a TOML file (atomically); loading it back gives an equal vehicle.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters to save.
+    path : str or path-like
+        TOML file to write.
+    """
     import tomli_w
 
     text = "# antibend parameter file: SI units (m, kg, s, N, Pa); inf allowed for K\n"
@@ -102,6 +134,13 @@ def _remove_stale(parent: Path, name: str) -> None:
 
 def check_output_folder(path, key: str = "--out") -> Path:
     """Check, before any computation, that :func:`staged_folder` can write ``path``; create nothing.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The path.
+    key : str
+        Name of the argument or flag that gave ``path`` (for the error message).
 
     Raises
     ------

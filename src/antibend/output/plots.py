@@ -17,7 +17,15 @@ _REFERENCE_STYLES = {"no bars": {"color": "k", "ls": "--"}, "spring model": {"co
 
 
 def plot_study_figure(fig: Figure, *, log_x: bool = False):
-    """Draw a study :class:`~antibend.studies.article.Figure`: one panel per entry, log amplitude axis."""
+    """Draw a study :class:`~antibend.studies.article.Figure`: one panel per entry, log amplitude axis.
+
+    Parameters
+    ----------
+    fig : Figure
+        A study figure (:class:`antibend.studies.article.Figure`).
+    log_x : bool
+        Logarithmic frequency axis.
+    """
     from matplotlib.figure import Figure as MplFigure
 
     n = len(fig.panels)
@@ -51,12 +59,30 @@ def plot_study_figure(fig: Figure, *, log_x: bool = False):
 
 
 def figure_to_png(mfig, dpi: int = 110) -> bytes:
-    """Render a matplotlib figure to PNG bytes."""
+    """Render a matplotlib figure to PNG bytes.
+
+    Parameters
+    ----------
+    mfig : matplotlib.figure.Figure
+        The figure.
+    dpi : int
+        Resolution [dots per inch].
+    """
     buf = io.BytesIO()
     mfig.savefig(buf, format="png", dpi=dpi)
     return buf.getvalue()
 
 
 def save_png(mfig, path: str | Path, dpi: int = 110) -> Path:
-    """Save a matplotlib figure as PNG, atomically."""
+    """Save a matplotlib figure as PNG, atomically.
+
+    Parameters
+    ----------
+    mfig : matplotlib.figure.Figure
+        The figure.
+    path : str or path-like
+        PNG file to write.
+    dpi : int
+        Resolution [dots per inch].
+    """
     return atomic_write(path, figure_to_png(mfig, dpi))

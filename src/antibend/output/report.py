@@ -60,7 +60,7 @@ def reproduce(
     progress: Callable[[str], None] | None = None,
     converged: ModelChoice | None = CONVERGED,
 ) -> dict:
-    """Run the studies of ``shared/spec/model.md`` §7 and write every output into ``out_dir``.
+    """Run the studies of the article (its Section 4) and write every output into ``out_dir``.
 
     Parameters
     ----------

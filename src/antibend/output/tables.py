@@ -14,7 +14,15 @@ __all__ = ["csv_text", "figure_csv", "format_number", "md_table"]
 
 
 def format_number(x, digits: int = 6) -> str:
-    """A float for CSV/Markdown: ``inf`` for infinity, empty for None."""
+    """A float for CSV/Markdown: ``inf`` for infinity, empty for None.
+
+    Parameters
+    ----------
+    x : float or None
+        The value.
+    digits : int
+        Significant digits [-].
+    """
     if x is None:
         return ""
     if isinstance(x, float) and math.isinf(x):
@@ -23,7 +31,15 @@ def format_number(x, digits: int = 6) -> str:
 
 
 def csv_text(header, rows) -> str:
-    """CSV text of ``rows`` (sequences) under ``header``."""
+    """CSV text of ``rows`` (sequences) under ``header``.
+
+    Parameters
+    ----------
+    header : sequence of str
+        Column names.
+    rows : iterable of sequence
+        One sequence of values per row (floats by :func:`format_number`).
+    """
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(header)
@@ -33,7 +49,13 @@ def csv_text(header, rows) -> str:
 
 
 def figure_csv(fig: Figure) -> str:
-    """Long-format CSV of a figure: ``panel,curve,frequency_hz,magnitude``."""
+    """Long-format CSV of a figure: ``panel,curve,frequency_hz,magnitude``.
+
+    Parameters
+    ----------
+    fig : Figure
+        A study figure (:class:`antibend.studies.article.Figure`).
+    """
     import pandas as pd
 
     frames = [
@@ -52,6 +74,15 @@ def figure_csv(fig: Figure) -> str:
 
 
 def md_table(header, rows) -> str:
+    """A Markdown table of ``rows`` (sequences) under ``header`` (floats by :func:`format_number`).
+
+    Parameters
+    ----------
+    header : sequence of str
+        Column names.
+    rows : iterable of sequence
+        One sequence of values per row.
+    """
     lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
     lines += ["| " + " | ".join(format_number(v) for v in r) + " |" for r in rows]
     return "\n".join(lines)

@@ -21,6 +21,13 @@ __all__ = ["apply_overrides", "dump_vehicle", "load_vehicle", "parse_override", 
 def update_vehicle(vehicle: Vehicle, values: dict[str, Any]) -> Vehicle:
     """``vehicle`` with the dotted ``section.field`` keys of ``values`` replaced.
 
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    values : dict
+        Dotted ``section.field`` keys to new values (SI units).
+
     Raises
     ------
     ParameterError
@@ -38,7 +45,13 @@ def update_vehicle(vehicle: Vehicle, values: dict[str, Any]) -> Vehicle:
 
 
 def parse_override(text: str) -> tuple[str, Any]:
-    """Split ``SECTION.KEY=VALUE`` into the key and a float (``inf`` allowed; ``none`` unsets)."""
+    """Split ``SECTION.KEY=VALUE`` into the key and a float (``inf`` allowed; ``none`` unsets).
+
+    Parameters
+    ----------
+    text : str
+        ``SECTION.KEY=VALUE`` (SI units; ``inf`` allowed, ``none`` unsets an optional key).
+    """
     if "=" not in text:
         raise ParameterError("--set", text, "must be SECTION.KEY=VALUE, e.g. fastening.vertical_stiffness=1e6")
     key, raw = (part.strip() for part in text.split("=", 1))
@@ -54,13 +67,29 @@ def parse_override(text: str) -> tuple[str, Any]:
 
 
 def apply_overrides(vehicle: Vehicle, overrides) -> Vehicle:
-    """Apply ``--set`` strings ``SECTION.KEY=VALUE`` in order."""
+    """Apply ``--set`` strings ``SECTION.KEY=VALUE`` in order.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    overrides : iterable of str
+        ``SECTION.KEY=VALUE`` strings (SI units), applied in order.
+    """
     values = dict(parse_override(o) for o in overrides)
     return update_vehicle(vehicle, values) if values else vehicle
 
 
 def load_vehicle(path, base: Vehicle | None = None) -> Vehicle:
-    """Read a TOML parameter file on top of ``base`` (default: the reference vehicle)."""
+    """Read a TOML parameter file on top of ``base`` (default: the reference vehicle).
+
+    Parameters
+    ----------
+    path : str or path-like
+        TOML file, one table per section.
+    base : Vehicle, optional
+        Values of the keys the file leaves out (default: the reference vehicle).
+    """
     from antibend.parameters.presets import reference_vehicle
 
     path = Path(path)
@@ -88,7 +117,13 @@ def load_vehicle(path, base: Vehicle | None = None) -> Vehicle:
 
 
 def dump_vehicle(vehicle: Vehicle) -> dict[str, Any]:
-    """The TOML document of ``vehicle`` as nested dicts (unset optional keys omitted)."""
+    """The TOML document of ``vehicle`` as nested dicts (unset optional keys omitted).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    """
     doc: dict[str, Any] = {"name": vehicle.name}
     for section in sections():
         obj = getattr(vehicle, section)

@@ -7,7 +7,7 @@ the dataclass is built, and raises :class:`ParameterError` naming the key
 
 The sections and their symbols follow Apostol, Mazilu & Dumitriu, *Study on the
 dynamic response of the carbody–anti-bending bars system* (see
-``shared/spec/model.md`` §2 for the corrected model).
+docs/model.md for the corrected model).
 """
 
 from __future__ import annotations
@@ -76,7 +76,17 @@ class MissingExtra(ParameterError):
 
 
 def require(module: str, feature: str, extra: str):
-    """Import ``module`` or raise :class:`MissingExtra` naming ``feature`` and the ``extra`` that installs it."""
+    """Import ``module`` or raise :class:`MissingExtra` naming ``feature`` and the ``extra`` that installs it.
+
+    Parameters
+    ----------
+    module : str
+        Module to import.
+    feature : str
+        What needs it (an argument or flag).
+    extra : str
+        The package extra that installs it.
+    """
     import importlib
 
     try:
@@ -91,7 +101,17 @@ def _closest(name, candidates, cutoff: float) -> str | None:
 
 
 def check_choice(key: str, value, choices):
-    """``value`` if it is one of ``choices``; else ParameterError listing them, with the closest."""
+    """``value`` if it is one of ``choices``; else ParameterError listing them, with the closest.
+
+    Parameters
+    ----------
+    key : str
+        Name of the argument (for the error message).
+    value : object
+        The value given.
+    choices : sequence of str
+        The allowed values.
+    """
     if value in choices:
         return value
     close = _closest(value, choices, 0.4)
@@ -100,14 +120,34 @@ def check_choice(key: str, value, choices):
 
 
 def check_positive(key: str, value, unit: str = "") -> float:
-    """``value`` as a float if it is a finite number > 0; else ParameterError naming ``key`` (and ``unit``)."""
+    """``value`` as a float if it is a finite number > 0; else ParameterError naming ``key`` (and ``unit``).
+
+    Parameters
+    ----------
+    key : str
+        Name of the argument (for the error message).
+    value : object
+        The value given.
+    unit : str
+        Unit, for the message (e.g. ``"m/s"``).
+    """
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not (math.isfinite(value) and value > 0):
         raise ParameterError(key, value, "must be a finite number > 0" + (f" [{unit}]" if unit else ""))
     return float(value)
 
 
 def unknown_key(key: str, candidates, option: str | None = None) -> ParameterError:
-    """The error for a parameter key not in ``candidates``, suggesting the closest one."""
+    """The error for a parameter key not in ``candidates``, suggesting the closest one.
+
+    Parameters
+    ----------
+    key : str
+        The key given.
+    candidates : iterable of str
+        The known keys.
+    option : str, optional
+        Flag that gave the key (named in the message instead of the key).
+    """
     close = _closest(key, candidates, 0.5)
     hint = f"did you mean {close}?" if close else f"known keys: {', '.join(sorted(candidates))}"
     return ParameterError(option or key, key if option else "(unknown key)", f"is not a parameter; {hint}")
@@ -131,7 +171,8 @@ def _check_value(key: str, value: Any, check: str) -> float | None:
         if optional:
             return None
         raise ParameterError(key, value, f"must be {check}")
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
+    # numbers.Real: numpy scalars (np.float32(1e9), np.int64(3)) are numbers too
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise ParameterError(key, value, f"must be a number, {check.removesuffix(OPTIONAL)}")
     value = float(value)
     base = check.removesuffix(OPTIONAL)
@@ -350,6 +391,21 @@ class Vehicle:
     Manchester Benchmark bogie (Iwnicki 1998), a cited default, not the article's.
     Cross-section checks (supports and suspension on the carbody, bars shorter
     than the carbody) run here, after each section has checked its own fields.
+
+    Parameters
+    ----------
+    carbody : Carbody
+        Carbody section.
+    suspension : Suspension
+        Secondary suspension section.
+    bars : Bars
+        Anti-bending bars section.
+    fastening : Fastening
+        Bar–support fastening section.
+    bogie : Bogie
+        Bogie section (full vehicle only).
+    name : str
+        Name of the parameter set (shown in every output).
     """
 
     carbody: Carbody = field(default_factory=Carbody)

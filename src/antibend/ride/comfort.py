@@ -1,6 +1,6 @@
 r"""Ride comfort: frequency weightings and indices.
 
-``shared/spec/vehicle.md`` §4.
+ISO 2631-1, ISO 2631-4, ISO 8041-1, EN 12299 and Sperling; docs/vehicle.md.
 
 Weightings (ISO 2631-1/-4, ISO 8041-1, EN 12299) are analog filters
 :math:`W(s) = H_h H_l H_t H_s` with :math:`s = i 2\pi f`, ``w_i = 2 pi f_i``:
@@ -106,13 +106,25 @@ class Weighting:
         return num, den
 
     def response(self, frequency_hz) -> np.ndarray:
-        """Complex ``W(i 2 pi f)`` [-] at ``frequency_hz`` [Hz]."""
+        """Complex ``W(i 2 pi f)`` [-] at ``frequency_hz`` [Hz].
+
+        Parameters
+        ----------
+        frequency_hz : array_like
+            Frequencies [Hz].
+        """
         num, den = self.polynomials()
         s = 2j * np.pi * np.asarray(frequency_hz, dtype=float)
         return np.polyval(num, s) / np.polyval(den, s)
 
     def gain_at(self, frequency_hz) -> np.ndarray:
-        """``|W(i 2 pi f)|`` [-]."""
+        """``|W(i 2 pi f)|`` [-].
+
+        Parameters
+        ----------
+        frequency_hz : array_like
+            Frequencies [Hz].
+        """
         return np.abs(self.response(frequency_hz))
 
     def state_space(self):
@@ -130,7 +142,7 @@ class Weighting:
         return a * scale[None, :] / scale[:, None], b / scale[:, None], c * scale[None, :], d
 
 
-#: The weightings by name (``shared/spec/vehicle.md`` §4 table).
+#: The weightings by name (ISO 2631-4 / ISO 8041-1, EN 12299; the table of docs/vehicle.md).
 WEIGHTINGS: dict[str, Weighting] = {
     "wb-iso": Weighting(
         "wb-iso", "Wb, ISO 2631-4 / ISO 8041-1", 0.4, 100.0, 16.0, 16.0, 0.55, 2.5, 0.90, 4.0, 0.95, 1.024
@@ -196,6 +208,11 @@ def sperling_weighting(frequency_hz) -> np.ndarray:
     .. math::
 
         B_z = 0.588\sqrt{\frac{1.911 f^2 + (0.25 f^2)^2}{(1 - 0.277 f^2)^2 + (1.563 f - 0.0368 f^3)^2}}
+
+    Parameters
+    ----------
+    frequency_hz : array_like
+        Frequencies [Hz].
     """
     f = np.asarray(frequency_hz, dtype=float)
     return 0.588 * np.sqrt(
@@ -275,7 +292,13 @@ COMFORT_SCALE = ((1.0, "very comfortable"), (2.0, "comfortable"), (4.0, "medium"
 
 
 def comfort_scale(n_mv: float) -> str:
-    """The EN 12299 wording for a mean comfort index (below 1 very comfortable … 5 and above very uncomfortable)."""
+    """The EN 12299 wording for a mean comfort index (below 1 very comfortable … 5 and above very uncomfortable).
+
+    Parameters
+    ----------
+    n_mv : float
+        Mean comfort index [-].
+    """
     for bound, words in COMFORT_SCALE:
         if n_mv < bound:
             return words

@@ -1,6 +1,6 @@
 r"""Random response of the full vehicle to track irregularity, in the frequency domain.
 
-``shared/spec/vehicle.md`` §3.  With :math:`H_{rj}(\omega)` the acceleration of
+docs/vehicle.md, random response.  With :math:`H_{rj}(\omega)` the acceleration of
 output ``r`` per unit displacement of wheelset ``j`` (from
 :func:`antibend.analysis.frf.frequency_response`, one input at a time) and the
 wheelset delays ``d_j``,
@@ -47,7 +47,13 @@ DEFAULT_BAND_HZ = (0.1, 100.0)
 
 
 def default_outputs(system: System) -> tuple[str, ...]:
-    """The carbody floor at the centre and above each bogie, and the bars' middle if there are bars."""
+    """The carbody floor at the centre and above each bogie, and the bars' middle if there are bars.
+
+    Parameters
+    ----------
+    system : System
+        A full-vehicle model.
+    """
     names = [POSITIONS[p] for p in ("centre", "front", "rear")]
     if "bars middle" in system.points:
         names.append("bars middle")
@@ -60,6 +66,15 @@ def response_frequencies(system: System, band_hz=DEFAULT_BAND_HZ, n: int = 1500)
     Around each mode of damped frequency ``f_d`` and ratio ``zeta`` in the band,
     61 points span ``f_d ± 6 zeta f_d`` (at least ``± 6e-4 f_d``), so every
     resonance peak is resolved for the trapezoidal integral of the PSD.
+
+    Parameters
+    ----------
+    system : System
+        The model whose damped natural frequencies crowd the grid.
+    band_hz : (float, float)
+        Band [Hz], ``0 < f_min < f_max``.
+    n : int
+        Points of the log grid [-].
     """
     f_lo, f_hi = band_hz
     if not (0 < f_lo < f_hi and np.isfinite(f_hi)):
@@ -95,7 +110,13 @@ class WheelsetTransfer:
     system_name: str = ""
 
     def combined(self, speed_m_per_s: float) -> np.ndarray:
-        r"""``sum_j H_rj exp(-i omega d_j / V)`` [(m/s²)/m], (n_freq, n_outputs)."""
+        r"""``sum_j H_rj exp(-i omega d_j / V)`` [(m/s²)/m], (n_freq, n_outputs).
+
+        Parameters
+        ----------
+        speed_m_per_s : float
+            Running speed ``V`` [m/s].
+        """
         check_positive("speed_m_per_s", speed_m_per_s, "m/s")
         omega = 2 * np.pi * self.frequency_hz
         phase = np.exp(-1j * np.outer(omega, self.delays_m) / speed_m_per_s)
@@ -144,6 +165,8 @@ class RandomResponse:
         Running speed [m/s].
     track : str
         Track spectrum name.
+    metadata : dict
+        Description of the model and track.
     """
 
     frequency_hz: np.ndarray
@@ -157,7 +180,13 @@ class RandomResponse:
         return self.psd[:, self.outputs.index(output)]
 
     def rms(self, band_hz=None) -> np.ndarray:
-        """Rms acceleration ``sqrt(∫ G_r df)`` over the grid (or ``band_hz``) [m/s²], per output."""
+        """Rms acceleration ``sqrt(∫ G_r df)`` over the grid (or ``band_hz``) [m/s²], per output.
+
+        Parameters
+        ----------
+        band_hz : (float, float), optional
+            Integration band [Hz] (default: the whole grid).
+        """
         f, g = self.frequency_hz, self.psd
         if band_hz is not None:
             keep = (f >= band_hz[0]) & (f <= band_hz[1])
@@ -184,7 +213,17 @@ class RandomResponse:
         )
 
     def plot(self, ax=None, outputs=None, **kwargs):
-        """Log–log PSD plot; returns the axes."""
+        """Log–log PSD plot; returns the axes.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw on (default: a new figure's).
+        outputs : sequence of str, optional
+            Outputs to draw (default: all).
+        **kwargs
+            Passed to :meth:`matplotlib.axes.Axes.loglog`.
+        """
         if ax is None:
             from matplotlib.figure import Figure
 

@@ -1,6 +1,6 @@
 r"""Time-domain runs of the full vehicle on a generated track profile.
 
-``shared/spec/vehicle.md`` §5.  The same linear system as the frequency domain,
+EN 12299 (N_MVZ); docs/vehicle.md.  The same linear system as the frequency domain,
 
 .. math:: M\ddot q + C\dot q + Kq = K_u u + C_u \dot u,
 
@@ -86,7 +86,17 @@ def acceleration_state_space(system: System, outputs) -> tuple[np.ndarray, ...]:
 
 def weighted_state_space(system: System, outputs, weighting) -> tuple[np.ndarray, ...]:
     """Continuous ``(A, B, C, D)`` with outputs ``[a_1 … a_m, W a_1 … W a_m, …]``: the accelerations,
-    then the accelerations weighted by each of ``weighting`` (one :class:`Weighting` or a sequence)."""
+    then the accelerations weighted by each of ``weighting`` (one :class:`Weighting` or a sequence).
+
+    Parameters
+    ----------
+    system : System
+        Assembled model (inputs: the prescribed coordinates).
+    outputs : sequence of str or Point
+        Output points.
+    weighting : Weighting or sequence of Weighting
+        Frequency weighting(s) applied to the accelerations.
+    """
     weightings = [weighting] if isinstance(weighting, Weighting) else list(weighting)
     a, b, c, d = acceleration_state_space(system, outputs)
     m, nx = c.shape[0], a.shape[0]
@@ -168,6 +178,8 @@ class TimeDomainResult:
         Sampling rate [Hz].
     profile : TrackProfile
         The profile run on (seeded).
+    metadata : dict
+        Description of the model and run.
     """
 
     time_s: np.ndarray
@@ -191,7 +203,13 @@ class TimeDomainResult:
         return np.sqrt(np.mean(self.weighted**2, axis=0))
 
     def n_mvz(self, block_s: float = 5.0) -> np.ndarray:
-        """``N_MVZ = 6 a_ZP95`` per output (EN 12299 ``Wb``, 5-s blocks, 95th percentile) [-]."""
+        """``N_MVZ = 6 a_ZP95`` per output (EN 12299 ``Wb``, 5-s blocks, 95th percentile) [-].
+
+        Parameters
+        ----------
+        block_s : float
+            Length of the rms blocks [s] (EN 12299: 5 s).
+        """
         return np.array(
             [
                 mean_comfort_vertical(self.comfort_weighted[:, i], self.sample_rate_hz, block_s)[0]

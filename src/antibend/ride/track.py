@@ -1,6 +1,6 @@
 r"""Vertical track irregularity: spectra and random profiles.
 
-``shared/spec/vehicle.md`` §2.  Conventions, stated once and kept in every name:
+ORE B176 and the FRA classes; docs/vehicle.md.  Conventions, stated once and kept in every name:
 
 * spatial angular frequency ``Omega`` in rad/m (wavelength ``2 pi / Omega``);
   cyclic wavenumber ``n = Omega / 2 pi`` in cycles/m;
@@ -17,7 +17,7 @@ ORE B176 (the "German" spectrum, low and high level),
 :math:`S = A\,\Omega_c^2 / ((\Omega^2 + \Omega_r^2)(\Omega^2 + \Omega_c^2))`, and
 the FRA classes 1–6 (as commonly used),
 :math:`S = k A_v\,\Omega_c^2 / (\Omega^2 (\Omega^2 + \Omega_c^2))`, with the
-constants of ``shared/spec/vehicle.md`` §2.
+constants of docs/vehicle.md (track irregularity).
 
 Profiles
 --------
@@ -71,25 +71,53 @@ class TrackSpectrum:
     lower_cutoff: float = 0.0
 
     def spatial_psd(self, omega_rad_per_m) -> np.ndarray:
-        """One-sided spatial PSD ``S(Omega)`` [m²/(rad/m)] at ``Omega`` [rad/m]."""
+        """One-sided spatial PSD ``S(Omega)`` [m²/(rad/m)] at ``Omega`` [rad/m].
+
+        Parameters
+        ----------
+        omega_rad_per_m : array_like
+            Spatial angular frequency ``Omega`` [rad/m].
+        """
         w2 = np.asarray(omega_rad_per_m, dtype=float) ** 2
         a, c2, r2 = self.coefficient, self.cutoff**2, self.lower_cutoff**2
         with np.errstate(divide="ignore"):
             return a * c2 / ((w2 + r2) * (w2 + c2))
 
     def spatial_psd_cyclic(self, n_cycles_per_m) -> np.ndarray:
-        """One-sided spatial PSD over cyclic wavenumber, ``2 pi S(2 pi n)`` [m²/(cycle/m) = m³]."""
+        """One-sided spatial PSD over cyclic wavenumber, ``2 pi S(2 pi n)`` [m²/(cycle/m) = m³].
+
+        Parameters
+        ----------
+        n_cycles_per_m : array_like
+            Cyclic wavenumber ``n`` [cycles/m].
+        """
         n = np.asarray(n_cycles_per_m, dtype=float)
         return 2 * np.pi * self.spatial_psd(2 * np.pi * n)
 
     def temporal_psd(self, omega_rad_per_s, speed_m_per_s: float) -> np.ndarray:
-        """One-sided PSD of the profile seen at speed ``V``, ``S(omega / V) / V`` [m²/(rad/s)]."""
+        """One-sided PSD of the profile seen at speed ``V``, ``S(omega / V) / V`` [m²/(rad/s)].
+
+        Parameters
+        ----------
+        omega_rad_per_s : array_like
+            Angular frequency ``omega`` [rad/s].
+        speed_m_per_s : float
+            Running speed ``V`` [m/s].
+        """
         check_positive("speed_m_per_s", speed_m_per_s, "m/s")
         omega = np.asarray(omega_rad_per_s, dtype=float)
         return self.spatial_psd(omega / speed_m_per_s) / speed_m_per_s
 
     def temporal_psd_hz(self, frequency_hz, speed_m_per_s: float) -> np.ndarray:
-        """One-sided PSD of the profile seen at speed ``V`` over frequency, ``2 pi G(2 pi f)`` [m²/Hz]."""
+        """One-sided PSD of the profile seen at speed ``V`` over frequency, ``2 pi G(2 pi f)`` [m²/Hz].
+
+        Parameters
+        ----------
+        frequency_hz : array_like
+            Frequency [Hz].
+        speed_m_per_s : float
+            Running speed ``V`` [m/s].
+        """
         f = np.asarray(frequency_hz, dtype=float)
         return 2 * np.pi * self.temporal_psd(2 * np.pi * f, speed_m_per_s)
 
@@ -108,6 +136,13 @@ class TrackSpectrum:
 
         The FRA spectra grow as :math:`\Omega^{-4}` at long wavelengths, so their
         variance needs ``omega_min > 0``.
+
+        Parameters
+        ----------
+        omega_min : float
+            Lower band edge [rad/m].
+        omega_max : float
+            Upper band edge [rad/m] (inf allowed).
         """
         if not (0 <= omega_min < omega_max):
             raise ParameterError("band", (omega_min, omega_max), "must satisfy 0 <= Omega_min < Omega_max [rad/m]")
@@ -124,7 +159,7 @@ _FRA_CUTOFF, _FRA_K = 0.8245, 0.25
 #: FRA class coefficients ``A_v`` [cm² rad/m], classes 1 to 6.
 _FRA_AV = (1.2107, 1.0181, 0.6816, 0.5376, 0.2095, 0.0339)
 
-#: The spectra by CLI name (``shared/spec/vehicle.md`` §2).
+#: The spectra by CLI name (docs/vehicle.md).
 TRACKS: dict[str, TrackSpectrum] = {
     "ore-low": TrackSpectrum(
         "ore-low", "ORE B176 low level (A = 4.032e-7 m rad)", "ore", 4.032e-7, _ORE_CUTOFF, _ORE_LOWER
@@ -210,13 +245,24 @@ class TrackProfile:
 
         ``lag`` is any distance [m], not only a multiple of the spacing: each
         harmonic is shifted in phase by ``-Omega_k lag``.
+
+        Parameters
+        ----------
+        lag : float
+            Delay of the observer behind the profile's origin [m] (a wheelset's ``d_j``).
         """
         coeff = np.zeros(self.n_samples // 2 + 1, dtype=complex)
         coeff[self.lines] = 0.5 * self.n_samples * self.amplitudes * np.exp(1j * (self.phases - self.wavenumbers * lag))
         return np.fft.irfft(coeff, n=self.n_samples)
 
     def evaluate(self, x) -> np.ndarray:
-        """The profile at arbitrary positions ``x`` [m] by direct summation (slow; for checks)."""
+        """The profile at arbitrary positions ``x`` [m] by direct summation (slow; for checks).
+
+        Parameters
+        ----------
+        x : array_like
+            Positions along the track [m].
+        """
         x = np.atleast_1d(np.asarray(x, dtype=float))
         return np.cos(np.outer(x, self.wavenumbers) + self.phases) @ self.amplitudes
 

@@ -1,4 +1,4 @@
-"""The studies of the article (``shared/spec/model.md`` §7), at any fidelity.
+"""The studies of the article (its Section 4; docs/model.md), at any fidelity.
 
 Each function returns plain data — :class:`Figure` objects holding labelled
 :class:`~antibend.analysis.results.FrequencyResponse` curves, and table rows — that
@@ -272,7 +272,7 @@ def natural_frequency_checks(vehicle: Vehicle, model: ModelChoice = ModelChoice(
 
 # The article's conclusions ------------------------------------------------------------
 #: The article's conclusions (a)–(f), as restated here from its studies (the article
-#: does not number them; ``shared/spec/model.md`` §7 lists the studies they rest on).
+#: does not number them; docs/model.md lists the studies they rest on).
 CONCLUSIONS = {
     "a": "The bars raise the carbody bending frequency (they stiffen the carbody).",
     "b": "With weak vertical fastening (k_z <= 10 MN/m) the bars act as dynamic absorbers and add "
@@ -468,7 +468,7 @@ def evaluate_conclusions(data: dict[str, dict]) -> list[dict]:
 
 
 def run_studies(vehicle: Vehicle, model: ModelChoice, say=lambda message: None) -> dict:
-    """Every study of ``shared/spec/model.md`` §7 for one model (no files)."""
+    """Every study of the article (its Section 4) for one model (no files)."""
     result: dict = {"model": model}
     say(f"natural frequencies ({model.fidelity})")
     result["checks"] = natural_frequency_checks(vehicle, model)

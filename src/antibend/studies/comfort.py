@@ -81,6 +81,19 @@ class ComfortStudy:
         return self.speed_figure()
 
     def value(self, speed_kmh: float, bars: str, position: str, key: str):
+        """The value of column ``key`` in the row of one speed, bars variant and position.
+
+        Parameters
+        ----------
+        speed_kmh : float
+            Speed [km/h].
+        bars : str
+            Bars variant.
+        position : str
+            ``centre``, ``front`` or ``rear``.
+        key : str
+            Column, e.g. ``weighted_rms`` [m/s²].
+        """
         for r in self.rows:
             if r["speed_kmh"] == speed_kmh and r["bars"] == bars and r["position"] == position:
                 return r[key]
@@ -124,7 +137,13 @@ class ComfortStudy:
         return fig
 
     def axis_label(self, key: str) -> str:
-        """Axis label of a comfort column, naming its weighting."""
+        """Axis label of a comfort column, naming its weighting.
+
+        Parameters
+        ----------
+        key : str
+            Comfort column.
+        """
         w = self.settings["weighting"]
         return {
             "weighted_rms": f"a_w ({w}) [m/s²]",
@@ -133,7 +152,17 @@ class ComfortStudy:
         }.get(key, key)
 
     def plot_against_speed(self, ax, position: str, key: str) -> None:
-        """One curve per bars variant: comfort column ``key`` at ``position`` against speed."""
+        """One curve per bars variant: comfort column ``key`` at ``position`` against speed.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes
+            Axes to draw on.
+        position : str
+            ``centre``, ``front`` or ``rear``.
+        key : str
+            Comfort column.
+        """
         for bars in self.variants:
             values = [self.value(v, bars, position, key) for v in self.speeds]
             ax.plot(self.speeds, values, marker="o", ms=3, label=BARS_LABEL[bars])

@@ -1,6 +1,6 @@
 r"""Is one bending mode enough?  Convergence of the modal and finite-element models.
 
-The article keeps one flexible mode per beam (``shared/spec/model.md`` §9).  This
+The article keeps one flexible mode per beam (docs/model.md, "Is one bending mode enough?").  This
 module measures, for the reference cases and the studies of §7, how the
 undamped natural frequencies of the carbody bending mode and of the bars' modes
 move
@@ -69,7 +69,7 @@ MODES_ASYMMETRIC = (1, 2, 3, 4, 6, 8, 12, 16, 24, 32)
 REFERENCE_ELEMENTS = 128
 #: Modes followed: the carbody bending and the bars' two lowest labelled modes.
 QUANTITIES = ("carbody bending", "bars bounce", "bars bending")
-#: The groups of cases :func:`study_cases` knows (``shared/spec/model.md`` §7).
+#: The groups of cases :func:`study_cases` knows (the article's Section 4).
 CONVERGENCE_STUDIES = ("reference", "fastening", "longitudinal", "bar length")
 
 
@@ -169,7 +169,15 @@ def _symmetric(case: ConvergenceCase) -> bool:
 
 
 def mode_frequencies(system, quantities=QUANTITIES) -> dict[str, float]:
-    """Undamped natural frequency [Hz] of the lowest mode of each label (NaN if none)."""
+    """Undamped natural frequency [Hz] of the lowest mode of each label (NaN if none).
+
+    Parameters
+    ----------
+    system : System
+        The model.
+    quantities : tuple of str
+        Mode labels.
+    """
     modes = natural_modes(system.with_damping(False))
     out = {}
     for q in quantities:
@@ -235,7 +243,17 @@ class ConvergenceResult:
         return pd.DataFrame(self.rows), pd.DataFrame(self.orders)
 
     def order(self, case: str, model: str, mode: str = "carbody bending") -> float:
-        """Fitted order for one case, model and mode."""
+        """Fitted order for one case, model and mode.
+
+        Parameters
+        ----------
+        case : str
+            Case name.
+        model : str
+            ``modal`` or ``fe``.
+        mode : str
+            Mode label.
+        """
         for o in self.orders:
             if (o["case"], o["model"], o["mode"]) == (case, model, mode):
                 return o["order"]
@@ -326,6 +344,13 @@ def convergence_study(
 def case_summary(result: ConvergenceResult, mode: str = "carbody bending") -> list[dict]:
     """Per case: the reference frequency, the article's model, the finest modal model,
     the default FE mesh, and the fitted orders, for one ``mode``.
+
+    Parameters
+    ----------
+    result : ConvergenceResult
+        The study.
+    mode : str
+        Mode label.
 
     Returns
     -------

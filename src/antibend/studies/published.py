@@ -4,7 +4,7 @@ These numbers are the article's, printed to the precision given here; they are
 never used as inputs of a computation.  Source: M. Apostol, T. Mazilu,
 M. Dumitriu, *Study on the dynamic response of the carbody–anti-bending bars
 system* (undamped natural frequencies quoted in the text with its Figs. 6 and 7;
-``shared/spec/model.md`` §7).
+docs/model.md).
 """
 
 from __future__ import annotations

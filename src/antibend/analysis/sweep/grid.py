@@ -44,6 +44,12 @@ def parse_grid(text: str) -> GridAxis:
 
     ``N`` equally spaced values from ``START`` to ``STOP`` (both included),
     geometrically spaced with ``:log``; ``N = 1`` gives ``START`` alone.
+
+    Parameters
+    ----------
+    text : str
+        ``KEY=START:STOP:N`` (linear) or ``KEY=START:STOP:N:log`` (geometric), with ``KEY``
+        a dotted parameter key and the values in its unit.
     """
     form = "must be KEY=START:STOP:N or KEY=START:STOP:N:log, e.g. fastening.vertical_stiffness=1e6:1e11:50:log"
     if "=" not in text:

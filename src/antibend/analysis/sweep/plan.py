@@ -201,6 +201,8 @@ class SweepPlan:
     blocks : tuple of tuple of Block
         Per shape combination, the sets of coordinates that no design couples, and the
         parts each is made of.
+    description : dict
+        Vehicle, bars, model and damping of the sweep (for the result's attributes).
     """
 
     axes: tuple[GridAxis, ...]
@@ -233,7 +235,13 @@ class SweepPlan:
         return int(np.prod(self.shape, dtype=np.int64))
 
     def tasks(self, chunk: int = DEFAULT_CHUNK) -> list[tuple[int, int, int]]:
-        """Chunks ``(shape combination, first, last + 1)`` over the scaling designs."""
+        """Chunks ``(shape combination, first, last + 1)`` over the scaling designs.
+
+        Parameters
+        ----------
+        chunk : int
+            Designs per task [-].
+        """
         n = self.n_scaling_designs
         return [(g, a, min(a + chunk, n)) for g in range(len(self.parts)) for a in range(0, n, chunk)]
 
@@ -310,7 +318,7 @@ def plan_sweep(
     vehicle: Vehicle,
     axes,
     bars: str = "beam",
-    model: ModelChoice = ModelChoice(),
+    model: ModelChoice | None = None,
     *,
     damped: bool = True,
     n_modes: int | None = None,
@@ -324,9 +332,11 @@ def plan_sweep(
         Base design (values of every key not on the grid).
     axes : sequence of GridAxis
         The grid.
-    bars, model : str, ModelChoice
-        Bars variant and beam model (``fe`` sweeps use the reduced-order model of
-        :mod:`antibend.model.reduction`).
+    bars : {"none", "spring", "beam"}
+        Bars variant.
+    model : ModelChoice, optional
+        Beam model (None: the article's, ``ModelChoice("paper")``); ``fe`` sweeps use
+        the reduced-order model of :mod:`antibend.model.reduction`.
     damped : bool
         Keep damping.
     n_modes : int, optional
@@ -334,6 +344,7 @@ def plan_sweep(
     n_checks : int
         Sample designs on which the product rule is checked against the builder.
     """
+    model = ModelChoice() if model is None else model
     axes = tuple(axes)
     keys = [a.key for a in axes]
     if not axes:

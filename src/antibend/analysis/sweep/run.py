@@ -86,7 +86,13 @@ class SweepResult:
         return ds
 
     def label_of(self, index) -> np.ndarray:
-        """The mode labels as strings, for ``mode_label[index]``."""
+        """The mode labels as strings, for ``mode_label[index]``.
+
+        Parameters
+        ----------
+        index : int, tuple or slice
+            Index into :attr:`mode_label` (grid indices, then mode).
+        """
         return np.asarray(self.labels, dtype=object)[self.mode_label[index]]
 
 
@@ -107,6 +113,19 @@ def run_sweep(
 
     ``progress`` is a callable taking the number of designs just finished (e.g. a
     tqdm bar's ``update``), or None.
+
+    Parameters
+    ----------
+    plan : SweepPlan
+        The planned sweep (:func:`antibend.analysis.sweep.plan.plan_sweep`).
+    chunk : int
+        Designs per batched solve [-].
+    scheduler : str, optional
+        Address of a running dask.distributed scheduler; None runs here.
+    progress : callable, optional
+        Called with the number of designs finished after each chunk.
+    workers : int, optional
+        Threads for local chunks (default: one per core).
     """
     # Bound the work arrays: ~_STATE_ENTRIES state-matrix entries per chunk (a few hundred MB in all).
     chunk = max(1, min(chunk, _STATE_ENTRIES // (2 * plan.n_dof) ** 2))
@@ -182,7 +201,7 @@ def sweep(
     vehicle: Vehicle,
     axes,
     bars: str = "beam",
-    model: ModelChoice = ModelChoice(),
+    model: ModelChoice | None = None,
     *,
     damped: bool = True,
     n_modes: int | None = None,
@@ -201,8 +220,9 @@ def sweep(
         Grid axes (``KEY=START:STOP:N[:log]`` strings are parsed).
     bars : {"none", "spring", "beam"}
         Bars variant.
-    model : ModelChoice
-        Beam model; ``fe`` uses the reduced-order model of :mod:`antibend.model.reduction`.
+    model : ModelChoice, optional
+        Beam model (None: the article's, ``ModelChoice("paper")``); ``fe`` uses the
+        reduced-order model of :mod:`antibend.model.reduction`.
     damped : bool
         Keep damping.
     n_modes : int, optional

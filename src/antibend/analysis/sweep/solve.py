@@ -215,7 +215,15 @@ def _bending_peak(poles, residues, w0, width):
 
 
 def evaluate_chunk(plan: SweepPlan, task: tuple[int, int, int]) -> dict[str, np.ndarray]:
-    """Modes and peak of the designs of one task (see :meth:`SweepPlan.tasks`)."""
+    """Modes and peak of the designs of one task (see :meth:`SweepPlan.tasks`).
+
+    Parameters
+    ----------
+    plan : SweepPlan
+        The planned sweep.
+    task : tuple of int
+        ``(shape combination, first, last + 1)`` from :meth:`SweepPlan.tasks`.
+    """
     g, start, stop = task
     coef = _coefficients(plan, start, stop)
     bsz = len(coef)

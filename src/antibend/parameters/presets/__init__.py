@@ -24,5 +24,11 @@ PRESETS: dict[str, Callable[[], Vehicle]] = {"apostol-mazilu-dumitriu": referenc
 
 
 def get_preset(name: str) -> Vehicle:
-    """The preset called ``name``; :class:`ParameterError` lists the choices otherwise."""
+    """The preset called ``name``; :class:`ParameterError` lists the choices otherwise.
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`PRESETS`.
+    """
     return PRESETS[check_choice("preset", name, tuple(PRESETS))]()

@@ -18,7 +18,7 @@ def reference_vehicle() -> Vehicle:
 
     Source: M. Apostol, T. Mazilu, M. Dumitriu, *Study on the dynamic response of
     the carbody–anti-bending bars system*, University Politehnica of Bucharest
-    (tables of the reference vehicle; ``shared/spec/model.md`` §2).  The
+    (tables of the reference vehicle; docs/model.md, reference parameters).  The
     structural damping ratios ``mu/E`` are the article's modal damping over
     modal stiffness, ``c_mc / k_mc = 53.117 kN s/m / 88.998 MN/m`` and
     ``c_m / k_m = 860 N s/m / 30.33 MN/m``.  The article sweeps the fastening

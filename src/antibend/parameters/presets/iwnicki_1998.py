@@ -17,7 +17,7 @@ def manchester_benchmark_bogie() -> Bogie:
     Source: S. Iwnicki, *Manchester benchmarks for rail vehicle simulation*,
     Vehicle System Dynamics 30(3–4), 295–313 (1998), vehicle 1 (whose bogie
     spacing, 19 m, is also the article's); values as given in
-    ``shared/spec/vehicle.md`` §1: frame mass 2 615 kg, pitch inertia
+    docs/vehicle.md: frame mass 2 615 kg, pitch inertia
     1 476 kg m², wheelbase 2.56 m, per axle box 1.2 MN/m and 4 kN s/m.
     A cited default, not the article group's own bogie: replace it with
     ``--set bogie.KEY=VALUE`` or a ``[bogie]`` TOML table.
