@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from antibend.analysis.frf import _transfer, frequency_response, point_rows
+from antibend.analysis.frf import displacement_transfer, frequency_response, point_rows
 from antibend.analysis.modal import modal_transfer, pole_residue
 from antibend.analysis.modes import natural_modes
 from antibend.analysis.peaks import response_peaks
@@ -40,7 +40,7 @@ def _compare(system, excitation=(1.0, 1.0), names=None):
     f = F_BAND[np.min(np.abs(F_BAND[:, None] / fn[None, :] - 1.0), axis=1) > 0.05]
     w = 2 * np.pi * f
     u = np.asarray(excitation, dtype=complex)
-    direct = _transfer(system, w, rows, u)
+    direct = displacement_transfer(system, w, rows, u, "direct")
     modal, _ = modal_transfer(system, w, rows, u)
     a = (
         system.stiffness[None]

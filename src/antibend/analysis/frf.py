@@ -20,7 +20,15 @@ from ..model.bodies import Point
 from ..model.system import System
 from ..parameters import ParameterError
 
-__all__ = ["FRF_METHODS", "crowded_frequencies", "excitation_vector", "frequency_response", "point_rows"]
+__all__ = [
+    "FRF_METHODS",
+    "crowded_frequencies",
+    "displacement_transfer",
+    "excitation_vector",
+    "frequency_response",
+    "point_rows",
+    "response_and_slope",
+]
 
 #: Complex entries per chunk of the batched solve (bounds memory to ~ 16 × this bytes).
 _CHUNK_ENTRIES = 4_000_000
@@ -200,8 +208,30 @@ FRF_METHODS = ("auto", "modal", "direct")
 _MODAL_MIN_FREQUENCIES = 64
 
 
-def _transfer_by(system: System, omega: np.ndarray, rows: np.ndarray, u: np.ndarray, method: str) -> np.ndarray:
-    """``_transfer`` by ``method``; ``"auto"``: modal for many frequencies with well-conditioned eigenvectors."""
+def displacement_transfer(
+    system: System, omega: np.ndarray, rows: np.ndarray, u: np.ndarray, method: str = "auto"
+) -> np.ndarray:
+    """Displacement transfer ``rows · Q(ω)`` per unit input amplitudes ``u``, shape (n_freq, n_rows).
+
+    Parameters
+    ----------
+    system : System
+        The assembled model.
+    omega : numpy.ndarray
+        Angular frequencies [rad/s].
+    rows : numpy.ndarray
+        Output rows (n_rows, n_dof), e.g. from :func:`point_rows` [m per unit coordinate].
+    u : numpy.ndarray
+        Input amplitudes, one per input [m].
+    method : {"auto", "modal", "direct"}
+        As for :func:`frequency_response`: ``"auto"`` is modal for many frequencies
+        with well-conditioned eigenvectors, a direct solve otherwise.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex transfer [m/m], (n_freq, n_rows).
+    """
     if method not in FRF_METHODS:
         raise ParameterError("method", method, f"must be one of {', '.join(FRF_METHODS)}")
     if method == "direct" or (method == "auto" and len(omega) < _MODAL_MIN_FREQUENCIES):
@@ -253,14 +283,35 @@ def frequency_response(
     u, desc = excitation_vector(system, excitation)
     rows, names = point_rows(system, points)
     omega = 2 * np.pi * f
-    h = _transfer_by(system, omega, rows, u, method)
+    h = displacement_transfer(system, omega, rows, u, method)
     if quantity == "acceleration":
         h = -(omega**2)[:, None] * h
     return FrequencyResponse(f, h, tuple(names), quantity, desc, {"system": system.name})
 
 
-def _response_and_slope(system: System, omega: float, row: np.ndarray, u: np.ndarray, quantity: str):
-    """``H(ω)`` and ``dH/dω`` for one output row, from one factorisation."""
+def response_and_slope(system: System, omega: float, row: np.ndarray, u: np.ndarray, quantity: str = "displacement"):
+    """``H(ω)`` and ``dH/dω`` for one output row, from one factorisation (the derivative is analytic).
+
+    Parameters
+    ----------
+    system : System
+        The assembled model.
+    omega : float
+        Angular frequency [rad/s].
+    row : numpy.ndarray
+        One output row (n_dof,) [m per unit coordinate].
+    u : numpy.ndarray
+        Input amplitudes, one per input [m].
+    quantity : {"displacement", "acceleration"}
+        ``H`` of the displacement [m/m] or of the acceleration [(m/s²)/m].
+
+    Returns
+    -------
+    h : complex
+        ``H(ω)``.
+    dh : complex
+        ``dH/dω`` [per rad/s].
+    """
     m, c, k = system.mass, system.damping, system.stiffness
     a = k + 1j * omega * c - omega**2 * m
     b = system.input_stiffness @ u + 1j * omega * (system.input_damping @ u)

@@ -12,7 +12,13 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from antibend.analysis.frf import _response_and_slope, _transfer_by, crowded_frequencies, excitation_vector, point_rows
+from antibend.analysis.frf import (
+    crowded_frequencies,
+    displacement_transfer,
+    excitation_vector,
+    point_rows,
+    response_and_slope,
+)
 from antibend.analysis.modes import natural_modes
 from antibend.analysis.results import ModeNotFound, Peak
 
@@ -157,12 +163,12 @@ def response_peaks(
     # Points closer than rounding would let noise pass for a local maximum.
     f = f[np.r_[True, np.diff(f) > 1e-9 * f[1:]]]
     omega = 2 * np.pi * f
-    mag = np.abs(_transfer_by(system, omega, row[None], u, "auto")[:, 0])
+    mag = np.abs(displacement_transfer(system, omega, row[None], u, "auto")[:, 0])
     if quantity == "acceleration":
         mag = mag * omega**2
 
     def slope(w):
-        h, dh = _response_and_slope(system, w, row, u, quantity)
+        h, dh = response_and_slope(system, w, row, u, quantity)
         return float(np.real(np.conj(h) * dh))
 
     peaks = []
@@ -171,7 +177,7 @@ def response_peaks(
         if not slope(lo) > 0 > slope(hi):
             continue  # no stationary point between the neighbours: a ripple of rounding, not a peak
         w = brentq(slope, lo, hi, xtol=1e-13 * hi, rtol=1e-14)
-        h, _ = _response_and_slope(system, w, row, u, quantity)
+        h, _ = response_and_slope(system, w, row, u, quantity)
         peaks.append(Peak(float(w / (2 * np.pi)), float(abs(h)), name))
     return Peaks(tuple(peaks), name, quantity, description, (f_min, f_max), system.name)
 

@@ -37,6 +37,7 @@ __all__ = [
     "beam_body",
     "build_system",
     "carbody_and_bars",
+    "check_model",
 ]
 
 BARS_VARIANTS = ("none", "spring", "beam")
@@ -111,7 +112,30 @@ class Arrangement:
     label: str
 
 
-def _check_model(bars, fidelity, modes, elements) -> int:
+def check_model(bars, fidelity, modes, elements) -> int:
+    """Check a model choice; return the number of carbody elements (the default mesh for None).
+
+    Parameters
+    ----------
+    bars : str
+        Bars variant, one of :data:`BARS_VARIANTS`.
+    fidelity : str
+        Beam model, one of :data:`FIDELITIES`.
+    modes : int
+        Bending modes per beam at ``fidelity="modal"`` (numpy integers too) [-].
+    elements : int or None
+        Carbody elements at ``fidelity="fe"`` (None: :data:`DEFAULT_ELEMENTS`) [-].
+
+    Returns
+    -------
+    int
+        The number of carbody elements.
+
+    Raises
+    ------
+    ParameterError
+        Naming ``bars``, ``fidelity``, ``modes`` or ``elements``.
+    """
     check_choice("bars", bars, BARS_VARIANTS)
     check_choice("fidelity", fidelity, FIDELITIES)
     # numpy integers are whole numbers too; True is not a number of modes
@@ -159,7 +183,7 @@ def carbody_and_bars(
         ``suspension 2`` and the bars' connectors, points ``carbody centre``
         (and ``bars middle``).
     """
-    elements = _check_model(bars, fidelity, modes, elements)
+    elements = check_model(bars, fidelity, modes, elements)
     cb, sus, br = vehicle.carbody, vehicle.suspension, vehicle.bars
     l1, l2 = vehicle.support_positions
     element_size = cb.length / elements
@@ -246,7 +270,7 @@ def build_system(
         Inputs ``bogie 1`` (under ``suspension.position_1``) and ``bogie 2``;
         ``points`` names the points of interest.
     """
-    _check_model(bars, fidelity, modes, elements)
+    check_model(bars, fidelity, modes, elements)
     inputs = PrescribedInputs("bogies", ("bogie 1", "bogie 2"))
     part = carbody_and_bars(vehicle, bars, fidelity, (inputs.at(0), inputs.at(1)), modes=modes, elements=elements)
     return System(

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from antibend.model.arrangements import BarsVariant, Fidelity, _check_model, carbody_and_bars
+from antibend.model.arrangements import BarsVariant, Fidelity, carbody_and_bars, check_model
 from antibend.model.bodies import PrescribedInputs, RigidBody
 from antibend.model.connectors import KelvinVoigt
 from antibend.model.system import System
@@ -148,7 +148,7 @@ def build_vehicle_system(
     >>> system.n_dof, system.n_inputs
     (7, 4)
     """
-    _check_model(bars, fidelity, modes, elements)
+    check_model(bars, fidelity, modes, elements)
     bogie = vehicle.bogie
     (xf, gf), (xr, gr) = _bogie_layout(vehicle)
     spacing = xf - xr
