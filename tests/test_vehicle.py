@@ -81,7 +81,7 @@ def test_stiff_primary_gives_the_carbody_on_its_secondary_suspension(vehicle):
 
 
 def test_wheelset_delays(vehicle):
-    # shared/spec/vehicle.md §1: d_j = 0, 2 a_b, 2 a_c, 2 a_c + 2 a_b with 2 a_c = 19 m, 2 a_b = 2.56 m.
+    # docs/vehicle.md: d_j = 0, 2 a_b, 2 a_c, 2 a_c + 2 a_b with 2 a_c = 19 m, 2 a_b = 2.56 m.
     np.testing.assert_allclose(wheelset_delays(vehicle), [0.0, 2.56, 19.0, 21.56], atol=1e-12)
 
 
@@ -102,7 +102,7 @@ def test_wheelbase_filter_at_the_centre(vehicle, bars, fidelity):
 
 
 def test_wheelbase_filter_zeros_at_160_kmh(vehicle):
-    # shared/spec/vehicle.md §3: with 2 a_c = 19 m and 2 a_b = 2.56 m the bounce filter
+    # docs/vehicle.md (random response): with 2 a_c = 19 m and 2 a_b = 2.56 m the bounce filter
     # cos(w a_b/V) cos(w a_c/V) has zeros at 1.170 Hz and 8.68 Hz at 160 km/h.
     speed = 160 / 3.6
     d = wheelset_delays(vehicle)
@@ -124,7 +124,7 @@ def test_static_response(vehicle, bars, fidelity):
     # At 0 Hz the vehicle follows the track rigidly: all wheelsets up by 1 -> everything up by 1;
     # one wheelset up by 1 -> its bogie pivot by 1/2, the other by 0, the carbody centre by 1/4.
     system = _build(vehicle, bars, fidelity)
-    pts = list(system.metadata["points"])
+    pts = list(system.points)
     all_up = frequency_response(system, [0.0], pts, [1, 1, 1, 1]).values[0]
     np.testing.assert_allclose(all_up, 1.0, rtol=1e-9)
     for j in range(4):
@@ -146,7 +146,7 @@ def test_carbody_and_bars_are_the_article_arrangement(vehicle, bars, fidelity):
 
 def test_bogie_parameters_are_keys_and_replaceable(vehicle):
     assert vehicle.bogie == manchester_benchmark_bogie()
-    # shared/spec/vehicle.md §1: 1.2 MN/m and 4 kN s/m per axle box -> 2.4 MN/m and 8 kN s/m per wheelset.
+    # Iwnicki 1998 (docs/vehicle.md): 1.2 MN/m and 4 kN s/m per axle box -> 2.4 MN/m and 8 kN s/m per wheelset.
     assert vehicle.bogie.wheelset_stiffness == 2.4e6 and vehicle.bogie.wheelset_damping == 8e3
     heavy = apply_overrides(vehicle, ["bogie.pitch_inertia=2952"])
     f = natural_modes(build_vehicle_system(heavy, "none", damped=False))
@@ -162,7 +162,7 @@ def test_bogie_parameters_are_keys_and_replaceable(vehicle):
 def test_front_is_the_bogie_at_the_larger_position(vehicle):
     swapped = update_vehicle(vehicle, {"suspension.position_1": 3.7, "suspension.position_2": 22.7})
     a, b = build_vehicle_system(vehicle, "none"), build_vehicle_system(swapped, "none")
-    assert a.metadata["points"][POSITIONS["front"]].x == b.metadata["points"][POSITIONS["front"]].x == 22.7
+    assert a.points[POSITIONS["front"]].x == b.points[POSITIONS["front"]].x == 22.7
     f = [1.0, 5.0]
     for pos in POSITIONS.values():
         np.testing.assert_allclose(

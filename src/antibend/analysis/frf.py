@@ -21,7 +21,17 @@ from ..model.bodies import Point
 from ..model.system import System
 from ..parameters import ParameterError, check_array, check_choice, check_memory
 
-__all__ = ["FRF_METHODS", "MAX_FREQUENCY_HZ", "QUANTITIES", "excitation_vector", "frequency_response"]
+__all__ = [
+    "FRF_METHODS",
+    "MAX_FREQUENCY_HZ",
+    "QUANTITIES",
+    "crowded_frequencies",
+    "displacement_transfer",
+    "excitation_vector",
+    "frequency_response",
+    "point_rows",
+    "response_and_slope",
+]
 
 #: Highest frequency an FRF may be asked for [Hz]: far above every mode of the models
 #: (the bars' highest modes of the reference vehicle are at a few kHz), and low enough
@@ -34,11 +44,84 @@ QUANTITIES = ("displacement", "acceleration")
 _CHUNK_ENTRIES = 4_000_000
 
 
+def crowded_frequencies(
+    f_min: float,
+    f_max: float,
+    damped_frequency_hz,
+    damping_ratio=0.0,
+    *,
+    n: int = 2000,
+    offsets=None,
+    min_width: float = 1e-9,
+) -> np.ndarray:
+    """A log grid over ``[f_min, f_max]`` [Hz] crowded around every resonance.
+
+    Around each damped frequency ``f_d`` with damping ratio ``zeta`` the grid gets
+    the points ``f_d (1 + w t)`` for each ``t`` of ``offsets``, with the relative
+    half-width ``w = max(|zeta|, min_width)``: a base-excited mode's peak is about
+    ``2 zeta f_d`` wide, so a few ``w`` either side resolve it.  The one grid of the
+    package that crowds resonances: it brackets the peaks of
+    :func:`antibend.analysis.peaks.response_peaks`, resolves the PSD integrals of
+    :mod:`antibend.ride.random_response` and shows undamped poles on plots.
+
+    Parameters
+    ----------
+    f_min, f_max : float
+        Band [Hz], ``0 <= f_min < f_max`` (the log grid starts at
+        ``max(f_min, 1e-3)``; both ends are included).
+    damped_frequency_hz : array_like
+        Damped natural frequencies ``f_d`` [Hz]; values ``<= 0`` (rigid-body or
+        overdamped modes) and NaN are skipped.
+    damping_ratio : array_like or float
+        Damping ratio ``zeta`` of each mode [-] (NaN is taken as 0).
+    n : int
+        Points of the log grid [-].
+    offsets : array_like, optional
+        Offsets ``t`` in half-widths [-]; default 81 points spanning ``-8 … 8``.
+    min_width : float
+        Smallest relative half-width ``w`` [-], for (nearly) undamped modes.
+
+    Returns
+    -------
+    numpy.ndarray
+        Sorted, unique frequencies [Hz] within ``[f_min, f_max]``.
+
+    Examples
+    --------
+    >>> f = crowded_frequencies(0.1, 100.0, [8.0], [0.02], n=100)
+    >>> bool(np.all(np.isin(8.0 * (1 + 0.02 * np.linspace(-8, 8, 81)), f)))
+    True
+    """
+    f_min, f_max = float(f_min), float(f_max)
+    if not (np.isfinite(f_min) and np.isfinite(f_max) and 0 <= f_min < f_max):
+        raise ParameterError("f_min, f_max", (f_min, f_max), "must satisfy 0 <= f_min < f_max, finite [Hz]")
+    n = int(n)
+    if n < 2:
+        raise ParameterError("n", n, "must be at least 2")
+    t = np.linspace(-8.0, 8.0, 81) if offsets is None else np.asarray(offsets, dtype=float).ravel()
+    fd = np.atleast_1d(np.asarray(damped_frequency_hz, dtype=float))
+    zeta = np.broadcast_to(np.nan_to_num(np.asarray(damping_ratio, dtype=float)), fd.shape)
+    keep = np.isfinite(fd) & (fd > 0)
+    fd, zeta = fd[keep], zeta[keep]
+    width = np.maximum(np.abs(zeta), float(min_width))
+    crowd = fd[:, None] * (1 + width[:, None] * t[None, :])
+    f = np.unique(np.concatenate([np.geomspace(max(f_min, 1e-3), f_max, n), [f_min, f_max], crowd.ravel()]))
+    return f[(f >= f_min) & (f <= f_max)]
+
+
 def excitation_vector(system: System, excitation) -> tuple[np.ndarray, str]:
     """Input amplitudes ``u`` for ``excitation`` and a description.
 
     ``"symmetric"`` is ``z_b1 = z_b2``, ``"antisymmetric"`` ``z_b1 = -z_b2`` (two
     inputs); otherwise a sequence of one complex amplitude per input.
+
+    Parameters
+    ----------
+    system : System
+        The assembled model.
+    excitation : str or sequence of complex
+        ``"symmetric"`` (``z_b1 = z_b2``), ``"antisymmetric"`` (``z_b1 = -z_b2``) or one
+        complex amplitude per input [m].
     """
     if isinstance(excitation, str):
         if system.n_inputs != 2 and excitation in ("symmetric", "antisymmetric"):
@@ -59,23 +142,64 @@ def excitation_vector(system: System, excitation) -> tuple[np.ndarray, str]:
     return u, "inputs " + ", ".join(f"{a:g}" for a in u)
 
 
-def _resolve_points(system: System, points) -> tuple[list[Point], list[str]]:
-    named = system.metadata.get("points", {})
+def point_rows(
+    system: System, points: Sequence, kind: str = "displacement", argument: str = "points"
+) -> tuple[np.ndarray, list[str]]:
+    """Output rows over the free coordinates for named points or :class:`Point` objects.
+
+    Parameters
+    ----------
+    system : System
+        The assembled model.
+    points : sequence of str or Point
+        Names from ``system.points`` (``"carbody centre"``, ``"bars middle"``, …)
+        or :class:`~antibend.model.bodies.Point` objects on free bodies.
+    kind : {"displacement", "rotation"}
+        Rows of the vertical displacement [m per unit coordinate] or of the
+        rotation [rad per unit coordinate] at each point.
+    argument : str
+        Name of the caller's argument, used in the error message.
+
+    Returns
+    -------
+    rows : ndarray, shape (n_points, n_dof)
+        One row per point.
+    names : list of str
+        The names given, or ``"<body> x=<x>"`` for a :class:`Point`.
+
+    Raises
+    ------
+    ParameterError
+        A name is not one of ``system.points``.
+
+    Examples
+    --------
+    >>> from antibend import build_system, reference_vehicle
+    >>> rows, names = point_rows(build_system(reference_vehicle(), "beam"), ["carbody centre"])
+    >>> rows.shape, names
+    ((1, 6), ['carbody centre'])
+    """
+    if isinstance(points, str | Point):
+        points = [points]
+    named = system.points
     out, names = [], []
     for p in points:
         if isinstance(p, str):
             if p not in named:
                 close = difflib.get_close_matches(p, list(named), n=1, cutoff=0.5)
                 hint = f"; did you mean {close[0]!r}?" if close else ""
-                raise ParameterError("points", p, f"must be one of {', '.join(named)} or a Point{hint}")
+                allowed = ", ".join(named) or "(the system names no points)"
+                raise ParameterError(argument, p, f"must be one of {allowed} or a Point{hint}")
             out.append(named[p])
             names.append(p)
         elif isinstance(p, Point):
             out.append(p)
             names.append(f"{p.body.name} x={p.x:g}")
         else:
-            raise ParameterError("points", p, f"must be names ({', '.join(named)}) or Points")
-    return out, names
+            raise ParameterError(argument, p, "must be a point name or a Point")
+    if kind not in ("displacement", "rotation"):
+        raise ParameterError("kind", kind, "must be displacement or rotation")
+    return system.output_rows(out, kind), names
 
 
 def _transfer(system: System, omega: np.ndarray, rows: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -101,8 +225,30 @@ FRF_METHODS = ("auto", "modal", "direct")
 _MODAL_MIN_FREQUENCIES = 64
 
 
-def _transfer_by(system: System, omega: np.ndarray, rows: np.ndarray, u: np.ndarray, method: str) -> np.ndarray:
-    """``_transfer`` by ``method``; ``"auto"``: modal for many frequencies with well-conditioned eigenvectors."""
+def displacement_transfer(
+    system: System, omega: np.ndarray, rows: np.ndarray, u: np.ndarray, method: str = "auto"
+) -> np.ndarray:
+    """Displacement transfer ``rows · Q(ω)`` per unit input amplitudes ``u``, shape (n_freq, n_rows).
+
+    Parameters
+    ----------
+    system : System
+        The assembled model.
+    omega : numpy.ndarray
+        Angular frequencies [rad/s].
+    rows : numpy.ndarray
+        Output rows (n_rows, n_dof), e.g. from :func:`point_rows` [m per unit coordinate].
+    u : numpy.ndarray
+        Input amplitudes, one per input [m].
+    method : {"auto", "modal", "direct"}
+        As for :func:`frequency_response`: ``"auto"`` is modal for many frequencies
+        with well-conditioned eigenvectors, a direct solve otherwise.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex transfer [m/m], (n_freq, n_rows).
+    """
     if method not in FRF_METHODS:
         raise ParameterError("method", method, f"must be one of {', '.join(FRF_METHODS)}")
     if method == "direct" or (method == "auto" and len(omega) < _MODAL_MIN_FREQUENCIES):
@@ -130,7 +276,7 @@ def frequency_response(
     frequency_hz : array_like
         Frequencies [Hz].
     points : sequence of str or Point
-        Outputs: names from ``system.metadata["points"]`` (``"carbody centre"``,
+        Outputs: names from ``system.points`` (``"carbody centre"``,
         ``"bars middle"``) or :class:`~antibend.model.bodies.Point` objects.
     excitation : str or sequence
         ``"symmetric"``, ``"antisymmetric"`` or one complex amplitude per input.
@@ -154,21 +300,41 @@ def frequency_response(
     u, desc = excitation_vector(system, excitation)
     if isinstance(points, (str, Point)):
         points = [points]
-    pts, names = _resolve_points(system, points)
-    if not pts:
+    rows, names = point_rows(system, points)
+    if not names:
         raise ParameterError("points", points, "must name at least one output point")
     # Modal sums and direct solves hold a few (n_freq × 2 n_dof) complex arrays.
-    check_memory("frequency_hz", f"{f.size} frequencies", 16 * 4 * f.size * (2 * system.n_dof + len(pts)), "the FRF")
-    rows = system.output_rows(pts)
+    check_memory("frequency_hz", f"{f.size} frequencies", 16 * 4 * f.size * (2 * system.n_dof + len(names)), "the FRF")
     omega = 2 * np.pi * f
-    h = _transfer_by(system, omega, rows, u, method)
+    h = displacement_transfer(system, omega, rows, u, method)
     if quantity == "acceleration":
         h = -(omega**2)[:, None] * h
     return FrequencyResponse(f, h, tuple(names), quantity, desc, {"system": system.name})
 
 
-def _response_and_slope(system: System, omega: float, row: np.ndarray, u: np.ndarray, quantity: str):
-    """``H(ω)`` and ``dH/dω`` for one output row, from one factorisation."""
+def response_and_slope(system: System, omega: float, row: np.ndarray, u: np.ndarray, quantity: str = "displacement"):
+    """``H(ω)`` and ``dH/dω`` for one output row, from one factorisation (the derivative is analytic).
+
+    Parameters
+    ----------
+    system : System
+        The assembled model.
+    omega : float
+        Angular frequency [rad/s].
+    row : numpy.ndarray
+        One output row (n_dof,) [m per unit coordinate].
+    u : numpy.ndarray
+        Input amplitudes, one per input [m].
+    quantity : {"displacement", "acceleration"}
+        ``H`` of the displacement [m/m] or of the acceleration [(m/s²)/m].
+
+    Returns
+    -------
+    h : complex
+        ``H(ω)``.
+    dh : complex
+        ``dH/dω`` [per rad/s].
+    """
     m, c, k = system.mass, system.damping, system.stiffness
     a = k + 1j * omega * c - omega**2 * m
     b = system.input_stiffness @ u + 1j * omega * (system.input_damping @ u)

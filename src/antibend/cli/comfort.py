@@ -29,7 +29,13 @@ MAX_SPEED_KMH = 1200.0
 
 
 def parse_speeds(text: str) -> list[float]:
-    """Speeds [km/h] from ``"80,120,160"`` or ``"80:200:13"`` (N equally spaced, both ends included)."""
+    """Speeds [km/h] from ``"80,120,160"`` or ``"80:200:13"`` (N equally spaced, both ends included).
+
+    Parameters
+    ----------
+    text : str
+        ``LIST`` (``80,120,160``) or ``START:STOP:N`` (``80:200:13``) [km/h].
+    """
     text = text.strip()
     parts = text.split(":")
     try:
@@ -56,6 +62,14 @@ def parse_speeds(text: str) -> list[float]:
     if len(set(speeds)) != len(speeds):
         raise ParameterError("--speeds", text, "must not repeat a speed")
     return [float(v) for v in speeds]
+
+
+def _as_flag(flag: str, function, *args):
+    """``function(*args)``, its :class:`ParameterError` naming the command-line ``flag`` instead."""
+    try:
+        return function(*args)
+    except ParameterError as err:
+        raise ParameterError(flag, err.value, err.allowed) from None
 
 
 def _progress(total: int, desc: str):
@@ -104,8 +118,8 @@ def comfort(vehicle, model, speeds, track, bars_variants, weighting, time_domain
     from antibend.ride.track import get_track
 
     speeds_kmh = parse_speeds(speeds)
-    spectrum = get_track(track)
-    weight = get_weighting(weighting)
+    spectrum = _as_flag("--track", get_track, track)
+    weight = _as_flag("--weighting", get_weighting, weighting)
     if weight.name == "wd":
         raise ParameterError("--weighting", weighting, "must be a vertical weighting: wb-en12299 or wb-iso")
     if time_domain and duration < 10:

@@ -14,7 +14,7 @@
 
 The two bars move identically, so they are one body with twice the mass and
 bending stiffness of one bar, and every fastening connector carries both bars
-(``2 k_z``, ``2 k_theta``, ``2 k_e``), as in ``shared/spec/model.md`` §5.
+(``2 k_z``, ``2 k_theta``, ``2 k_e``), as in docs/model.md (forces in the connections).
 """
 
 from __future__ import annotations
@@ -38,6 +38,7 @@ __all__ = [
     "beam_body",
     "build_system",
     "carbody_and_bars",
+    "check_model",
     "check_model_size",
     "model_bytes",
 ]
@@ -64,7 +65,29 @@ def beam_body(
     element_size: float,
     nodes_at: tuple[float, ...],
 ) -> Body:
-    """A free–free beam body at the requested fidelity."""
+    """A free–free beam body at the requested fidelity.
+
+    Parameters
+    ----------
+    name : str
+        Body name.
+    length : float
+        Beam length [m].
+    mass : float
+        Beam mass [kg].
+    bending_stiffness : float
+        ``E I`` [N m²].
+    material_damping : float
+        ``mu/E`` [s] (stiffness-proportional damping).
+    fidelity : {"paper", "modal", "fe"}
+        Beam model.
+    modes : int
+        Bending modes at ``fidelity="modal"`` [-].
+    element_size : float
+        Largest element length at ``fidelity="fe"`` [m].
+    nodes_at : tuple of float
+        Positions that must be nodes (connections, outputs) [m].
+    """
     if fidelity == "fe":
         return FiniteElementBeam(name, length, mass, bending_stiffness, material_damping, element_size, tuple(nodes_at))
     return ModalBeam(name, length, mass, bending_stiffness, material_damping, 1 if fidelity == "paper" else modes)
@@ -130,7 +153,30 @@ def check_model_size(fidelity: str, modes, elements, bars: str = "beam", keys=("
     return modes, elements
 
 
-def _check_model(bars, fidelity, modes, elements) -> tuple[int, int]:
+def check_model(bars, fidelity, modes, elements) -> tuple[int, int]:
+    """Check a model choice; return ``(modes, elements)`` (the default mesh for ``elements=None``).
+
+    Parameters
+    ----------
+    bars : str
+        Bars variant, one of :data:`BARS_VARIANTS`.
+    fidelity : str
+        Beam model, one of :data:`FIDELITIES`.
+    modes : int
+        Bending modes per beam at ``fidelity="modal"`` (numpy integers too) [-].
+    elements : int or None
+        Carbody elements at ``fidelity="fe"`` (None: :data:`DEFAULT_ELEMENTS`) [-].
+
+    Returns
+    -------
+    tuple of int
+        The number of bending modes per beam and of carbody elements.
+
+    Raises
+    ------
+    ParameterError
+        Naming ``bars``, ``fidelity``, ``modes`` or ``elements``.
+    """
     check_choice("bars", bars, BARS_VARIANTS)
     check_choice("fidelity", fidelity, FIDELITIES)
     modes, elements = check_model_size(fidelity, modes, elements, bars)
@@ -173,7 +219,7 @@ def carbody_and_bars(
         ``suspension 2`` and the bars' connectors, points ``carbody centre``
         (and ``bars middle``).
     """
-    modes, elements = _check_model(bars, fidelity, modes, elements)
+    modes, elements = check_model(bars, fidelity, modes, elements)
     cb, sus, br = vehicle.carbody, vehicle.suspension, vehicle.bars
     if fidelity == "fe" and cb.bending_stiffness > FE_MAX_BENDING_STIFFNESS:
         raise ParameterError(
@@ -265,9 +311,9 @@ def build_system(
     -------
     System
         Inputs ``bogie 1`` (under ``suspension.position_1``) and ``bogie 2``;
-        ``metadata["points"]`` names the points of interest.
+        ``points`` names the points of interest.
     """
-    modes, elements = _check_model(bars, fidelity, modes, elements)
+    modes, elements = check_model(bars, fidelity, modes, elements)
     inputs = PrescribedInputs("bogies", ("bogie 1", "bogie 2"))
     part = carbody_and_bars(vehicle, bars, fidelity, (inputs.at(0), inputs.at(1)), modes=modes, elements=elements)
     return System(
@@ -275,7 +321,7 @@ def build_system(
         part.connectors,
         name=part.label,
         damped=damped,
-        metadata={"points": part.points, "vehicle": vehicle, "bars": bars, "fidelity": fidelity},
+        points=part.points,
     )
 
 
@@ -298,6 +344,17 @@ class ModelChoice:
     elements: int | None = None
 
     def build(self, vehicle: Vehicle, bars: str, damped: bool = True) -> System:
+        """The carbody–bars system of ``vehicle`` in this model (:func:`build_system`).
+
+        Parameters
+        ----------
+        vehicle : Vehicle
+            Parameters.
+        bars : {"none", "spring", "beam"}
+            Bars variant.
+        damped : bool
+            Keep the suspension and structural damping.
+        """
         return build_system(vehicle, bars, self.fidelity, modes=self.modes, elements=self.elements, damped=damped)
 
     @property

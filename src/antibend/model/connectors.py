@@ -5,13 +5,13 @@ system's coordinates (prescribed inputs included): a spring of stiffness ``k``
 adds :math:`k\,r r^T` to the stiffness, a damper :math:`c\,r r^T` to the damping.
 What distinguishes the kinds is only how ``r`` is formed from the bodies' rows:
 
-* :class:`Spring`, :class:`Damper`, :class:`KelvinVoigt` — vertical, between the
+* :class:`Spring`, :class:`KelvinVoigt` — vertical, between the
   displacements of two points (``b=None``: to the ground);
 * :class:`RotationalSpring` — between the rotations (slopes) of two points;
 * :class:`LeverArmBar` — an axial bar fixed at lever arm ``h`` below the neutral
   axis of a beam between two of its sections: its elongation is
   :math:`h\,(u'(x_a) - u'(x_b))` (the anti-bending bars' longitudinal action,
-  ``shared/spec/model.md`` §5).
+  docs/model.md, forces in the connections).
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ import numpy as np
 
 from antibend.model.bodies import Point
 
-__all__ = ["Connector", "Damper", "KelvinVoigt", "LeverArmBar", "RotationalSpring", "Spring"]
+__all__ = ["Connector", "KelvinVoigt", "LeverArmBar", "RotationalSpring", "Spring"]
 
 
 class Connector:
@@ -33,7 +33,14 @@ class Connector:
     name: str = ""
 
     def relative_row(self, row) -> np.ndarray:
-        """The row ``r`` given ``row(point, kind)`` → global row over all coordinates."""
+        """The row ``r`` given ``row(point, kind)`` → global row over all coordinates.
+
+        Parameters
+        ----------
+        row : callable
+            ``row(point, kind)`` → the global row over all coordinates of a point's
+            displacement or rotation (``kind``), supplied by the assembly.
+        """
         raise NotImplementedError
 
     def points(self) -> tuple[Point, ...]:
@@ -75,18 +82,37 @@ class KelvinVoigt(Connector):
 
 
 def Spring(a: Point, b: Point | None, stiffness: float, name: str = "") -> KelvinVoigt:
-    """Vertical spring of ``stiffness`` [N/m] between ``a`` and ``b``."""
+    """Vertical spring of ``stiffness`` [N/m] between ``a`` and ``b``.
+
+    Parameters
+    ----------
+    a : Point
+        First point.
+    b : Point or None
+        Second point (None: the ground).
+    stiffness : float
+        Vertical stiffness [N/m].
+    name : str
+        Connector name.
+    """
     return KelvinVoigt(a, b, stiffness=stiffness, name=name)
-
-
-def Damper(a: Point, b: Point | None, damping: float, name: str = "") -> KelvinVoigt:
-    """Vertical viscous damper of ``damping`` [N s/m] between ``a`` and ``b``."""
-    return KelvinVoigt(a, b, damping=damping, name=name)
 
 
 @dataclass(frozen=True, eq=False)
 class RotationalSpring(Connector):
-    """Rotational spring of ``stiffness`` [N m/rad] between the slopes at ``a`` and ``b``."""
+    """Rotational spring of ``stiffness`` [N m/rad] between the slopes at ``a`` and ``b``.
+
+    Parameters
+    ----------
+    a : Point
+        First point.
+    b : Point or None
+        Second point (None: the ground).
+    stiffness : float
+        Rotational stiffness [N m/rad].
+    name : str
+        Connector name.
+    """
 
     a: Point
     b: Point | None

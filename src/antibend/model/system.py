@@ -14,8 +14,10 @@ Outputs are rows over ``q`` (displacement or rotation of a point).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
 from functools import cached_property
+from types import MappingProxyType
 
 import numpy as np
 
@@ -39,19 +41,27 @@ class System:
         Description of the arrangement (for reports).
     damped : bool
         False drops every damping term (the article's undamped studies).
+    points : mapping of str to Point, optional
+        Named points of interest (outputs by name, e.g. ``"carbody centre"``);
+        stored as a read-only mapping.  None: no named points.
     """
 
     bodies: tuple[Body, ...]
     connectors: tuple[Connector, ...]
     name: str = ""
     damped: bool = True
-    metadata: dict = field(default_factory=dict)
+    points: Mapping[str, Point] | None = None
 
     def __post_init__(self):
         names = [b.name for b in self.bodies]
         if len(set(names)) != len(names):
             raise ValueError(f"body names must be unique, got {names}")
         known = set(map(id, self.bodies))
+        points = MappingProxyType(dict(self.points or {}))
+        for name, p in points.items():
+            if id(p.body) not in known:
+                raise ValueError(f"point {name!r} lies on body {p.body.name!r}, not in the system")
+        object.__setattr__(self, "points", points)
         for c in self.connectors:
             for p in c.points():
                 if id(p.body) not in known:
@@ -86,7 +96,13 @@ class System:
         return self._layout[2]
 
     def body(self, name: str) -> Body:
-        """The body called ``name``."""
+        """The body called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            Body name.
+        """
         for b in self.bodies:
             if b.name == name:
                 return b
@@ -97,7 +113,13 @@ class System:
         return tuple(b for b in self.bodies if not b.prescribed)
 
     def slice(self, body: Body | str) -> slice:
-        """The slice of ``body``'s coordinates in the free (or prescribed) vector."""
+        """The slice of ``body``'s coordinates in the free (or prescribed) vector.
+
+        Parameters
+        ----------
+        body : Body or str
+            The body or its name.
+        """
         if isinstance(body, str):
             body = self.body(body)
         start = self._layout[0][id(body)]
@@ -123,6 +145,13 @@ class System:
 
         ``points`` is a sequence of :class:`Point` on free bodies; ``kind`` is
         ``"displacement"`` [m/m] or ``"rotation"`` [rad/m].
+
+        Parameters
+        ----------
+        points : sequence of Point
+            Points on free bodies (names: :func:`antibend.analysis.frf.point_rows`).
+        kind : {"displacement", "rotation"}
+            Rows of the vertical displacement [m] or of the rotation [rad] per unit coordinate.
         """
         rows = np.zeros((len(points), self.n_dof))
         for i, p in enumerate(points):
@@ -173,7 +202,13 @@ class System:
         return -self._matrices[1][:n, n:]
 
     def input_force(self, omega) -> np.ndarray:
-        """Harmonic force per unit input, ``(n_freq, n_dof, n_inputs)``, at ``omega`` [rad/s]."""
+        """Harmonic force per unit input, ``(n_freq, n_dof, n_inputs)``, at ``omega`` [rad/s].
+
+        Parameters
+        ----------
+        omega : float or array_like
+            Angular frequencies [rad/s].
+        """
         omega = np.atleast_1d(omega)
         return self.input_stiffness[None] + 1j * omega[:, None, None] * self.input_damping[None]
 
@@ -208,5 +243,11 @@ class System:
         return out
 
     def with_damping(self, enabled: bool) -> System:
-        """The same system with its damping kept (True) or removed (False)."""
+        """The same system with its damping kept (True) or removed (False).
+
+        Parameters
+        ----------
+        enabled : bool
+            Keep (True) or drop (False) every damping term.
+        """
         return replace(self, damped=enabled)

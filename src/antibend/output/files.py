@@ -123,7 +123,17 @@ def check_distinct_outputs(outputs: dict) -> None:
 
 
 def ensure_writable_dir(path, key: str = "--out", create: bool = True) -> Path:
-    """Create folder ``path`` if needed (``create``); ParameterError if it cannot be written."""
+    """Create folder ``path`` if needed (``create``); ParameterError if it cannot be written.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The folder.
+    key : str
+        Name of the argument or flag that gave ``path`` (for the error message).
+    create : bool
+        Create the folder (and its parents) if it does not exist.
+    """
     path = Path(path)
     try:
         if create:
@@ -149,6 +159,15 @@ def atomic_write(path, data: str | bytes, key: str = "output") -> Path:
     The data go to a temporary sibling (``.antibend-tmp-NAME.*.tmp``), are flushed to
     disk, and the temporary is renamed over ``path``; a link is followed (its target
     is replaced).  A device, a folder or a read-only file is refused.
+
+    Parameters
+    ----------
+    path : str or path-like
+        File to write.
+    data : str or bytes
+        Contents (text or binary).
+    key : str
+        Name of the argument or flag that gave ``path`` (for the error message).
 
     Raises
     ------
@@ -189,6 +208,13 @@ def save_vehicle(vehicle: Vehicle, path) -> Path:
 
     The file's comment header names the preset it was compared with and lists every value that
     differs from it (:func:`~antibend.parameters.vehicle_changes`), each with the preset's value.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters to save.
+    path : str or path-like
+        TOML file to write.
     """
     import tomli_w
 
@@ -225,6 +251,13 @@ def _remove_stale(parent: Path, name: str) -> None:
 
 def check_output_folder(path, key: str = "--out") -> Path:
     """Check, before any computation, that :func:`staged_folder` can write ``path``; create nothing.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The path.
+    key : str
+        Name of the argument or flag that gave ``path`` (for the error message).
 
     Raises
     ------

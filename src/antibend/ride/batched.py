@@ -291,11 +291,11 @@ def batched_comfort(
     tasks, kernels = [], {}
     for g, system in enumerate(parts.systems):
         rows_g = np.flatnonzero(parts.group == g)
-        delays = np.asarray(system.metadata["wheelset_delays"], float)
+        delays = np.asarray(system.wheelset_delays, float)
         if tuple(delays) not in kernels:  # the wheelsets' delays change only with the bogies' layout
             kernels[tuple(delays)] = _kernel(f, delays, speeds_ms, gain2, track)
         phase, weights = kernels[tuple(delays)]
-        point_rows = system.output_rows([system.metadata["points"][POSITIONS[p]] for p in positions])
+        point_rows = system.output_rows([system.points[POSITIONS[p]] for p in positions])
         for a in range(0, len(rows_g), chunk):
             tasks.append((rows_g[a : a + chunk], point_rows, phase, weights))
 

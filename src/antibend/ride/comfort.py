@@ -1,6 +1,6 @@
 r"""Ride comfort: frequency weightings and indices.
 
-``shared/spec/vehicle.md`` §4.
+ISO 2631-1, ISO 2631-4, ISO 8041-1, EN 12299 and Sperling; docs/vehicle.md.
 
 Weightings (ISO 2631-1/-4, ISO 8041-1, EN 12299) are analog filters
 :math:`W(s) = H_h H_l H_t H_s` with :math:`s = i 2\pi f`, ``w_i = 2 pi f_i``:
@@ -10,7 +10,7 @@ Weightings (ISO 2631-1/-4, ISO 8041-1, EN 12299) are analog filters
 * a–v transition :math:`H_t = K(1 + s/w_3)/(1 + s/(Q_4 w_4) + (s/w_4)^2)`;
 * upward step :math:`H_s = (w_5/w_6)^2 (1 + s/(Q_5 w_5) + (s/w_5)^2)/(1 + s/(Q_6 w_6) + (s/w_6)^2)`.
 
-They are built as :class:`scipy.signal.TransferFunction` objects (s in rad/s)
+They are built as numerator and denominator polynomials in s (rad/s)
 from these formulas.  :data:`WEIGHTINGS` holds ``wb-iso`` (ISO 2631-4 / ISO
 8041-1), ``wb-en12299`` (the EN 12299 variant) and ``wd``.
 
@@ -105,18 +105,26 @@ class Weighting:
             den = np.polymul(den, [1.0, w6 / self.q6, w6**2])
         return num, den
 
-    def transfer_function(self) -> signal.TransferFunction:
-        """``W(s)`` as a :class:`scipy.signal.TransferFunction` (s in rad/s)."""
-        return signal.TransferFunction(*self.polynomials())
-
     def response(self, frequency_hz) -> np.ndarray:
-        """Complex ``W(i 2 pi f)`` [-] at ``frequency_hz`` [Hz]."""
+        """Complex ``W(i 2 pi f)`` [-] at ``frequency_hz`` [Hz].
+
+        Parameters
+        ----------
+        frequency_hz : array_like
+            Frequencies [Hz].
+        """
         num, den = self.polynomials()
         s = 2j * np.pi * np.asarray(frequency_hz, dtype=float)
         return np.polyval(num, s) / np.polyval(den, s)
 
     def gain_at(self, frequency_hz) -> np.ndarray:
-        """``|W(i 2 pi f)|`` [-]."""
+        """``|W(i 2 pi f)|`` [-].
+
+        Parameters
+        ----------
+        frequency_hz : array_like
+            Frequencies [Hz].
+        """
         return np.abs(self.response(frequency_hz))
 
     def state_space(self):
@@ -134,7 +142,7 @@ class Weighting:
         return a * scale[None, :] / scale[:, None], b / scale[:, None], c * scale[None, :], d
 
 
-#: The weightings by name (``shared/spec/vehicle.md`` §4 table).
+#: The weightings by name (ISO 2631-4 / ISO 8041-1, EN 12299; the table of docs/vehicle.md).
 WEIGHTINGS: dict[str, Weighting] = {
     "wb-iso": Weighting(
         "wb-iso", "Wb, ISO 2631-4 / ISO 8041-1", 0.4, 100.0, 16.0, 16.0, 0.55, 2.5, 0.90, 4.0, 0.95, 1.024
@@ -149,8 +157,23 @@ WEIGHTINGS: dict[str, Weighting] = {
 
 
 def get_weighting(name: str) -> Weighting:
-    """The weighting called ``name``; :class:`ParameterError` with the closest name otherwise."""
-    return WEIGHTINGS[check_choice("--weighting", name, tuple(WEIGHTINGS))]
+    """The weighting called ``name``.
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`WEIGHTINGS`: ``wb-iso``, ``wb-en12299``, ``wd``.
+
+    Returns
+    -------
+    Weighting
+
+    Raises
+    ------
+    ParameterError
+        An unknown ``name`` (the closest known one is suggested).
+    """
+    return WEIGHTINGS[check_choice("name", name, tuple(WEIGHTINGS))]
 
 
 def _check_psd(frequency_hz, psd) -> tuple[np.ndarray, np.ndarray]:
@@ -192,6 +215,11 @@ def sperling_weighting(frequency_hz) -> np.ndarray:
     .. math::
 
         B_z = 0.588\sqrt{\frac{1.911 f^2 + (0.25 f^2)^2}{(1 - 0.277 f^2)^2 + (1.563 f - 0.0368 f^3)^2}}
+
+    Parameters
+    ----------
+    frequency_hz : array_like
+        Frequencies [Hz].
     """
     f = np.asarray(frequency_hz, dtype=float)
     return 0.588 * np.sqrt(
@@ -271,7 +299,13 @@ COMFORT_SCALE = ((1.0, "very comfortable"), (2.0, "comfortable"), (4.0, "medium"
 
 
 def comfort_scale(n_mv: float) -> str:
-    """The EN 12299 wording for a mean comfort index (below 1 very comfortable … 5 and above very uncomfortable)."""
+    """The EN 12299 wording for a mean comfort index (below 1 very comfortable … 5 and above very uncomfortable).
+
+    Parameters
+    ----------
+    n_mv : float
+        Mean comfort index [-].
+    """
     n_mv = check_number("n_mv", n_mv, low=0.0)
     for bound, words in COMFORT_SCALE:
         if n_mv < bound:

@@ -1,6 +1,6 @@
 r"""Time-domain runs of the full vehicle on a generated track profile.
 
-``shared/spec/vehicle.md`` §5.  The same linear system as the frequency domain,
+EN 12299 (N_MVZ); docs/vehicle.md.  The same linear system as the frequency domain,
 
 .. math:: M\ddot q + C\dot q + Kq = K_u u + C_u \dot u,
 
@@ -41,11 +41,13 @@ import numpy as np
 import scipy.linalg
 from scipy import signal
 
+from antibend.analysis.frf import point_rows
 from antibend.model.system import System
+from antibend.model.vehicle import VehicleSystem
 from antibend.parameters import ParameterError, check_memory, check_positive, check_seed
 from antibend.ride.comfort import Weighting, get_weighting, mean_comfort_vertical
 from antibend.ride.random_response import default_outputs
-from antibend.ride.track import TrackProfile, TrackSpectrum, _check_speed, random_profile
+from antibend.ride.track import TrackProfile, TrackSpectrum, random_profile
 
 __all__ = [
     "N_MVZ_WEIGHTING",
@@ -71,12 +73,9 @@ def acceleration_state_space(system: System, outputs) -> tuple[np.ndarray, ...]:
     system : System
         Assembled model (inputs: the prescribed coordinates).
     outputs : sequence of str or Point
-        Output points (names from ``system.metadata["points"]``).
+        Output points (names from ``system.points``, or Points).
     """
-    from antibend.analysis.frf import _resolve_points
-
-    pts, _ = _resolve_points(system, outputs)
-    rows = system.output_rows(pts)
+    rows, _ = point_rows(system, outputs, argument="outputs")
     m, c, k = system.mass, system.damping, system.stiffness
     ku, cu = system.input_stiffness, system.input_damping
     n = system.n_dof
@@ -94,7 +93,17 @@ def acceleration_state_space(system: System, outputs) -> tuple[np.ndarray, ...]:
 
 def weighted_state_space(system: System, outputs, weighting) -> tuple[np.ndarray, ...]:
     """Continuous ``(A, B, C, D)`` with outputs ``[a_1 … a_m, W a_1 … W a_m, …]``: the accelerations,
-    then the accelerations weighted by each of ``weighting`` (one :class:`Weighting` or a sequence)."""
+    then the accelerations weighted by each of ``weighting`` (one :class:`Weighting` or a sequence).
+
+    Parameters
+    ----------
+    system : System
+        Assembled model (inputs: the prescribed coordinates).
+    outputs : sequence of str or Point
+        Output points.
+    weighting : Weighting or sequence of Weighting
+        Frequency weighting(s) applied to the accelerations.
+    """
     weightings = [weighting] if isinstance(weighting, Weighting) else list(weighting)
     a, b, c, d = acceleration_state_space(system, outputs)
     m, nx = c.shape[0], a.shape[0]
@@ -176,6 +185,8 @@ class TimeDomainResult:
         Sampling rate [Hz].
     profile : TrackProfile
         The profile run on (seeded).
+    metadata : dict
+        Description of the model and run.
     """
 
     time_s: np.ndarray
@@ -199,7 +210,13 @@ class TimeDomainResult:
         return np.sqrt(np.mean(self.weighted**2, axis=0))
 
     def n_mvz(self, block_s: float = 5.0) -> np.ndarray:
-        """``N_MVZ = 6 a_ZP95`` per output (EN 12299 ``Wb``, 5-s blocks, 95th percentile) [-]."""
+        """``N_MVZ = 6 a_ZP95`` per output (EN 12299 ``Wb``, 5-s blocks, 95th percentile) [-].
+
+        Parameters
+        ----------
+        block_s : float
+            Length of the rms blocks [s] (EN 12299: 5 s).
+        """
         return np.array(
             [
                 mean_comfort_vertical(self.comfort_weighted[:, i], self.sample_rate_hz, block_s)[0]
@@ -269,8 +286,8 @@ def simulate(
     -------
     TimeDomainResult
     """
-    _check_speed(speed_m_per_s)
-    check_positive("--duration", duration_s, "s")
+    check_positive("speed_m_per_s", speed_m_per_s, "m/s")
+    check_positive("duration_s", duration_s, "s")
     check_positive("sample_rate_hz", sample_rate_hz, "Hz")
     if np.shape(band_hz) != (2,):
         raise ParameterError("band_hz", band_hz, "must be two frequencies (f_min, f_max) [Hz]")
@@ -278,8 +295,8 @@ def simulate(
     if not (0 < f_lo < f_hi <= sample_rate_hz / 2):
         raise ParameterError("band_hz", band_hz, f"must satisfy 0 < f_min < f_max <= {sample_rate_hz / 2:g} Hz")
     if duration_s * f_lo < 1:
-        raise ParameterError("--duration", duration_s, f"must be at least 1/f_min = {1 / f_lo:g} s for the band")
-    if "wheelset_delays" not in system.metadata:
+        raise ParameterError("duration_s", duration_s, f"must be at least 1/f_min = {1 / f_lo:g} s for the band")
+    if not isinstance(system, VehicleSystem):
         raise ParameterError(
             "system", system.name, "must be a full vehicle (antibend.model.vehicle.build_vehicle_system)"
         )
@@ -291,7 +308,7 @@ def simulate(
     v = float(speed_m_per_s)
     dt = 1.0 / sample_rate_hz
     profile = random_profile(track, v * duration_s, v * dt, (v / f_hi, v / f_lo), seed, amplitudes)
-    delays = np.asarray(system.metadata["wheelset_delays"], float)
+    delays = np.asarray(system.wheelset_delays, float)
     u = np.column_stack([profile.elevation(lag=d) for d in delays])
     # EN 12299's Wb rides along for N_MVZ when another weighting is asked for.
     weightings = [weighting] + ([] if weighting.name == N_MVZ_WEIGHTING else [get_weighting(N_MVZ_WEIGHTING)])

@@ -57,7 +57,43 @@ class ComfortStudy:
     bending_hz: dict = field(default_factory=dict)
     bars_middle_rms: dict = field(default_factory=dict)
 
+    def to_pandas(self):
+        """The rows as a :class:`pandas.DataFrame`, one per (speed, bars, position).
+
+        Columns ``speed_kmh`` [km/h], ``bars``, ``position``, ``weighted_rms``
+        [m/s²], ``sperling_wz`` [-], ``n_mvz`` [-], ``rms`` [m/s²] and
+        ``td_weighted_rms`` [m/s²]; ``attrs`` holds :attr:`settings` (track,
+        weighting, model, vehicle).
+        """
+        import pandas as pd
+
+        frame = pd.DataFrame(self.rows)
+        frame.attrs.update(self.settings)
+        return frame
+
+    def plot(self):
+        """The comfort indices against speed at the three positions (:meth:`speed_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        return self.speed_figure()
+
     def value(self, speed_kmh: float, bars: str, position: str, key: str):
+        """The value of column ``key`` in the row of one speed, bars variant and position.
+
+        Parameters
+        ----------
+        speed_kmh : float
+            Speed [km/h].
+        bars : str
+            Bars variant.
+        position : str
+            ``centre``, ``front`` or ``rear``.
+        key : str
+            Column, e.g. ``weighted_rms`` [m/s²].
+        """
         for r in self.rows:
             if r["speed_kmh"] == speed_kmh and r["bars"] == bars and r["position"] == position:
                 return r[key]
@@ -101,7 +137,13 @@ class ComfortStudy:
         return fig
 
     def axis_label(self, key: str) -> str:
-        """Axis label of a comfort column, naming its weighting."""
+        """Axis label of a comfort column, naming its weighting.
+
+        Parameters
+        ----------
+        key : str
+            Comfort column.
+        """
         w = self.settings["weighting"]
         return {
             "weighted_rms": f"a_w ({w}) [m/s²]",
@@ -110,7 +152,17 @@ class ComfortStudy:
         }.get(key, key)
 
     def plot_against_speed(self, ax, position: str, key: str) -> None:
-        """One curve per bars variant: comfort column ``key`` at ``position`` against speed."""
+        """One curve per bars variant: comfort column ``key`` at ``position`` against speed.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes
+            Axes to draw on.
+        position : str
+            ``centre``, ``front`` or ``rear``.
+        key : str
+            Comfort column.
+        """
         for bars in self.variants:
             values = [self.value(v, bars, position, key) for v in self.speeds]
             ax.plot(self.speeds, values, marker="o", ms=3, label=BARS_LABEL[bars])

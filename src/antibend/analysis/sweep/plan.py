@@ -202,6 +202,8 @@ class SweepPlan:
     blocks : tuple of tuple of Block
         Per shape combination, the sets of coordinates that no design couples, and the
         parts each is made of.
+    description : dict
+        Vehicle, bars, model and damping of the sweep (for the result's attributes).
     """
 
     axes: tuple[GridAxis, ...]
@@ -234,7 +236,13 @@ class SweepPlan:
         return int(np.prod(self.shape, dtype=np.int64))
 
     def tasks(self, chunk: int = DEFAULT_CHUNK) -> list[tuple[int, int, int]]:
-        """Chunks ``(shape combination, first, last + 1)`` over the scaling designs."""
+        """Chunks ``(shape combination, first, last + 1)`` over the scaling designs.
+
+        Parameters
+        ----------
+        chunk : int
+            Designs per task [-].
+        """
         n = self.n_scaling_designs
         return [(g, a, min(a + chunk, n)) for g in range(len(self.parts)) for a in range(0, n, chunk)]
 
@@ -292,7 +300,7 @@ def plan_sweep(
     vehicle: Vehicle,
     axes,
     bars: str = "beam",
-    model: ModelChoice = ModelChoice(),
+    model: ModelChoice | None = None,
     *,
     damped: bool = True,
     n_modes: int | None = None,
@@ -306,9 +314,11 @@ def plan_sweep(
         Base design (values of every key not on the grid).
     axes : sequence of GridAxis
         The grid.
-    bars, model : str, ModelChoice
-        Bars variant and beam model (``fe`` sweeps use the reduced-order model of
-        :mod:`antibend.model.reduction`).
+    bars : {"none", "spring", "beam"}
+        Bars variant.
+    model : ModelChoice, optional
+        Beam model (None: the article's, ``ModelChoice("paper")``); ``fe`` sweeps use
+        the reduced-order model of :mod:`antibend.model.reduction`.
     damped : bool
         Keep damping.
     n_modes : int, optional
@@ -316,6 +326,7 @@ def plan_sweep(
     n_checks : int
         Sample designs on which the product rule is checked against the builder.
     """
+    model = ModelChoice() if model is None else model
     axes = tuple(axes)
     keys = [a.key for a in axes]
     if not axes:
@@ -366,7 +377,7 @@ def plan_sweep(
         if sig[0] != sig0[0] or sig[2:] != sig0[2:]:
             raise ParameterError("--grid", ", ".join(axes[i].key for i in shape), "changes the model's size")
         parts_list.append(parts)
-        rows.append(s.output_rows([s.metadata["points"]["carbody centre"]])[0])
+        rows.append(s.output_rows([s.points["carbody centre"]])[0])
         labellings.append(_labelling(s))
     kinds = np.array([_KINDS.index(k) for k in sig0[0]])
     mass_part = {src: j for j, (kind, src) in enumerate(zip(sig0[0], sig0[1])) if kind == "mass"}
@@ -484,7 +495,7 @@ def plan_scattered(
     np.add.at(parts[0], group, parts0)
     factors, kinds = [coefficients[:, first]], kinds[first]
     comp_mass = group[np.array([mass_part[body_names[ib]] for ib in bodies])]
-    output_row = system.output_rows([system.metadata["points"]["carbody centre"]])[0]
+    output_row = system.output_rows([system.points["carbody centre"]])[0]
     blocks = (_blocks(parts[0], kinds, factors, n_dof, output_row, projector),)
     return SweepPlan(
         axes=(axis,),
@@ -502,5 +513,5 @@ def plan_scattered(
         n_modes=n_modes,
         damped=damped,
         blocks=blocks,
-        description={"bars": system.metadata.get("bars", ""), "damped": str(damped)},
+        description={"bars": system.name, "damped": str(damped)},
     )

@@ -1,0 +1,1 @@
+"""Browser tests of antibend explore (Debian's Chromium through pytest-playwright)."""
