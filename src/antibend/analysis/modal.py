@@ -48,12 +48,12 @@ damped systems).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg
 
-from antibend.model.system import System
+from antibend.model.system import Excitation, System
 
 __all__ = ["PoleResidue", "modal_transfer", "pole_residue", "undamped_modes"]
 
@@ -270,8 +270,11 @@ def pole_residue(system: System, rows: np.ndarray, u: np.ndarray) -> PoleResidue
         The assembled model.
     rows : numpy.ndarray
         Output rows over the free coordinates (n_outputs, n_dof) [m/m or rad/m].
-    u : numpy.ndarray
-        Real input amplitudes (n_inputs,) [m].
+    u : numpy.ndarray or Excitation
+        Real input amplitudes (n_inputs,) [m] of the prescribed inputs, or an
+        :class:`~antibend.model.system.Excitation` with real parts (e.g. forces from
+        :meth:`~antibend.model.system.System.force_excitation`: the residues are
+        then receptances' [m/N · rad/s]).
 
     Returns
     -------
@@ -279,12 +282,18 @@ def pole_residue(system: System, rows: np.ndarray, u: np.ndarray) -> PoleResidue
     """
     m, c, k = system.mass, system.damping, system.stiffness
     rows = np.atleast_2d(np.asarray(rows, dtype=float))
-    u = np.asarray(u)
-    if np.iscomplexobj(u) and np.any(u.imag):
-        raise ValueError("pole_residue needs real input amplitudes; modal_transfer splits complex ones")
-    u = np.real(u)
-    b0 = system.input_stiffness @ u
-    b1 = system.input_damping @ u
+    if isinstance(u, Excitation):
+        b0, b1 = np.asarray(u.static), np.asarray(u.velocity)
+        if (np.iscomplexobj(b0) and np.any(b0.imag)) or (np.iscomplexobj(b1) and np.any(b1.imag)):
+            raise ValueError("pole_residue needs a real excitation; modal_transfer splits complex ones")
+        b0, b1 = np.real(b0), np.real(b1)
+    else:
+        u = np.asarray(u)
+        if np.iscomplexobj(u) and np.any(u.imag):
+            raise ValueError("pole_residue needs real input amplitudes; modal_transfer splits complex ones")
+        u = np.real(u)
+        b0 = system.input_stiffness @ u
+        b1 = system.input_damping @ u
     if not np.any(c) and not np.any(b1):
         w2, phi = undamped_modes(m, k)
         omega_n = np.sqrt(np.clip(w2, 0.0, None))
@@ -325,7 +334,8 @@ def pole_residue(system: System, rows: np.ndarray, u: np.ndarray) -> PoleResidue
 def modal_transfer(system: System, omega, rows: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, float]:
     """Displacement transfer ``rows · Q(ω)`` per unit ``u`` by modal superposition.
 
-    A complex ``u`` is split into its real and imaginary parts (the conjugate-pair
+    ``u`` is the prescribed inputs' amplitudes or an :class:`~antibend.model.system.Excitation`
+    (see :func:`pole_residue`).  A complex ``u`` is split into its real and imaginary parts (the conjugate-pair
     sum assumes a real input).
 
     Returns
@@ -335,6 +345,14 @@ def modal_transfer(system: System, omega, rows: np.ndarray, u: np.ndarray) -> tu
     eigenvector_error : float
         :attr:`PoleResidue.eigenvector_error` of the decomposition.
     """
+    if isinstance(u, Excitation):
+        parts = [np.asarray(u.static), np.asarray(u.velocity)]
+        if any(np.iscomplexobj(a) and np.any(a.imag) for a in parts):
+            re = pole_residue(system, rows, replace(u, static=parts[0].real, velocity=parts[1].real))
+            im = pole_residue(system, rows, replace(u, static=np.imag(parts[0]), velocity=np.imag(parts[1])))
+            return re.evaluate(omega) + 1j * im.evaluate(omega), max(re.eigenvector_error, im.eigenvector_error)
+        form = pole_residue(system, rows, u)
+        return form.evaluate(omega), form.eigenvector_error
     u = np.asarray(u)
     if np.iscomplexobj(u) and np.any(u.imag):
         re = pole_residue(system, rows, u.real)

@@ -10,6 +10,15 @@ bodies are *prescribed* (``u``), the rest *free* (``q``).  Each connector adds
 
 so the harmonic force per unit input is :math:`F(\omega) = -(K_{qu} + i\omega C_{qu})`.
 Outputs are rows over ``q`` (displacement or rotation of a point).
+
+The second kind of input is a force: a vertical force :math:`P` at a point of a
+free body does the virtual work :math:`P\,\delta u(x) = P\,r^T \delta q`, with
+``r`` the point's displacement row, so its generalised force is :math:`r P`
+(Géradin & Rixen, *Mechanical Vibrations*, 3rd ed., Wiley, 2015, §2.2).  Both
+kinds are an :class:`Excitation`, :math:`f(\omega) = f_0 + i\omega f_1` per unit
+input: :meth:`System.displacement_excitation` (``f_0 = -K_{qu} u``, ``f_1 =
+-C_{qu} u``) and :meth:`System.force_excitation` (``f_0 = \sum_j r_j P_j``,
+``f_1 = 0``).
 """
 
 from __future__ import annotations
@@ -22,7 +31,38 @@ import numpy as np
 from antibend.model.bodies import Body, Point
 from antibend.model.connectors import Connector
 
-__all__ = ["System"]
+__all__ = ["INPUT_KINDS", "Excitation", "System"]
+
+#: The kinds of input of an :class:`Excitation`: imposed displacements of the prescribed
+#: coordinates, or forces at points of free bodies.
+INPUT_KINDS = ("displacement", "force")
+
+
+@dataclass(frozen=True, eq=False)
+class Excitation:
+    r"""A harmonic generalised force per unit input: :math:`f(\omega) = f_0 + i\omega f_1`.
+
+    Attributes
+    ----------
+    static : numpy.ndarray
+        :math:`f_0` (n_dof,) over the free coordinates [N per unit input].
+    velocity : numpy.ndarray
+        :math:`f_1` (n_dof,) [N s per unit input]; zero for a force input.
+    kind : {"displacement", "force"}
+        What the unit input is: a prescribed displacement [m] or a force [N].
+    description : str
+        Human-readable statement of the input (for reports).
+    """
+
+    static: np.ndarray
+    velocity: np.ndarray
+    kind: str
+    description: str = ""
+
+    def force(self, omega) -> np.ndarray:
+        """:math:`f(\\omega)` at ``omega`` [rad/s], shape (n_freq, n_dof)."""
+        omega = np.atleast_1d(np.asarray(omega, dtype=float))
+        return self.static[None, :] + 1j * omega[:, None] * self.velocity[None, :]
 
 
 @dataclass(frozen=True, eq=False)
@@ -176,6 +216,43 @@ class System:
         """Harmonic force per unit input, ``(n_freq, n_dof, n_inputs)``, at ``omega`` [rad/s]."""
         omega = np.atleast_1d(omega)
         return self.input_stiffness[None] + 1j * omega[:, None, None] * self.input_damping[None]
+
+    def displacement_excitation(self, u, description: str = "") -> Excitation:
+        """The excitation of the prescribed inputs moving with amplitudes ``u`` (n_inputs,) [m]."""
+        u = np.asarray(u).ravel()
+        if u.shape != (self.n_inputs,):
+            raise ValueError(f"need {self.n_inputs} input amplitudes, got {u.shape[0]}")
+        return Excitation(self.input_stiffness @ u, self.input_damping @ u, "displacement", description)
+
+    def force_excitation(self, points, amplitudes=None, description: str = "") -> Excitation:
+        r"""The excitation of vertical forces at ``points`` of free bodies.
+
+        Parameters
+        ----------
+        points : sequence of Point
+            Where the forces act (any free body).
+        amplitudes : sequence of complex, optional
+            Force per unit input at each point [N/N] (default: 1 at each).
+        description : str
+            For reports (default: the points).
+
+        Returns
+        -------
+        Excitation
+            :math:`f_0 = \sum_j r_j P_j` with ``r_j`` the displacement row of point
+            ``j`` (virtual work), :math:`f_1 = 0`.
+        """
+        points = list(points)
+        for p in points:
+            if p.body.prescribed:
+                raise ValueError(f"a force needs a free body, not the prescribed input {p.body.name!r}")
+        rows = self.output_rows(points)
+        amplitudes = np.ones(len(points)) if amplitudes is None else np.asarray(amplitudes).ravel()
+        if amplitudes.shape != (len(points),):
+            raise ValueError(f"need one amplitude per force point ({len(points)}), got {amplitudes.shape[0]}")
+        static = rows.T @ amplitudes
+        text = description or "force at " + ", ".join(f"{p.body.name} x={p.x:g}" for p in points)
+        return Excitation(static, np.zeros(self.n_dof, dtype=static.dtype), "force", text)
 
     def terms(self) -> list[tuple[str, str, np.ndarray]]:
         """The assembled matrices as a sum of their parts, free and prescribed coordinates together.

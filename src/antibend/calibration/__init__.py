@@ -1,0 +1,38 @@
+"""Calibration: fit the model to a measured carbody's frequency responses.
+
+* :mod:`~antibend.calibration.measured` — measured FRFs from UFF dataset 58 (ASCII, 58b) and CSV;
+* :mod:`~antibend.calibration.layout` — the test layout (nodes → model points, excitation);
+* :mod:`~antibend.calibration.model` — the model's FRFs and modes at the measured points, batched;
+* :mod:`~antibend.calibration.fit` — least-squares fits (FRF or modal) with confidence intervals;
+* :mod:`~antibend.calibration.synthetic` — synthetic tests made by the model, with seeded noise.
+
+pyuff and sdypy-EMA come with the ``calibration`` extra.
+"""
+
+from antibend.calibration.fit import FIT_METHODS, FitParameter, FitResult, IdentifiedModes, calibrate, mac, parse_fit
+from antibend.calibration.layout import Layout, read_layout, resolve_point
+from antibend.calibration.measured import FRF_TYPES, MeasuredFRF, read_csv, read_measured, read_uff, write_uff
+from antibend.calibration.model import ModelModes, TestSetup
+from antibend.calibration.synthetic import synthetic_test
+
+__all__ = [
+    "FIT_METHODS",
+    "FRF_TYPES",
+    "FitParameter",
+    "FitResult",
+    "IdentifiedModes",
+    "Layout",
+    "MeasuredFRF",
+    "ModelModes",
+    "TestSetup",
+    "calibrate",
+    "mac",
+    "parse_fit",
+    "read_csv",
+    "read_layout",
+    "read_measured",
+    "read_uff",
+    "resolve_point",
+    "synthetic_test",
+    "write_uff",
+]

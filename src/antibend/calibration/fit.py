@@ -1,0 +1,525 @@
+r"""Fit model parameters to measured FRFs: nonlinear least squares with confidence intervals.
+
+Two methods, one estimator:
+
+``"frf"``
+    The residuals are the model's complex FRFs against the measured ones over the
+    band, relative to the measured magnitude and weighted by coherence where the
+    file has it,
+
+    .. math::  r_{jf} = w_{jf}\,\frac{H^{\mathrm{model}}_j(f;\theta) - H_j(f)}{|H_j(f)|},
+               \qquad w = \sqrt{\gamma^2/(1-\gamma^2)}
+
+    (real and imaginary parts; the weight is the inverse standard deviation of an
+    FRF estimate of coherence :math:`\gamma^2`, Bendat & Piersol, *Random Data*,
+    4th ed., Wiley, 2010, §9.2.4, up to a common factor).
+``"modal"``
+    Poles and residues are identified from the measurements with sdypy-EMA's
+    LSCF (least-squares complex frequency, Guillaume et al., *A poly-reference
+    implementation of the least-squares complex frequency-domain estimator*,
+    IMAC XXI, 2003) and LSFD; the residuals are the relative differences of the
+    model's natural frequencies and damping ratios from the identified ones, and
+    the differences of the MAC-paired shapes, scaled by the modal scale factor
+    (Allemang, *The modal assurance criterion – twenty years of use and abuse*,
+    Sound and Vibration 37(8), 2003).
+
+Both are minimised with :func:`scipy.optimize.least_squares` (trust-region
+reflective, bounds); a parameter whose bounds are positive is fitted as its
+logarithm (stiffnesses, dampings and masses span decades).  The Jacobian is a
+central difference whose designs are evaluated as one batch
+(:class:`~antibend.calibration.model.TestSetup`).  At the solution, the covariance
+of the fitted coordinates is :math:`s^2 (J^TJ)^{-1}` with
+:math:`s^2 = \|r\|^2/(m - p)`, and the 95 % intervals are
+:math:`\hat x \pm t_{0.975,\,m-p}\,\sigma` mapped back through the exponential
+(Seber & Wild, *Nonlinear Regression*, Wiley, 1989, §5.1); they assume residuals
+that are independent with a common variance, as relative noise weighted by
+coherence gives.  Parameters the data cannot separate are named from the
+singular vectors of the column-scaled Jacobian whose singular value is below
+:data:`IDENTIFIABILITY_TOLERANCE` of the largest.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.optimize
+import scipy.stats
+from threadpoolctl import threadpool_limits
+
+from antibend.calibration.model import TestSetup
+from antibend.parameters import ParameterError, Vehicle, parameter_keys, unknown_key
+from antibend.parameters.config import update_vehicle
+
+__all__ = [
+    "FIT_METHODS",
+    "IDENTIFIABILITY_TOLERANCE",
+    "FitParameter",
+    "FitResult",
+    "IdentifiedModes",
+    "calibrate",
+    "identify_modes",
+    "mac",
+    "parse_fit",
+]
+
+#: Methods of :func:`calibrate`.
+FIT_METHODS = ("frf", "modal")
+#: Relative singular value of the scaled Jacobian below which parameters are reported inseparable.
+IDENTIFIABILITY_TOLERANCE = 1e-6
+#: Default bounds, a decade either side of the starting value.
+_DEFAULT_SPAN = 10.0
+#: Coherence kept below 1 so its weight stays finite.
+_MAX_COHERENCE = 1 - 1e-9
+
+
+@dataclass(frozen=True)
+class FitParameter:
+    """One fitted parameter: its key, bounds, and whether it is fitted as a logarithm.
+
+    Attributes
+    ----------
+    key : str
+        Dotted parameter key, e.g. ``fastening.vertical_stiffness``.
+    low, high : float or None
+        Bounds in the key's unit (None: a decade either side of the start).
+    """
+
+    key: str
+    low: float | None = None
+    high: float | None = None
+
+    def bounds(self, start: float | None) -> tuple[float, float]:
+        if self.low is not None:
+            return self.low, self.high
+        if start is None or not start > 0:
+            raise ParameterError("fit", self.key, f"starts at {start!r}: give bounds, KEY=LOW:HIGH")
+        return start / _DEFAULT_SPAN, start * _DEFAULT_SPAN
+
+
+def parse_fit(text: str, key: str = "fit") -> FitParameter:
+    """``KEY`` or ``KEY=LOW:HIGH`` as a :class:`FitParameter`; ParameterError naming ``key``."""
+    name, sep, rng = text.partition("=")
+    name = name.strip()
+    keys = parameter_keys()
+    if name not in keys:
+        raise unknown_key(name, keys, option=key)
+    if not sep:
+        return FitParameter(name)
+    lo, colon, hi = rng.partition(":")
+    try:
+        low, high = float(lo), float(hi)
+    except ValueError:
+        raise ParameterError(key, text, "must be KEY or KEY=LOW:HIGH with numbers LOW < HIGH") from None
+    if not colon or not (math.isfinite(low) and math.isfinite(high) and low < high):
+        raise ParameterError(key, text, "must be KEY or KEY=LOW:HIGH with finite numbers LOW < HIGH")
+    allowed = keys[name]["allowed"]
+    if low <= 0 and "> 0" in allowed:
+        raise ParameterError(key, text, f"LOW must lie in the parameter's range, {allowed}")
+    if low < 0:
+        raise ParameterError(key, text, f"LOW must lie in the parameter's range, {allowed}")
+    return FitParameter(name, low, high)
+
+
+@dataclass(frozen=True)
+class IdentifiedModes:
+    """Modes identified from measured FRFs (LSCF poles, LSFD residues).
+
+    Attributes
+    ----------
+    frequency_hz : numpy.ndarray
+        (n_modes,) natural frequencies :math:`|\\lambda|/2\\pi` [Hz].
+    damping_ratio : numpy.ndarray
+        (n_modes,) damping ratios [-].
+    shapes : numpy.ndarray
+        (n_frf, n_modes) complex modal constants (residues) at the response nodes
+        [unit of the FRF · rad/s]; proportional to the mode shapes for one reference.
+    """
+
+    frequency_hz: np.ndarray
+    damping_ratio: np.ndarray
+    shapes: np.ndarray
+
+
+def mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    r"""Modal assurance criterion of the columns of ``a`` and ``b``: :math:`|a^Hb|^2/(a^Ha\,b^Hb)`, (n_a, n_b)."""
+    a = np.atleast_2d(a.T).T if a.ndim == 1 else a
+    b = np.atleast_2d(b.T).T if b.ndim == 1 else b
+    num = np.abs(a.conj().T @ b) ** 2
+    den = np.real(np.einsum("ij,ij->j", a.conj(), a))[:, None] * np.real(np.einsum("ij,ij->j", b.conj(), b))[None, :]
+    return num / den
+
+
+def identify_modes(setup: TestSetup, approximate_hz, order: int = 40) -> IdentifiedModes:
+    """Identify the modes near ``approximate_hz`` [Hz] from the measured FRFs with sdypy-EMA (LSCF, LSFD).
+
+    The data must be evenly spaced in frequency (LSCF is a discrete-time
+    estimator); the stable pole nearest each approximate frequency is kept.
+    """
+    ema = _import_ema()
+    meas = setup.measured
+    f = meas.frequency_hz
+    if not np.allclose(np.diff(f), f[1] - f[0], rtol=1e-6, atol=0.0):
+        raise ParameterError("--method", "modal", "needs measured frequencies evenly spaced (LSCF)")
+    forms = {"displacement": "receptance", "velocity": "mobility", "acceleration": "accelerance"}
+    if len(set(meas.quantities)) != 1:
+        raise ParameterError("--method", "modal", "needs FRFs of one type (receptance, mobility or accelerance)")
+    import contextlib
+    import io
+    import warnings
+
+    with warnings.catch_warnings(), contextlib.redirect_stderr(io.StringIO()):
+        # sdypy-EMA's LSCF takes logs and ratios of poles that may be zero at low orders
+        warnings.simplefilter("ignore", RuntimeWarning)
+        model = ema.Model(
+            frf=meas.values.T,
+            freq=f,
+            lower=float(f[0]),
+            upper=float(f[-1]),
+            pol_order_high=order,
+            frf_form=forms[meas.quantities[0]],
+        )
+        model.get_poles(method="lscf", show_progress=False)
+        model.select_closest_poles(list(approximate_hz), f_window=max(1, int(f[-1] - f[0]) // 4))
+        _, constants = model.get_constants(method="lsfd", f_lower=float(f[0]), f_upper=float(model.freq[-1]))
+    freq, xi = np.asarray(model.nat_freq, float), np.asarray(model.nat_xi, float)
+    # a guess with no stable pole near it comes back as zero: no mode identified there
+    found = (freq > 0) & (xi > 0)
+    _, first = np.unique(np.round(freq[found], 9), return_index=True)
+    keep = np.flatnonzero(found)[np.sort(first)]
+    if keep.size == 0:
+        raise ParameterError("--method", "modal", "LSCF found no stable pole in the band")
+    return IdentifiedModes(freq[keep], xi[keep], np.asarray(constants)[:, keep])
+
+
+def _import_ema():
+    from antibend.parameters import require
+
+    require("sdypy.EMA", "--method modal", "calibration")
+    from sdypy import EMA
+
+    return EMA
+
+
+@dataclass(frozen=True)
+class FitResult:
+    """The outcome of :func:`calibrate`.
+
+    Attributes
+    ----------
+    keys : tuple of str
+        Fitted parameter keys.
+    units : tuple of str
+        Their units.
+    initial, estimate, ci_low, ci_high : numpy.ndarray
+        Starting values, estimates and 95 % confidence bounds, in the keys' units.
+    correlation : numpy.ndarray
+        (p, p) correlation matrix of the fitted coordinates (logarithms for log-fitted keys).
+    inseparable : tuple of str
+        Keys that the data cannot separate (near-singular Jacobian); empty if none.
+    converged : bool
+        Whether the optimiser met a convergence test (not the iteration limit) and
+        no estimate is stuck on a bound.
+    message : str
+        What the optimiser reported, and any estimate on a bound.
+    vehicle : Vehicle
+        The starting vehicle with the estimates.
+    initial_vehicle : Vehicle
+        The starting vehicle (clipped into the bounds).
+    method : str
+        ``"frf"`` or ``"modal"``.
+    cost : float
+        Final :math:`\\|r\\|^2/2`.
+    initial_cost : float
+        Starting :math:`\\|r\\|^2/2`.
+    n_residuals : int
+        Number of residuals ``m``.
+    evaluations : int
+        Residual evaluations.
+    identified : IdentifiedModes or None
+        The identified modes (``"modal"``).
+    """
+
+    keys: tuple[str, ...]
+    units: tuple[str, ...]
+    initial: np.ndarray
+    estimate: np.ndarray
+    ci_low: np.ndarray
+    ci_high: np.ndarray
+    correlation: np.ndarray
+    inseparable: tuple[str, ...]
+    converged: bool
+    message: str
+    vehicle: Vehicle
+    initial_vehicle: Vehicle
+    method: str
+    cost: float
+    initial_cost: float
+    n_residuals: int
+    evaluations: int
+    identified: IdentifiedModes | None = field(default=None)
+
+    def to_pandas(self):
+        """One row per key: ``key, initial, estimate, ci_low, ci_high, unit``."""
+        import pandas as pd
+
+        return pd.DataFrame(
+            {
+                "key": self.keys,
+                "initial": self.initial,
+                "estimate": self.estimate,
+                "ci_low": self.ci_low,
+                "ci_high": self.ci_high,
+                "unit": self.units,
+            }
+        )
+
+
+class _Coordinates:
+    """Map between parameter values and the optimiser's coordinates (log where the bounds are positive)."""
+
+    def __init__(self, params, starts):
+        self.params = params
+        bounds = [p.bounds(s) for p, s in zip(params, starts)]
+        self.low = np.array([b[0] for b in bounds], float)
+        self.high = np.array([b[1] for b in bounds], float)
+        self.log = self.low > 0
+
+    def to_x(self, values):
+        values = np.asarray(values, float)
+        return np.where(self.log, np.log(np.where(self.log, values, 1.0)), values)
+
+    def to_values(self, x):
+        x = np.asarray(x, float)
+        return np.where(self.log, np.exp(np.where(self.log, x, 0.0)), x)
+
+    @property
+    def x_bounds(self):
+        return self.to_x(self.low), self.to_x(self.high)
+
+
+def _starts(vehicle: Vehicle, keys):
+    out = []
+    for key in keys:
+        section, name = key.split(".")
+        out.append(getattr(getattr(vehicle, section), name))
+    return out
+
+
+def _frf_residuals(setup: TestSetup):
+    meas = setup.measured
+    scale = np.abs(meas.values)
+    if np.any(scale == 0):
+        raise ParameterError("--measured", meas.source, "has FRF values of zero: relative residuals are undefined")
+    weight = np.ones_like(scale)
+    if meas.coherence is not None:
+        coh = np.clip(np.nan_to_num(meas.coherence, nan=np.nanmean(meas.coherence)), 1e-12, _MAX_COHERENCE)
+        weight = np.sqrt(coh / (1 - coh))
+        weight = weight / weight.mean()
+    weight = weight / scale
+
+    def residuals(model_h):  # (d, n_freq, n_frf) -> (d, m)
+        r = (model_h - meas.values[None]) * weight[None]
+        return np.concatenate([r.real.reshape(len(r), -1), r.imag.reshape(len(r), -1)], axis=1)
+
+    return lambda vehicles: residuals(setup.frfs(vehicles))
+
+
+def _modal_residuals(setup: TestSetup, identified: IdentifiedModes):
+    f_id, z_id, shapes_id = identified.frequency_hz, identified.damping_ratio, identified.shapes
+
+    def residuals(vehicles):
+        mm = setup.modes(vehicles)
+        out = []
+        for d in range(mm.frequency_hz.shape[0]):
+            # pair each identified mode with the model mode of largest MAC among those in reach
+            m_mac = mac(shapes_id, mm.shapes[d])
+            near = np.abs(mm.frequency_hz[d][None, :] - f_id[:, None]) <= 0.5 * f_id[:, None]
+            pick = np.argmax(np.where(near, m_mac, -1.0), axis=1)
+            fm, zm, sm = mm.frequency_hz[d, pick], mm.damping_ratio[d, pick], mm.shapes[d][:, pick]
+            # model shape scaled onto the identified one (modal scale factor), both normalised
+            msf = np.einsum("ij,ij->j", sm.conj(), shapes_id) / np.einsum("ij,ij->j", sm.conj(), sm)
+            norm = np.linalg.norm(shapes_id, axis=0)
+            dshape = (sm * msf - shapes_id) / norm
+            out.append(
+                np.concatenate([(fm - f_id) / f_id, (zm - z_id) / z_id, dshape.real.ravel(), dshape.imag.ravel()])
+            )
+        return np.array(out)
+
+    return residuals
+
+
+def calibrate(
+    setup: TestSetup,
+    vehicle: Vehicle,
+    parameters,
+    method: str = "frf",
+    *,
+    max_evaluations: int = 200,
+    progress=None,
+) -> FitResult:
+    """Fit ``parameters`` of ``vehicle`` to the measured FRFs of ``setup``.
+
+    Parameters
+    ----------
+    setup : TestSetup
+        Measured data, layout and model (fidelity, bars).
+    vehicle : Vehicle
+        Starting vehicle; each fitted value is clipped into its bounds.
+    parameters : sequence of FitParameter or str
+        The keys to fit (``KEY`` or ``KEY=LOW:HIGH`` strings are parsed).
+    method : {"frf", "modal"}
+        See the module docstring.
+    max_evaluations : int
+        Most residual evaluations of the optimiser.
+    progress : callable, optional
+        Called with the current cost after each batch of evaluations.
+
+    Returns
+    -------
+    FitResult
+    """
+    if method not in FIT_METHODS:
+        raise ParameterError("method", method, f"must be one of {', '.join(FIT_METHODS)}")
+    params = [parse_fit(p) if isinstance(p, str) else p for p in parameters]
+    if not params:
+        raise ParameterError("fit", "()", "name at least one parameter to fit")
+    keys = tuple(p.key for p in params)
+    if len(set(keys)) != len(keys):
+        raise ParameterError("fit", keys, "each key may be fitted once")
+    starts = _starts(vehicle, keys)
+    coords = _Coordinates(params, starts)
+    starts = [0.5 * (lo + hi) if s is None else s for s, lo, hi in zip(starts, coords.low, coords.high)]
+    start_values = np.clip(np.asarray(starts, float), coords.low, coords.high)
+    initial_vehicle = update_vehicle(vehicle, dict(zip(keys, map(float, start_values))))
+
+    identified = None
+    if method == "frf":
+        batch = _frf_residuals(setup)
+    else:
+        mm = setup.modes([initial_vehicle])
+        f = setup.measured.frequency_hz
+        in_band = (mm.frequency_hz[0] >= f[0]) & (mm.frequency_hz[0] <= f[-1]) & mm.excited[0]
+        if not np.any(in_band):
+            raise ParameterError("--f-min/--f-max", (f[0], f[-1]), "the band holds no mode of the starting model")
+        identified = identify_modes(setup, mm.frequency_hz[0][in_band])
+        batch = _modal_residuals(setup, identified)
+
+    evaluations = [0]
+
+    def vehicles_at(xs):
+        return [update_vehicle(initial_vehicle, dict(zip(keys, map(float, coords.to_values(x))))) for x in xs]
+
+    def fun(x):
+        evaluations[0] += 1
+        r = batch(vehicles_at([x]))[0]
+        if progress is not None:
+            progress(0.5 * float(r @ r))
+        return r
+
+    lo_x, hi_x = coords.x_bounds
+    steps = np.finfo(float).eps ** (1 / 3) * np.maximum(1.0, np.abs(coords.to_x(start_values)))
+
+    def jac(x):
+        designs = []
+        for j in range(len(x)):
+            h = steps[j]
+            up = min(x[j] + h, hi_x[j])
+            dn = max(x[j] - h, lo_x[j])
+            xu, xd = x.copy(), x.copy()
+            xu[j], xd[j] = up, dn
+            designs += [xu, xd]
+        evaluations[0] += 1
+        r = batch(vehicles_at(designs))
+        widths = np.array([designs[2 * j][j] - designs[2 * j + 1][j] for j in range(len(x))])
+        return ((r[0::2] - r[1::2]) / widths[:, None]).T
+
+    x0 = coords.to_x(start_values)
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _solve(
+            fun,
+            jac,
+            x0,
+            coords,
+            keys,
+            vehicle,
+            initial_vehicle,
+            method,
+            max_evaluations,
+            evaluations,
+            identified,
+            start_values,
+        )
+
+
+def _solve(
+    fun, jac, x0, coords, keys, vehicle, initial_vehicle, method, max_evaluations, evaluations, identified, start_values
+):
+    """Run the optimiser from ``x0`` and derive the intervals, correlations and identifiability."""
+    lo_x, hi_x = coords.x_bounds
+    r0 = fun(x0)
+    sol = scipy.optimize.least_squares(
+        fun,
+        x0,
+        jac=jac,
+        bounds=(lo_x, hi_x),
+        method="trf",
+        x_scale="jac",
+        xtol=1e-12,
+        ftol=1e-12,
+        gtol=1e-12,
+        max_nfev=max_evaluations,
+    )
+    x = sol.x
+    j = jac(x)
+    m, p = j.shape
+    dof = max(m - p, 1)
+    s2 = float(sol.fun @ sol.fun) / dof
+    # column-scaled Jacobian: conditioning and identifiability independent of units
+    norms = np.linalg.norm(j, axis=0)
+    norms = np.where(norms > 0, norms, 1.0)
+    _, sv, vt = np.linalg.svd(j / norms, full_matrices=False)
+    weak = sv < IDENTIFIABILITY_TOLERANCE * sv[0]
+    inseparable = sorted({keys[i] for row in vt[weak] for i in np.flatnonzero(np.abs(row) > 0.1)})
+    inv = vt.T @ np.diag(np.where(weak, 0.0, 1.0 / np.where(weak, 1.0, sv) ** 2)) @ vt
+    cov = s2 * inv / np.outer(norms, norms)
+    sigma = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+    sigma = np.where(np.isin(np.array(keys), inseparable), np.inf, sigma)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        corr = cov / np.outer(sigma, sigma)
+    t = float(scipy.stats.t.ppf(0.975, dof))
+    estimate = coords.to_values(x)
+    with np.errstate(over="ignore", invalid="ignore"):
+        ci_low = coords.to_values(x - t * sigma)
+        ci_high = coords.to_values(x + t * sigma)
+    on_bound = [
+        k
+        for k, xi, lo, hi in zip(keys, x, lo_x, hi_x)
+        if abs(xi - lo) <= 1e-9 * max(1, abs(lo)) or abs(xi - hi) <= 1e-9 * max(1, abs(hi))
+    ]
+    converged = bool(sol.status > 0) and not on_bound
+    message = str(sol.message)
+    if on_bound:
+        message += "; estimate on its bound: " + ", ".join(on_bound)
+    info = parameter_keys()
+    return FitResult(
+        keys=keys,
+        units=tuple(info[k]["unit"] for k in keys),
+        initial=start_values,
+        estimate=estimate,
+        ci_low=ci_low,
+        ci_high=ci_high,
+        correlation=corr,
+        inseparable=tuple(inseparable),
+        converged=converged,
+        message=message,
+        vehicle=update_vehicle(vehicle, dict(zip(keys, map(float, estimate)))),
+        initial_vehicle=initial_vehicle,
+        method=method,
+        cost=float(sol.cost),
+        initial_cost=0.5 * float(r0 @ r0),
+        n_residuals=m,
+        evaluations=evaluations[0],
+        identified=identified,
+    )

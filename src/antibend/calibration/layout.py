@@ -1,0 +1,136 @@
+"""The test layout: which model point each measured node is, and how the carbody was excited.
+
+A small TOML file::
+
+    [nodes]              # UFF node number = a model point, as --point takes it
+    1 = "carbody:2.0"
+    3 = "carbody centre"
+    11 = "bars middle"
+    [excitation]
+    type = "force"       # a force at a node (hammer, shaker); or "bogies" for a base-excitation rig
+    node = 3
+
+A point is a named point of the model (``"carbody centre"``, ``"bars middle"``) or
+``BODY:X``, ``X`` metres from the body's left end.  With ``type = "bogies"`` the
+inputs are the two bogies' prescribed displacements, moving with
+``amplitudes = [A1, A2]`` (default ``[1.0, 1.0]``, in phase), and ``node`` is the
+node of the bogie sensor the FRFs are referred to.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from antibend.model.bodies import Point
+from antibend.model.system import System
+from antibend.parameters import ParameterError
+
+__all__ = ["EXCITATION_TYPES", "Layout", "read_layout", "resolve_point"]
+
+#: Kinds of excitation a layout may name.
+EXCITATION_TYPES = ("force", "bogies")
+
+
+@dataclass(frozen=True)
+class Layout:
+    """Nodes of a test mapped to model points, and the excitation.
+
+    Attributes
+    ----------
+    nodes : dict of int to str
+        UFF node number → model point text (see :func:`resolve_point`).
+    excitation : str
+        ``"force"`` or ``"bogies"``.
+    excitation_node : int
+        The driven node (``"force"``) or the bogie sensor's node (``"bogies"``).
+    amplitudes : tuple of float
+        Bogie amplitudes for ``"bogies"`` [m/m].
+    source : str
+        The file read.
+    """
+
+    nodes: dict[int, str]
+    excitation: str
+    excitation_node: int
+    amplitudes: tuple[float, ...] = field(default=(1.0, 1.0))
+    source: str = ""
+
+    def point_text(self, node: int, where: str) -> str:
+        """The model point of ``node``; ParameterError naming ``where`` if the layout lacks it."""
+        if node not in self.nodes:
+            known = ", ".join(map(str, sorted(self.nodes)))
+            raise ParameterError(where, node, f"node is not in the layout {self.source or ''} (its nodes: {known})")
+        return self.nodes[node]
+
+
+def read_layout(path) -> Layout:
+    """Read and check a layout TOML file (module docstring)."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ParameterError("--layout", str(path), "file not found") from None
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as err:
+        raise ParameterError("--layout", str(path), f"is not a readable TOML file ({err})") from None
+    unknown = set(data) - {"nodes", "excitation"}
+    if unknown:
+        raise ParameterError(f"{path.name}", sorted(unknown)[0], "unknown table; a layout has [nodes] and [excitation]")
+    raw_nodes = data.get("nodes")
+    if not isinstance(raw_nodes, dict) or not raw_nodes:
+        raise ParameterError(f"{path.name} [nodes]", raw_nodes, "must map node numbers to model points")
+    nodes = {}
+    for key, value in raw_nodes.items():
+        try:
+            number = int(key)
+        except ValueError:
+            raise ParameterError(f"{path.name} [nodes]", key, "node keys must be whole numbers") from None
+        if not isinstance(value, str):
+            raise ParameterError(f"{path.name} [nodes] {key}", value, "must be a point text, e.g. 'carbody:2.0'")
+        nodes[number] = value
+    exc = data.get("excitation")
+    if not isinstance(exc, dict):
+        raise ParameterError(f"{path.name} [excitation]", exc, "must give type and node")
+    kind = exc.get("type")
+    if kind not in EXCITATION_TYPES:
+        raise ParameterError(f"{path.name} [excitation] type", kind, f"must be one of {', '.join(EXCITATION_TYPES)}")
+    node = exc.get("node")
+    if isinstance(node, bool) or not isinstance(node, int):
+        raise ParameterError(f"{path.name} [excitation] node", node, "must be a node number")
+    if kind == "force" and node not in nodes:
+        raise ParameterError(f"{path.name} [excitation] node", node, "must be one of the [nodes]")
+    amplitudes = exc.get("amplitudes", [1.0, 1.0])
+    if (
+        not isinstance(amplitudes, list)
+        or len(amplitudes) != 2
+        or not all(isinstance(a, (int, float)) and not isinstance(a, bool) for a in amplitudes)
+    ):
+        raise ParameterError(f"{path.name} [excitation] amplitudes", amplitudes, "must be two numbers [A1, A2]")
+    return Layout(nodes, kind, node, tuple(float(a) for a in amplitudes), str(path))
+
+
+def resolve_point(system: System, text: str, key: str = "--point") -> Point:
+    """The point of ``system`` that ``text`` names: a named point or ``BODY:X`` [m].
+
+    Raises
+    ------
+    ParameterError
+        Naming ``key``, for an unknown name or body or a position off the body.
+    """
+    named = system.metadata.get("points", {})
+    if text in named:
+        return named[text]
+    body_name, sep, x = text.partition(":")
+    bodies = {b.name: b for b in system.free_bodies}
+    if not sep or body_name.strip() not in bodies:
+        allowed = ", ".join([*named, *(f"{b}:X" for b in bodies)])
+        raise ParameterError(key, text, f"must be one of {allowed} (X in m from the body's left end)")
+    body = bodies[body_name.strip()]
+    try:
+        xv = float(x)
+    except ValueError:
+        raise ParameterError(key, text, f"position must be a number of metres, 0 to {body.length:g}") from None
+    if not 0 <= xv <= body.length:
+        raise ParameterError(key, text, f"position must lie on the {body.name}, 0 to {body.length:g} m")
+    return body.at(xv)
