@@ -384,6 +384,7 @@ def write_uff(measured: MeasuredFRF, path, header=(), binary: bool = False) -> P
             "x": f,
         }
         rec.update({f"id{j + 1}": ids[j] for j in range(5)})
+        rec.update(ordinate_spec_data_type=0, orddenom_spec_data_type=0)  # coherence: dimensionless
         if func == _UFF_FRF:
             rec.update(
                 ordinate_spec_data_type=_UFF_CODE[num],

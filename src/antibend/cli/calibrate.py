@@ -1,0 +1,99 @@
+"""The command ``calibrate``: fit the model to measured FRFs (UFF 58 or CSV)."""
+
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+
+import click
+
+from antibend.output.files import check_output_folder, staged_folder
+from antibend.parameters import ParameterError
+
+from .common import bars_option, cli, fidelity_options, parameter_options
+
+__all__ = ["calibrate"]
+
+
+def _layout_path(measured: str, layout: str | None) -> Path:
+    if layout is not None:
+        return Path(layout)
+    default = Path(measured).with_name(Path(measured).stem + "_layout.toml")
+    if not default.is_file():
+        raise ParameterError("--layout", None, f"is needed: no {default.name} beside the measured file")
+    return default
+
+
+@cli.command()
+@parameter_options
+@bars_option
+@fidelity_options
+@click.option(
+    "--measured",
+    type=click.Path(dir_okay=False),
+    required=True,
+    help="Measured FRFs: UFF dataset 58 (ASCII or 58b) or CSV.",
+)
+@click.option(
+    "--layout",
+    type=click.Path(dir_okay=False),
+    help="Layout TOML: [nodes] node = model point, [excitation] (default: FILE_layout.toml beside --measured).",
+)
+@click.option(
+    "--fit",
+    "fits",
+    multiple=True,
+    required=True,
+    metavar="KEY[=LOW:HIGH]",
+    help="Parameter to fit, with bounds (default a decade either side of the start). Repeatable.",
+)
+@click.option("--method", type=click.Choice(["frf", "modal"]), default="frf", show_default=True, help="What is fitted.")
+@click.option("--f-min", type=float, default=None, help="Lowest frequency fitted [Hz] (default: the data's).")
+@click.option("--f-max", type=float, default=None, help="Highest frequency fitted [Hz] (default: the data's).")
+@click.option("--max-evaluations", type=int, default=200, show_default=True, help="Most optimiser evaluations.")
+@click.option("--out", "out", type=click.Path(file_okay=False), required=True, help="Output folder.")
+def calibrate(vehicle, bars, model, measured, layout, fits, method, f_min, f_max, max_evaluations, out):
+    """Fit parameters to a measured carbody's FRFs, with 95 % confidence intervals."""
+    from tqdm import tqdm
+
+    from antibend.calibration.fit import calibrate as fit
+    from antibend.calibration.fit import parse_fit
+    from antibend.calibration.layout import read_layout
+    from antibend.calibration.measured import read_measured
+    from antibend.calibration.model import TestSetup
+    from antibend.output.calibration import write_calibration
+
+    for key, value in (("--f-min", f_min), ("--f-max", f_max)):
+        if value is not None and not (math.isfinite(value) and value >= 0):
+            raise ParameterError(key, value, "must be a finite frequency >= 0 [Hz]")
+    if f_min is not None and f_max is not None and not f_min < f_max:
+        raise ParameterError("--f-min/--f-max", (f_min, f_max), "the band must not be empty (f_min < f_max)")
+    if max_evaluations < 1:
+        raise ParameterError("--max-evaluations", max_evaluations, "must be a whole number >= 1")
+    params = [parse_fit(text, "--fit") for text in fits]
+    layout_path = _layout_path(measured, layout)
+    check_output_folder(out)
+    data = read_measured(measured).band(f_min, f_max)
+    lay = read_layout(layout_path)
+    setup = TestSetup(data, lay, bars, model)
+    setup.response_points(setup.build(vehicle))  # every node's point exists in this model
+
+    start = time.perf_counter()
+    with tqdm(desc=f"calibrate ({method})", unit=" evaluations", total=max_evaluations, leave=False) as bar:
+
+        def progress(cost):
+            bar.update(1)
+            bar.set_postfix(cost=f"{cost:.4g}")
+
+        result = fit(setup, vehicle, params, method, max_evaluations=max_evaluations, progress=progress)
+    context = {"vehicle": vehicle.name, "measured": measured, "layout": str(layout_path)}
+    with staged_folder(out) as stage:
+        write_calibration(stage, setup, result, context)
+    for k, e, lo, hi, u in zip(result.keys, result.estimate, result.ci_low, result.ci_high, result.units):
+        click.echo(f"{k:<32} {e:12.6g}  95 % [{lo:.6g}, {hi:.6g}] {u}")
+    if result.inseparable:
+        click.echo(f"warning: the data cannot separate {', '.join(result.inseparable)}", err=True)
+    if not result.converged:
+        click.echo(f"warning: the fit did not converge: {result.message}", err=True)
+    click.echo(f"wrote {out}/report.md, calibrated.toml and estimates.csv in {time.perf_counter() - start:.1f} s")
