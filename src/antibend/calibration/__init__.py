@@ -9,7 +9,16 @@
 pyuff and sdypy-EMA come with the ``calibration`` extra.
 """
 
-from antibend.calibration.fit import FIT_METHODS, FitParameter, FitResult, IdentifiedModes, calibrate, mac, parse_fit
+from antibend.calibration.fit import (
+    FIT_METHODS,
+    FitParameter,
+    FitResult,
+    IdentifiedModes,
+    calibrate,
+    identify_modes,
+    mac,
+    parse_fit,
+)
 from antibend.calibration.layout import Layout, read_layout, resolve_point
 from antibend.calibration.measured import FRF_TYPES, MeasuredFRF, read_csv, read_measured, read_uff, write_uff
 from antibend.calibration.model import ModelModes, TestSetup
@@ -26,6 +35,7 @@ __all__ = [
     "ModelModes",
     "TestSetup",
     "calibrate",
+    "identify_modes",
     "mac",
     "parse_fit",
     "read_csv",

@@ -151,7 +151,7 @@ def mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return num / den
 
 
-def identify_modes(setup: TestSetup, approximate_hz, order: int = 40) -> IdentifiedModes:
+def identify_modes(setup: TestSetup, approximate_hz, order: int = 20) -> IdentifiedModes:
     """Identify the modes near ``approximate_hz`` [Hz] from the measured FRFs with sdypy-EMA (LSCF, LSFD).
 
     The data must be evenly spaced in frequency (LSCF is a discrete-time
@@ -172,9 +172,18 @@ def identify_modes(setup: TestSetup, approximate_hz, order: int = 40) -> Identif
     with warnings.catch_warnings(), contextlib.redirect_stderr(io.StringIO()):
         # sdypy-EMA's LSCF takes logs and ratios of poles that may be zero at low orders
         warnings.simplefilter("ignore", RuntimeWarning)
+        # LSCF needs the grid from 0 Hz: pad it here, on the exact grid (sdypy-EMA's own padding,
+        # an arange in floating point, may repeat the first frequency).
+        df = (f[-1] - f[0]) / (len(f) - 1)
+        n0 = int(round(f[0] / df))
+        if abs(n0 * df - f[0]) > 1e-6 * df:
+            raise ParameterError("--method", "modal", "needs measured frequencies on a grid k·df (LSCF)")
+        grid = df * np.arange(n0 + len(f))
+        frf = np.zeros((meas.n_frf, len(grid)), complex)
+        frf[:, n0:] = meas.values.T
         model = ema.Model(
-            frf=meas.values.T,
-            freq=f,
+            frf=frf,
+            freq=grid,
             lower=float(f[0]),
             upper=float(f[-1]),
             pol_order_high=order,

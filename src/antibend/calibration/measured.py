@@ -405,6 +405,12 @@ def write_uff(measured: MeasuredFRF, path, header=(), binary: bool = False) -> P
             sets.append(record(i, _UFF_COHERENCE, np.asarray(measured.coherence[:, i], float), None))
     if path.exists():
         path.unlink()
-    uff = pyuff.UFF(str(path))
-    uff.write_sets(sets, mode="add")
+    import gc
+    import warnings
+
+    with warnings.catch_warnings():
+        # pyuff's 58b writer reopens the file per record and leaves the handles to the collector
+        warnings.simplefilter("ignore", ResourceWarning)
+        pyuff.UFF(str(path)).write_sets(sets, mode="add")
+        gc.collect()
     return path
