@@ -248,16 +248,16 @@ def test_calibrate_command_on_the_example_dataset(tmp_path, capsys):
 
 def test_example_script_writes_the_committed_dataset(tmp_path):
     """The committed dataset is what the documented script makes (same seed, same numbers)."""
-    import importlib.util
+    import subprocess
+    import sys
 
-    spec = importlib.util.spec_from_file_location("make_synthetic_test", EXAMPLES / "make_synthetic_test.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    uff, layout = module.make(tmp_path)
-    made, committed = read_uff(uff), read_uff(EXAMPLES / "data" / "synthetic_carbody.uff")
+    subprocess.run([sys.executable, str(EXAMPLES / "make_synthetic_test.py"), str(tmp_path)], check=True)
+    made = read_uff(tmp_path / "synthetic_carbody.uff")
+    committed = read_uff(EXAMPLES / "data" / "synthetic_carbody.uff")
     np.testing.assert_allclose(made.values, committed.values, rtol=1e-11)
-    assert layout.read_text() == (EXAMPLES / "data" / "synthetic_carbody_layout.toml").read_text()
-    assert all("SYNTHETIC" in line or line for line in committed.header) and "SYNTHETIC" in committed.header[0]
+    layout = (tmp_path / "synthetic_carbody_layout.toml").read_text()
+    assert layout == (EXAMPLES / "data" / "synthetic_carbody_layout.toml").read_text()
+    assert "SYNTHETIC" in committed.header[0] and "seed 2026" in " ".join(committed.header)
 
 
 def test_bad_fit_arguments_are_one_line(tmp_path, capsys):

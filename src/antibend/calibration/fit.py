@@ -4,15 +4,21 @@ Two methods, one estimator:
 
 ``"frf"``
     The residuals are the model's complex FRFs against the measured ones over the
-    band, relative to the measured magnitude and weighted by coherence where the
-    file has it,
+    band, relative (the complex logarithm of their ratio: its real part is the
+    relative error of the magnitude, its imaginary part the phase error) and
+    weighted by coherence where the file has it,
 
-    .. math::  r_{jf} = w_{jf}\,\frac{H^{\mathrm{model}}_j(f;\theta) - H_j(f)}{|H_j(f)|},
+    .. math::  r_{jf} = w_{jf}\,\log\frac{H^{\mathrm{model}}_j(f;\theta)}{H_j(f)}
+               \approx w_{jf}\,\frac{H^{\mathrm{model}}_j - H_j}{H_j},
                \qquad w = \sqrt{\gamma^2/(1-\gamma^2)}
 
     (real and imaginary parts; the weight is the inverse standard deviation of an
     FRF estimate of coherence :math:`\gamma^2`, Bendat & Piersol, *Random Data*,
-    4th ed., Wiley, 2010, §9.2.4, up to a common factor).
+    4th ed., Wiley, 2010, §9.2.4, up to a common factor).  The logarithm keeps the
+    measured noise out of the weights (dividing by the measured :math:`|H_j|` puts
+    it there), and for relative noise of circular symmetry, :math:`\tilde H =
+    H(1 + \varepsilon)`, every term of :math:`\log(1 + \varepsilon) = \sum_k
+    (-1)^{k+1}\varepsilon^k/k` has zero mean, so the residuals at the truth do too.
 ``"modal"``
     Poles and residues are identified from the measurements with sdypy-EMA's
     LSCF (least-squares complex frequency, Guillaume et al., *A poly-reference
@@ -184,14 +190,14 @@ def identify_modes(setup: TestSetup, approximate_hz, order: int = 20) -> Identif
         model = ema.Model(
             frf=frf,
             freq=grid,
-            lower=float(f[0]),
-            upper=float(f[-1]),
+            lower=float(grid[n0]),
+            upper=float(grid[-1]),
             pol_order_high=order,
             frf_form=forms[meas.quantities[0]],
         )
         model.get_poles(method="lscf", show_progress=False)
         model.select_closest_poles(list(approximate_hz), f_window=max(1, int(f[-1] - f[0]) // 4))
-        _, constants = model.get_constants(method="lsfd", f_lower=float(f[0]), f_upper=float(model.freq[-1]))
+        _, constants = model.get_constants(method="lsfd", f_lower=float(grid[n0]), f_upper=float(grid[-1]))
     freq, xi = np.asarray(model.nat_freq, float), np.asarray(model.nat_xi, float)
     # a guess with no stable pole near it comes back as zero: no mode identified there
     found = (freq > 0) & (xi > 0)
@@ -326,10 +332,10 @@ def _frf_residuals(setup: TestSetup):
         coh = np.clip(np.nan_to_num(meas.coherence, nan=np.nanmean(meas.coherence)), 1e-12, _MAX_COHERENCE)
         weight = np.sqrt(coh / (1 - coh))
         weight = weight / weight.mean()
-    weight = weight / scale
 
     def residuals(model_h):  # (d, n_freq, n_frf) -> (d, m)
-        r = (model_h - meas.values[None]) * weight[None]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            r = np.log(model_h / meas.values[None]) * weight[None]
         return np.concatenate([r.real.reshape(len(r), -1), r.imag.reshape(len(r), -1)], axis=1)
 
     return lambda vehicles: residuals(setup.frfs(vehicles))

@@ -14,15 +14,26 @@ with the coherence :math:`\gamma^2 = 1/(1 + \sigma^2)` of such an estimate
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
-from antibend.calibration.layout import Layout
-from antibend.calibration.measured import FRF_TYPES, MeasuredFRF
+from antibend.calibration.layout import Layout, read_layout
+from antibend.calibration.measured import FRF_TYPES, MeasuredFRF, write_uff
 from antibend.calibration.model import TestSetup
 from antibend.model.arrangements import ModelChoice
-from antibend.parameters import ParameterError, Vehicle
+from antibend.parameters import ParameterError, Vehicle, reference_vehicle, update_vehicle
 
-__all__ = ["synthetic_test"]
+__all__ = [
+    "EXAMPLE_HEADER",
+    "EXAMPLE_LAYOUT",
+    "EXAMPLE_MODEL",
+    "EXAMPLE_NOISE",
+    "EXAMPLE_SEED",
+    "EXAMPLE_TRUTH",
+    "synthetic_test",
+    "write_example_test",
+]
 
 
 def synthetic_test(
@@ -87,3 +98,63 @@ def synthetic_test(
         h = h * (1 + noise * (rng.standard_normal(h.shape) + 1j * rng.standard_normal(h.shape)) / np.sqrt(2))
         coherence = np.full(h.shape, 1 / (1 + noise**2))
     return MeasuredFRF(f, h, nodes, shell.reference_nodes, shell.quantities, kind, coherence, source)
+
+
+#: The parameters of the synthetic carbody (the "truth" a calibration should find).
+EXAMPLE_TRUTH = {
+    "fastening.vertical_stiffness": 8e9,
+    "carbody.material_damping": 7.0e-4,
+    "suspension.vertical_damping": 30e3,
+}
+EXAMPLE_NOISE = 0.01
+EXAMPLE_SEED = 2026
+EXAMPLE_MODEL = ModelChoice("fe", elements=20)
+EXAMPLE_FREQUENCY_HZ = np.round(np.arange(1, 301) * 0.1, 10)
+
+EXAMPLE_LAYOUT = """\
+# Layout of the SYNTHETIC test in synthetic_carbody.uff (made by make_synthetic_test.py)
+[nodes]              # UFF node number = a model point, as --point takes it
+1 = "carbody:2.0"
+2 = "carbody:8.0"
+3 = "carbody centre"
+11 = "bars middle"
+[excitation]
+type = "force"       # a force at a node (hammer, shaker); or "bogies" for a base-excitation rig
+node = 3
+"""
+
+EXAMPLE_HEADER = (
+    "SYNTHETIC test data made by antibend, not a measurement",
+    "reference carbody with bars, FE model 20 elements",
+    "k_z=8e9 N/m, mu_c/E_c=7.0e-4 s, c_susp=30e3 N s/m",
+    f"1 % relative complex Gaussian noise, seed {EXAMPLE_SEED}",
+    "force at node 3 (carbody centre), accelerance",
+)
+
+
+def write_example_test(out_dir) -> tuple[Path, Path]:
+    """Write the example SYNTHETIC test, ``synthetic_carbody.uff`` and ``synthetic_carbody_layout.toml``, into ``out_dir``.
+
+    The reference vehicle (Apostol, Mazilu & Dumitriu, Technologies 2025, 13(1), 31)
+    with :data:`EXAMPLE_TRUTH` in place of three of its parameters, as the
+    finite-element model :data:`EXAMPLE_MODEL` driven by a unit force at the carbody
+    centre (node 3), seen as accelerances at four nodes, 0.1–30 Hz in 0.1 Hz steps,
+    with 1 % relative noise from seed 2026.  The words SYNTHETIC head every record.
+    """
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    layout_path = out_dir / "synthetic_carbody_layout.toml"
+    layout_path.write_text(EXAMPLE_LAYOUT, encoding="utf-8")
+    layout = read_layout(layout_path)
+    truth = update_vehicle(reference_vehicle(), EXAMPLE_TRUTH)
+    data = synthetic_test(
+        truth,
+        layout,
+        EXAMPLE_FREQUENCY_HZ,
+        noise=EXAMPLE_NOISE,
+        seed=EXAMPLE_SEED,
+        model=EXAMPLE_MODEL,
+        frf_type="accelerance",
+    )
+    uff_path = write_uff(data, out_dir / "synthetic_carbody.uff", header=EXAMPLE_HEADER)
+    return uff_path, layout_path
