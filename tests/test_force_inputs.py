@@ -47,7 +47,7 @@ def test_static_receptance_is_the_flexibility(vehicle, fidelity):
 
 def test_mobility_and_accelerance_are_the_derivatives(vehicle):
     system = build_system(vehicle, "beam", "paper")
-    exc = system.force_excitation([system.metadata["points"]["carbody centre"]])
+    exc = system.force_excitation([system.points["carbody centre"]])
     f = np.linspace(0.5, 30, 50)
     w = 2 * np.pi * f
     r = frequency_response(system, f, ["carbody centre"], exc, "displacement")

@@ -118,7 +118,7 @@ def resolve_point(system: System, text: str, key: str = "--point") -> Point:
     ParameterError
         Naming ``key``, for an unknown name or body or a position off the body.
     """
-    named = system.metadata.get("points", {})
+    named = system.points
     if text in named:
         return named[text]
     body_name, sep, x = text.partition(":")

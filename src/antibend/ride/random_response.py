@@ -25,12 +25,12 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import trapezoid
 
-from antibend.analysis.frf import frequency_response
+from antibend.analysis.frf import crowded_frequencies, frequency_response
 from antibend.analysis.modes import natural_modes
 from antibend.model.system import System
-from antibend.model.vehicle import POSITIONS
-from antibend.parameters import ParameterError
-from antibend.ride.track import TrackSpectrum, _check_speed
+from antibend.model.vehicle import POSITIONS, VehicleSystem
+from antibend.parameters import ParameterError, check_positive
+from antibend.ride.track import TrackSpectrum
 
 __all__ = [
     "DEFAULT_BAND_HZ",
@@ -49,7 +49,7 @@ DEFAULT_BAND_HZ = (0.1, 100.0)
 def default_outputs(system: System) -> tuple[str, ...]:
     """The carbody floor at the centre and above each bogie, and the bars' middle if there are bars."""
     names = [POSITIONS[p] for p in ("centre", "front", "rear")]
-    if "bars middle" in system.metadata.get("points", {}):
+    if "bars middle" in system.points:
         names.append("bars middle")
     return tuple(names)
 
@@ -63,15 +63,11 @@ def response_frequencies(system: System, band_hz=DEFAULT_BAND_HZ, n: int = 1500)
     """
     f_lo, f_hi = band_hz
     if not (0 < f_lo < f_hi and np.isfinite(f_hi)):
-        raise ParameterError("band", band_hz, "must satisfy 0 < f_min < f_max, finite [Hz]")
-    grids = [np.geomspace(f_lo, f_hi, n)]
+        raise ParameterError("band_hz", band_hz, "must satisfy 0 < f_min < f_max, finite [Hz]")
     modes = natural_modes(system)
-    for fd, z in zip(modes.damped_frequency_hz, np.nan_to_num(modes.damping_ratio)):
-        if f_lo < fd < f_hi:
-            width = max(abs(z), 1e-4) * fd
-            grids.append(fd + width * np.linspace(-6, 6, 61))
-    f = np.unique(np.concatenate(grids))
-    return f[(f >= f_lo) & (f <= f_hi)]
+    return crowded_frequencies(
+        f_lo, f_hi, modes.damped_frequency_hz, modes.damping_ratio, n=n, offsets=np.linspace(-6, 6, 61), min_width=1e-4
+    )
 
 
 @dataclass(frozen=True)
@@ -100,7 +96,7 @@ class WheelsetTransfer:
 
     def combined(self, speed_m_per_s: float) -> np.ndarray:
         r"""``sum_j H_rj exp(-i omega d_j / V)`` [(m/s²)/m], (n_freq, n_outputs)."""
-        _check_speed(speed_m_per_s)
+        check_positive("speed_m_per_s", speed_m_per_s, "m/s")
         omega = 2 * np.pi * self.frequency_hz
         phase = np.exp(-1j * np.outer(omega, self.delays_m) / speed_m_per_s)
         return np.einsum("foj,fj->fo", self.values, phase)
@@ -118,7 +114,7 @@ def wheelset_transfer(system: System, frequency_hz=None, outputs=None) -> Wheels
     outputs : sequence of str, optional
         Point names; default :func:`default_outputs`.
     """
-    if "wheelset_delays" not in system.metadata:
+    if not isinstance(system, VehicleSystem):
         raise ParameterError(
             "system", system.name, "must be a full vehicle (antibend.model.vehicle.build_vehicle_system)"
         )
@@ -129,7 +125,7 @@ def wheelset_transfer(system: System, frequency_hz=None, outputs=None) -> Wheels
         unit = np.zeros(system.n_inputs)
         unit[j] = 1.0
         values[:, :, j] = frequency_response(system, f, outputs, unit, "acceleration").values
-    return WheelsetTransfer(f, values, outputs, np.asarray(system.metadata["wheelset_delays"], float), system.name)
+    return WheelsetTransfer(f, values, outputs, np.asarray(system.wheelset_delays, float), system.name)
 
 
 @dataclass(frozen=True)
@@ -218,8 +214,16 @@ def random_response(
         Track irregularity (one-sided spatial PSD).
     speed_m_per_s : float
         Running speed ``V`` [m/s].
-    frequency_hz, outputs
-        As in :func:`wheelset_transfer` (ignored for a ``WheelsetTransfer``).
+    frequency_hz : array_like, optional
+        Frequencies [Hz], as in :func:`wheelset_transfer`; only with a ``System``
+        (a ``WheelsetTransfer`` carries its own).
+    outputs : sequence of str, optional
+        Point names, as in :func:`wheelset_transfer`; only with a ``System``.
+
+    Raises
+    ------
+    ParameterError
+        ``frequency_hz`` or ``outputs`` given with a ``WheelsetTransfer``.
 
     Returns
     -------
@@ -236,7 +240,13 @@ def random_response(
     >>> r.outputs[0], bool(r.rms()[0] > 0)
     ('carbody centre', True)
     """
-    transfer = system if isinstance(system, WheelsetTransfer) else wheelset_transfer(system, frequency_hz, outputs)
+    if isinstance(system, WheelsetTransfer):
+        for name, value in (("frequency_hz", frequency_hz), ("outputs", outputs)):
+            if value is not None:
+                raise ParameterError(name, value, "must be left out with a WheelsetTransfer (it carries its own)")
+        transfer = system
+    else:
+        transfer = wheelset_transfer(system, frequency_hz, outputs)
     h = transfer.combined(speed_m_per_s)
     g_track = track.temporal_psd_hz(transfer.frequency_hz, speed_m_per_s)
     return RandomResponse(
