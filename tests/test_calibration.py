@@ -66,15 +66,17 @@ def test_a_start_a_decade_off_converges_or_says_it_did_not(vehicle, truth):
     data = synthetic_test(truth, LAYOUT, FREQ, model=PAPER)
     start = update_vehicle(vehicle, {KEYS[0]: 8e8})
     result = calibrate(_setup(data), start, [f"{KEYS[0]}=1e8:1e11", KEYS[1], KEYS[2]], max_evaluations=60)
-    recovered = np.allclose(result.estimate, _true(), rtol=1e-4)
-    assert result.converged == recovered or (result.converged and result.cost < 1e-12), result.message
-    if not result.converged:
-        assert result.message
+    # a resonance that misses the measured one by more than its bandwidth leaves the residuals
+    # flat in k_z: the fit may stall; what it may not do is claim convergence somewhere wrong
+    if result.converged:
+        np.testing.assert_allclose(result.estimate, _true(), rtol=1e-4)
+    else:
+        assert "maximum number" in result.message or "bound" in result.message
 
 
 def test_parameters_that_the_data_cannot_separate_are_named(vehicle, truth):
-    """The two suspension positions' stiffness and the bending stiffness are identifiable, but two
-    keys that enter only as a product are not: bars length and a zero-sensitivity key."""
+    """A key the carbody – bars model does not depend on (the full vehicle's bogie mass) is named;
+    the structural damping beside it is not."""
     data = synthetic_test(truth, LAYOUT, FREQ, model=PAPER)
     # the bogie section does not enter the carbody–bars model at all: zero sensitivity
     result = calibrate(_setup(data), vehicle, [KEYS[1], "bogie.mass"], max_evaluations=30)

@@ -197,7 +197,7 @@ def identify_modes(setup: TestSetup, approximate_hz, order: int = 20) -> Identif
         )
         model.get_poles(method="lscf", show_progress=False)
         model.select_closest_poles(list(approximate_hz), f_window=max(1, int(f[-1] - f[0]) // 4))
-        _, constants = model.get_constants(method="lsfd", f_lower=float(grid[n0]), f_upper=float(grid[-1]))
+        _, constants = model.get_constants(method="lsfd", f_lower=float(grid[n0]), f_upper=float(model.freq[-1]))
     freq, xi = np.asarray(model.nat_freq, float), np.asarray(model.nat_xi, float)
     # a guess with no stable pole near it comes back as zero: no mode identified there
     found = (freq > 0) & (xi > 0)

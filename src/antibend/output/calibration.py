@@ -20,7 +20,7 @@ __all__ = ["frf_overlay", "modes_table", "write_calibration"]
 
 
 def frf_overlay(setup: TestSetup, result: FitResult, title: str = ""):
-    """Measured against model |H|, before and after the fit, one panel per FRF (a matplotlib Figure)."""
+    """Measured against model FRF magnitudes, before and after the fit, one panel per FRF (a matplotlib Figure)."""
     from matplotlib.figure import Figure
 
     meas = setup.measured
