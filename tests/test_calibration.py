@@ -269,3 +269,16 @@ def test_bad_fit_arguments_are_one_line(tmp_path, capsys):
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and "--fit" in err
     assert not (tmp_path / "o").exists()
+
+
+def test_base_excitation_rig_with_bogie_inputs(vehicle, truth):
+    """A base-excitation rig: FRFs per unit bogie displacement, fitted like the hammer test."""
+    layout = Layout({1: "carbody:2.0", 3: "carbody centre", 11: "bars middle", 50: "carbody:22.7"}, "bogies", 50)
+    data = synthetic_test(truth, layout, FREQ, response_nodes=(1, 3, 11), frf_type="transmissibility", model=PAPER)
+    assert data.input_kind == "displacement"
+    # at 0 Hz in phase the carbody follows the bogies rigidly: transmissibility 1
+    low = synthetic_test(truth, layout, [1e-6], response_nodes=(1, 3, 11), frf_type="transmissibility", model=PAPER)
+    np.testing.assert_allclose(low.values, 1.0, rtol=1e-9)
+    result = calibrate(Setup(data.band(0.5, 30), layout, "beam", PAPER), vehicle, KEYS)
+    assert result.converged, result.message
+    np.testing.assert_allclose(result.estimate, _true(), rtol=1e-6)
