@@ -107,6 +107,14 @@ def excitation_vector(system: System, excitation) -> tuple[np.ndarray, str]:
     inputs); otherwise a sequence of one complex amplitude per input.  An
     :class:`~antibend.model.system.Excitation` (e.g. forces,
     :meth:`~antibend.model.system.System.force_excitation`) is returned as it is.
+
+    Parameters
+    ----------
+    system : System
+        The assembled model.
+    excitation : str, sequence of complex or Excitation
+        ``"symmetric"`` (``z_b1 = z_b2``), ``"antisymmetric"`` (``z_b1 = -z_b2``), one
+        complex amplitude per input [m], or an Excitation.
     """
     if isinstance(excitation, Excitation):
         return excitation, excitation.description
@@ -321,7 +329,20 @@ def _derivative_factor(omega: np.ndarray, quantity: str) -> np.ndarray:
 
 
 def response_unit(quantity: str, input_kind: str = "displacement") -> str:
-    """The unit of an FRF of ``quantity`` per unit input of ``input_kind`` (``"displacement"`` or ``"force"``)."""
+    """The unit of an FRF of ``quantity`` per unit input of ``input_kind``.
+
+    Parameters
+    ----------
+    quantity : {"displacement", "velocity", "acceleration"}
+        The response.
+    input_kind : {"displacement", "force"}
+        The input: a prescribed displacement [m] or a force [N].
+
+    Returns
+    -------
+    str
+        E.g. ``"m/N"`` (receptance) or ``"(m/s²)/N"`` (accelerance).
+    """
     top = {"displacement": "m", "velocity": "m/s", "acceleration": "m/s²"}[quantity]
     bottom = "N" if input_kind == "force" else "m"
     return f"{top}/{bottom}" if quantity == "displacement" else f"({top})/{bottom}"

@@ -97,6 +97,13 @@ class FitParameter:
     high: float | None = None
 
     def bounds(self, start: float | None) -> tuple[float, float]:
+        """The bounds ``(low, high)``, a decade either side of ``start`` when none were given.
+
+        Parameters
+        ----------
+        start : float or None
+            The starting value, in the key's unit.
+        """
         if self.low is not None:
             return self.low, self.high
         if start is None or not start > 0:
@@ -105,7 +112,15 @@ class FitParameter:
 
 
 def parse_fit(text: str, key: str = "fit") -> FitParameter:
-    """``KEY`` or ``KEY=LOW:HIGH`` as a :class:`FitParameter`; ParameterError naming ``key``."""
+    """``KEY`` or ``KEY=LOW:HIGH`` as a :class:`FitParameter`.
+
+    Parameters
+    ----------
+    text : str
+        The key, optionally with bounds in its unit.
+    key : str
+        The argument named in an error (``"--fit"`` on the command line).
+    """
     name, sep, rng = text.partition("=")
     name = name.strip()
     keys = parameter_keys()
@@ -149,7 +164,18 @@ class IdentifiedModes:
 
 
 def mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    r"""Modal assurance criterion of the columns of ``a`` and ``b``: :math:`|a^Hb|^2/(a^Ha\,b^Hb)`, (n_a, n_b)."""
+    r"""Modal assurance criterion of the columns of ``a`` and ``b``: :math:`|a^Hb|^2/(a^Ha\,b^Hb)`.
+
+    Parameters
+    ----------
+    a, b : numpy.ndarray
+        Shapes as columns, (n_points,) or (n_points, n_a), (n_points, n_b), complex or real.
+
+    Returns
+    -------
+    numpy.ndarray
+        (n_a, n_b) values in [0, 1].
+    """
     a = np.atleast_2d(a.T).T if a.ndim == 1 else a
     b = np.atleast_2d(b.T).T if b.ndim == 1 else b
     num = np.abs(a.conj().T @ b) ** 2
@@ -162,6 +188,19 @@ def identify_modes(setup: TestSetup, approximate_hz, order: int = 20) -> Identif
 
     The data must be evenly spaced in frequency (LSCF is a discrete-time
     estimator); the stable pole nearest each approximate frequency is kept.
+
+    Parameters
+    ----------
+    setup : TestSetup
+        The measured data (its band) and the model.
+    approximate_hz : sequence of float
+        Approximate natural frequencies [Hz] (the starting model's, usually).
+    order : int
+        Highest polynomial order of LSCF.
+
+    Returns
+    -------
+    IdentifiedModes
     """
     ema = _import_ema()
     meas = setup.measured

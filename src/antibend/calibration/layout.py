@@ -58,7 +58,15 @@ class Layout:
     source: str = ""
 
     def point_text(self, node: int, where: str) -> str:
-        """The model point of ``node``; ParameterError naming ``where`` if the layout lacks it."""
+        """The model point of ``node``.
+
+        Parameters
+        ----------
+        node : int
+            UFF node number.
+        where : str
+            The record or argument named in the error if the layout lacks the node.
+        """
         if node not in self.nodes:
             known = ", ".join(map(str, sorted(self.nodes)))
             raise ParameterError(where, node, f"node is not in the layout {self.source or ''} (its nodes: {known})")
@@ -66,7 +74,13 @@ class Layout:
 
 
 def read_layout(path) -> Layout:
-    """Read and check a layout TOML file (module docstring)."""
+    """Read and check a layout TOML file (module docstring).
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    """
     path = Path(path)
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
@@ -112,6 +126,15 @@ def read_layout(path) -> Layout:
 
 def resolve_point(system: System, text: str, key: str = "--point") -> Point:
     """The point of ``system`` that ``text`` names: a named point or ``BODY:X`` [m].
+
+    Parameters
+    ----------
+    system : System
+        The model.
+    text : str
+        ``"carbody centre"``, ``"bars middle"`` or ``BODY:X``.
+    key : str
+        The argument named in an error.
 
     Raises
     ------

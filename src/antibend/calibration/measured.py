@@ -119,14 +119,26 @@ class MeasuredFRF:
         return tuple(f"{r}/{q}" for r, q in zip(self.response_nodes, self.reference_nodes))
 
     def frf_type(self, i: int) -> str:
-        """The name of FRF ``i``'s type (``"receptance"``, ``"accelerance"``, …)."""
+        """The name of FRF ``i``'s type (``"receptance"``, ``"accelerance"``, …).
+
+        Parameters
+        ----------
+        i : int
+            Column of the FRF.
+        """
         for name, spec in FRF_TYPES.items():
             if spec == (self.quantities[i], self.input_kind):
                 return name
         raise KeyError(i)
 
     def band(self, f_min: float | None, f_max: float | None) -> MeasuredFRF:
-        """The data between ``f_min`` and ``f_max`` [Hz] (inclusive; None: no limit)."""
+        """The data between ``f_min`` and ``f_max``, inclusive.
+
+        Parameters
+        ----------
+        f_min, f_max : float or None
+            Band limits [Hz] (None: no limit).
+        """
         lo = -math.inf if f_min is None else f_min
         hi = math.inf if f_max is None else f_max
         keep = (self.frequency_hz >= lo) & (self.frequency_hz <= hi)
@@ -298,7 +310,13 @@ _CSV_COLUMN = re.compile(r"^(re|im|coh)\s+(\d+):([+-]?Z)/(\d+):([+-]?Z)$", re.IG
 
 
 def read_csv(path) -> MeasuredFRF:
-    """Read measured FRFs from the plain CSV form (module docstring), in SI units."""
+    """Read measured FRFs from the plain CSV form (module docstring), in SI units.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    """
     import pandas as pd
 
     path = Path(path)
@@ -348,7 +366,13 @@ def read_csv(path) -> MeasuredFRF:
 
 
 def read_measured(path) -> MeasuredFRF:
-    """Read ``path`` as CSV (``.csv``) or UFF (anything else: ``.uff``, ``.unv``, ``.58``)."""
+    """Read measured FRFs as CSV (``.csv``) or UFF (anything else: ``.uff``, ``.unv``, ``.58``).
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    """
     return read_csv(path) if Path(path).suffix.lower() == ".csv" else read_uff(path)
 
 
@@ -359,6 +383,17 @@ def write_uff(measured: MeasuredFRF, path, header=(), binary: bool = False) -> P
     evenly spaced in frequency if the data are (else with its abscissae), each
     followed by its coherence when ``measured`` has one.  ``header`` gives the
     records' five descriptive lines (id1–id5, 80 characters each at most).
+
+    Parameters
+    ----------
+    measured : MeasuredFRF
+        The FRFs (and coherences).
+    path : str or Path
+        The file to write (replaced if it exists).
+    header : sequence of str
+        Up to five header lines.
+    binary : bool
+        Write binary 58b records.
     """
     pyuff = require("pyuff", "writing UFF files", "calibration")
     path = Path(path)

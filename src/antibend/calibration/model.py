@@ -65,16 +65,18 @@ class TestSetup:
         Node → model point map and excitation.
     bars : str
         Bars variant of the model.
-    model : ModelChoice
-        Fidelity of the model.
+    model : ModelChoice, optional
+        Fidelity of the model (default: the article's, ``ModelChoice()``).
     """
 
     measured: MeasuredFRF
     layout: Layout
     bars: str = "beam"
-    model: ModelChoice = ModelChoice()
+    model: ModelChoice | None = None
 
     def __post_init__(self):
+        if self.model is None:
+            object.__setattr__(self, "model", ModelChoice())
         lay, meas = self.layout, self.measured
         kind = "force" if lay.excitation == "force" else "displacement"
         if meas.input_kind != kind:
@@ -93,18 +95,38 @@ class TestSetup:
 
     # Building ---------------------------------------------------------------------------
     def build(self, vehicle: Vehicle, damped: bool = True) -> System:
-        """The model system of ``vehicle``."""
+        """The model system of ``vehicle``.
+
+        Parameters
+        ----------
+        vehicle : Vehicle
+            Parameters.
+        damped : bool
+            Keep the damping.
+        """
         return self.model.build(vehicle, self.bars, damped=damped)
 
     def response_points(self, system: System):
-        """The model points of the FRFs' response nodes."""
+        """The model points of the FRFs' response nodes.
+
+        Parameters
+        ----------
+        system : System
+            A system built by :meth:`build`.
+        """
         return [
             resolve_point(system, self.layout.point_text(n, "--layout"), f"{self.layout.source} node {n}")
             for n in self.measured.response_nodes
         ]
 
     def excitation(self, system: System) -> Excitation:
-        """The model's input: a unit force at the driven node or the bogies' amplitudes."""
+        """The model's input: a unit force at the driven node or the bogies' amplitudes.
+
+        Parameters
+        ----------
+        system : System
+            A system built by :meth:`build`.
+        """
         lay = self.layout
         if lay.excitation == "force":
             node = lay.excitation_node
@@ -166,6 +188,15 @@ class TestSetup:
         and eigenvectors from the balanced modal state matrix of
         :mod:`antibend.analysis.modal`, whose displacement part is
         :math:`q = \Phi\,\Omega^{-1} v_{1:n}`.
+
+        Parameters
+        ----------
+        vehicles : sequence of Vehicle
+            The designs, solved as one batch.
+
+        Returns
+        -------
+        ModelModes
         """
         _, m, c, k, f0, _, rows = self._stack(vehicles)
         lower = np.linalg.cholesky(m)

@@ -46,7 +46,7 @@ def synthetic_test(
     noise: float = 0.0,
     seed: int | None = None,
     bars: str = "beam",
-    model: ModelChoice = ModelChoice("fe"),
+    model: ModelChoice | None = None,
     source: str = "synthetic",
 ) -> MeasuredFRF:
     """The model's FRFs at the layout's nodes, with relative noise ``noise`` (rms, [-]) from ``seed``.
@@ -67,8 +67,10 @@ def synthetic_test(
         Relative rms noise :math:`\\sigma` [-] (0: exact data, no coherence).
     seed : int, optional
         Seed of the noise (:func:`numpy.random.default_rng`).
-    bars, model : str, ModelChoice
-        The model that makes the data (default: finite elements, the converged model).
+    bars : str
+        Bars variant of the model that makes the data.
+    model : ModelChoice, optional
+        The model that makes the data (default: finite elements, the converged mesh).
     source : str
         Name given to the data.
     """
@@ -79,6 +81,7 @@ def synthetic_test(
         raise ParameterError("frf_type", frf_type, f"does not match the layout's excitation {layout.excitation!r}")
     if not (np.isfinite(noise) and noise >= 0):
         raise ParameterError("noise", noise, "must be a finite number >= 0")
+    model = ModelChoice("fe") if model is None else model
     f = np.asarray(frequency_hz, float)
     nodes = tuple(sorted(layout.nodes) if response_nodes is None else response_nodes)
     shell = MeasuredFRF(
@@ -140,6 +143,11 @@ def write_example_test(out_dir) -> tuple[Path, Path]:
     finite-element model :data:`EXAMPLE_MODEL` driven by a unit force at the carbody
     centre (node 3), seen as accelerances at four nodes, 0.1–30 Hz in 0.1 Hz steps,
     with 1 % relative noise from seed 2026.  The words SYNTHETIC head every record.
+
+    Parameters
+    ----------
+    out_dir : str or Path
+        Folder to write into (created if needed).
     """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

@@ -20,7 +20,17 @@ __all__ = ["frf_overlay", "modes_table", "write_calibration"]
 
 
 def frf_overlay(setup: TestSetup, result: FitResult, title: str = ""):
-    """Measured against model FRF magnitudes, before and after the fit, one panel per FRF (a matplotlib Figure)."""
+    """Measured against model FRF magnitudes, before and after the fit, one panel per FRF (a matplotlib Figure).
+
+    Parameters
+    ----------
+    setup : TestSetup
+        Measured data, layout and model.
+    result : FitResult
+        The fit.
+    title : str
+        Figure title.
+    """
     from matplotlib.figure import Figure
 
     meas = setup.measured
@@ -51,6 +61,13 @@ def modes_table(setup: TestSetup, result: FitResult):
     The measured modes are those identified by LSCF (``result.identified``, or
     identified here for an ``"frf"`` fit); each is paired with the model mode of
     largest MAC within half its frequency.
+
+    Parameters
+    ----------
+    setup : TestSetup
+        Measured data, layout and model.
+    result : FitResult
+        The fit.
     """
     import pandas as pd
 
@@ -141,7 +158,16 @@ def _report(setup: TestSetup, result: FitResult, context: dict, table) -> str:
 def write_calibration(folder, setup: TestSetup, result: FitResult, context: dict) -> list[Path]:
     """Write every output of a calibration into ``folder``; the paths written.
 
-    ``context`` names the inputs for the report: ``vehicle``, ``measured``, ``layout``.
+    Parameters
+    ----------
+    folder : str or Path
+        The (staged) output folder.
+    setup : TestSetup
+        Measured data, layout and model.
+    result : FitResult
+        The fit.
+    context : dict
+        Names of the inputs for the report: ``vehicle``, ``measured``, ``layout``.
     """
     folder = Path(folder)
     paths = [save_vehicle(result.vehicle, folder / "calibrated.toml")]
