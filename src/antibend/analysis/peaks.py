@@ -14,7 +14,6 @@ from scipy.optimize import brentq
 
 from antibend.analysis.frf import (
     MAX_FREQUENCY_HZ,
-    QUANTITIES,
     crowded_frequencies,
     displacement_transfer,
     excitation_vector,
@@ -28,7 +27,10 @@ from antibend.analysis.results import ModeNotFound, Peak
 from ..model.system import System
 from ..parameters import ParameterError, check_choice, check_number
 
-__all__ = ["PEAK_WINDOW", "Peaks", "carbody_bending_peak", "mode_peaks", "response_peaks"]
+#: Output quantities whose maxima :func:`response_peaks` finds.
+PEAK_QUANTITIES = ("displacement", "acceleration")
+
+__all__ = ["PEAK_QUANTITIES", "PEAK_WINDOW", "Peaks", "carbody_bending_peak", "mode_peaks", "response_peaks"]
 
 
 @dataclass(frozen=True)
@@ -139,7 +141,7 @@ def response_peaks(
     >>> [round(p.frequency_hz, 2) for p in peaks]
     [1.31, 8.04]
     """
-    check_choice("quantity", quantity, QUANTITIES)
+    check_choice("quantity", quantity, PEAK_QUANTITIES)
     f_min = check_number("f_min", f_min, low=0.0, high=MAX_FREQUENCY_HZ, unit="Hz")
     f_max = check_number("f_max", f_max, low=0.0, high=MAX_FREQUENCY_HZ, unit="Hz")
     if not f_min < f_max:
