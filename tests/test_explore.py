@@ -261,7 +261,7 @@ def test_page_shows_a_bad_url_and_falls_back_to_the_base_design():
 
     page = ExplorePage(Design(reference_vehicle()), None, {"bars.length": [b"40"]})
     assert page.design == Design(reference_vehicle()) and page.error.visible
-    assert "bars.length = 40.0: must be shorter than the carbody" in page.error.object
+    assert "bars.length = 40.0: must be shorter than carbody.length" in page.error.object
 
 
 # The command -----------------------------------------------------------------------------------------
@@ -271,7 +271,7 @@ def test_page_shows_a_bad_url_and_falls_back_to_the_base_design():
         (["explore", "--port", "0"], "--port = 0: must be a TCP port"),
         (["explore", "--set", "bars.length=40", "--no-browser"], "bars.length = 40.0: must be shorter"),
         (["explore", "--fidelity", "fem"], None),
-        (["explore", "--modes", "0"], "--modes = 0: must be a whole number >= 1"),
+        (["explore", "--modes", "0"], "--modes = 0: must be a whole number from 1 to 100"),
     ],
 )
 def test_explore_refuses_bad_arguments_in_one_line(capsys, argv, start):

@@ -79,7 +79,18 @@ class Characters:
     projector: np.ndarray
 
     def index(self, name: str) -> int:
-        """Index of character ``name``; -1 if the system has none of that name."""
+        """Index of character ``name``; -1 if the system has none of that name.
+
+        Parameters
+        ----------
+        name : str
+            A character name, e.g. ``"carbody bounce"``.
+
+        Returns
+        -------
+        int
+            Its index into :attr:`names`, or -1.
+        """
         return self.names.index(name) if name in self.names else -1
 
 
@@ -204,6 +215,19 @@ def character_labels(character: ModeCharacter, names) -> np.ndarray:
 
     A dominated mode is named by its primary character, a mixed one by
     ``"<primary> + <secondary>"``.
+
+    Parameters
+    ----------
+    character : ModeCharacter
+        The classification, from :func:`classify`.
+    names : sequence of str
+        The character names, indexed by ``character.primary`` and ``character.secondary``
+        (e.g. :attr:`Characters.names`).
+
+    Returns
+    -------
+    numpy.ndarray
+        The labels (object array of str).
     """
     names = np.asarray(list(names), dtype=object)
     pure = names[character.primary]

@@ -359,7 +359,9 @@ def frequency_response(
     # Modal sums and direct solves hold a few (n_freq × 2 n_dof) complex arrays.
     check_memory("frequency_hz", f"{f.size} frequencies", 16 * 4 * f.size * (2 * system.n_dof + len(names)), "the FRF")
     omega = 2 * np.pi * f
-    h = displacement_transfer(system, omega, rows, u, method) * _derivative_factor(omega, quantity)[:, None]
+    h = displacement_transfer(system, omega, rows, u, method)
+    if quantity != "displacement":  # an undamped FRF is infinite at a pole: no multiplication by 1 + 0j there
+        h = h * _derivative_factor(omega, quantity)[:, None]
     kind = u.kind if isinstance(u, Excitation) else "displacement"
     meta = {"system": system.name, "input": kind, "unit": response_unit(quantity, kind)}
     return FrequencyResponse(f, h, tuple(names), quantity, desc, meta)
@@ -367,7 +369,7 @@ def frequency_response(
 
 def _derivative_factor(omega: np.ndarray, quantity: str) -> np.ndarray:
     """``1``, ``iω`` or ``-ω²``: displacement to ``quantity`` of a harmonic response."""
-    return {"displacement": np.ones_like(omega), "velocity": 1j * omega, "acceleration": -(omega**2)}[quantity] + 0j
+    return {"displacement": np.ones_like(omega), "velocity": 1j * omega, "acceleration": -(omega**2)}[quantity]
 
 
 def response_unit(quantity: str, input_kind: str = "displacement") -> str:

@@ -62,7 +62,18 @@ __all__ = [
 
 
 def mass_normalisation(m: np.ndarray) -> np.ndarray:
-    """``T = L⁻ᵀ`` with ``M = L Lᵀ`` (Cholesky), so that ``Tᵀ M T = I``; stacks (..., n, n)."""
+    """``T = L⁻ᵀ`` with ``M = L Lᵀ`` (Cholesky), so that ``Tᵀ M T = I``; stacks (..., n, n).
+
+    Parameters
+    ----------
+    m : numpy.ndarray
+        Symmetric positive definite mass matrices (..., n, n) [kg].
+
+    Returns
+    -------
+    numpy.ndarray
+        ``T`` (..., n, n).
+    """
     return np.swapaxes(np.linalg.inv(np.linalg.cholesky(m)), -1, -2)
 
 
@@ -98,7 +109,22 @@ def refined_modes(t, k_normalised, k, m) -> tuple[np.ndarray, np.ndarray, np.nda
 
 
 def undamped_modes(m: np.ndarray, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Natural angular frequencies [rad/s] and mass-normalised shapes of stacks ``m``, ``k`` (..., n, n)."""
+    """Natural angular frequencies [rad/s] and mass-normalised shapes of stacks ``m``, ``k`` (..., n, n).
+
+    Parameters
+    ----------
+    m : numpy.ndarray
+        Symmetric positive definite mass matrices (..., n, n) [kg].
+    k : numpy.ndarray
+        Symmetric stiffness matrices (..., n, n) [N/m].
+
+    Returns
+    -------
+    omega : numpy.ndarray
+        Natural angular frequencies (..., n) [rad/s], ascending.
+    phi : numpy.ndarray
+        Mass-normalised mode shapes (..., n, n), one per column.
+    """
     t = mass_normalisation(m)
     omega, _, phi = refined_modes(t, np.swapaxes(t, -1, -2) @ k @ t, k, m)
     return omega, phi
@@ -109,6 +135,16 @@ def state_scale(omega: np.ndarray) -> np.ndarray:
 
     With ``S = Ω`` the state matrix is balanced (its blocks are of one size); the floor keeps
     a free (zero-frequency) mode's displacement in the state.
+
+    Parameters
+    ----------
+    omega : array_like
+        Undamped natural angular frequencies (..., n) [rad/s].
+
+    Returns
+    -------
+    numpy.ndarray
+        The diagonal of ``S`` (..., n) [rad/s].
     """
     omega = np.asarray(omega, float)
     return np.maximum(omega, 1e-6 * np.maximum(omega.max(axis=-1, keepdims=True), 1.0))
@@ -140,6 +176,13 @@ def balanced_state_matrix(omega: np.ndarray, modal_damping: np.ndarray) -> np.nd
 
 def damped_poles(omega: np.ndarray, modal_damping: np.ndarray) -> tuple[np.ndarray, np.ndarray, bool]:
     """Eigenvalues and eigenvectors of :func:`balanced_state_matrix`, stacks (B, n) and (B, n, n).
+
+    Parameters
+    ----------
+    omega : numpy.ndarray
+        Undamped natural angular frequencies (B, n) [rad/s].
+    modal_damping : numpy.ndarray
+        ``C̃ = Φᵀ C Φ`` (B, n, n) [1/s].
 
     Returns
     -------
@@ -212,20 +255,27 @@ def pair_poles(lam: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, 
 def damping_ratios(s: np.ndarray, partner: np.ndarray, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Damped angular frequencies ``|Im s|`` [rad/s] and damping ratios [-] of paired poles (B, n).
 
-    Parameters
-    ----------
-    s : ndarray
-        Paired poles (B, n) [rad/s].
-    partner : ndarray
-        The real partner pole of an overdamped mode, NaN otherwise (B, n) [rad/s].
-    omega : ndarray
-        Undamped angular frequencies of the same modes (B, n) [rad/s].
-
     ``ζ = -Re s/|s|``; for an overdamped mode ``ζ = -(s₁ + s₂)/(2√(s₁s₂))``; NaN for a rigid
     body: its pole is small against the largest pole AND its undamped frequency is rounding
     against the highest (eigh resolves ω² to ~eps ω_max², so rigid modes come out below
     ~1e-8 ω_max) — with the first test alone, a fine mesh's overdamped element modes
     (|s| up to ~1e10) would make every low mode look rigid.
+
+    Parameters
+    ----------
+    s : numpy.ndarray
+        Paired poles (B, n) [rad/s].
+    partner : numpy.ndarray
+        The real partner pole of an overdamped mode, NaN otherwise (B, n) [rad/s].
+    omega : numpy.ndarray
+        Undamped angular frequencies of the same modes (B, n) [rad/s].
+
+    Returns
+    -------
+    omega_d : numpy.ndarray
+        Damped angular frequencies ``|Im s|`` (B, n) [rad/s].
+    zeta : numpy.ndarray
+        Damping ratios (B, n) [-]; NaN for a rigid body.
     """
     mag = np.abs(s)
     with np.errstate(invalid="ignore", divide="ignore"):

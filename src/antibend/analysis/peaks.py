@@ -311,15 +311,15 @@ def carbody_bending_peak(system: System, mode: str | int = "carbody bending") ->
     Parameters
     ----------
     system : System
-        The assembled model.
+        A carbody–bars model (:func:`antibend.model.arrangements.build_system`), normally
+        with damping.
     mode : str or int
         A mode label or character name (``"carbody bending"``) or a mode index.
 
-    Parameters
-    ----------
-    system : System
-        A carbody–bars model (:func:`antibend.model.arrangements.build_system`) with
-        damping.
+    Returns
+    -------
+    Peak
+        Frequency [Hz] and magnitude of the peak of the carbody-centre FRF.
 
     Raises
     ------

@@ -60,7 +60,13 @@ SPEEDS_KMH = tuple(range(80, 201, 10))
 
 
 def model_choice(design: Design) -> ModelChoice:
-    """The beam model of ``design``: its fidelity, with its modes (``modal``) or elements (``fe``)."""
+    """The beam model of ``design``: its fidelity, with its modes (``modal``) or elements (``fe``).
+
+    Parameters
+    ----------
+    design : Design
+        The page's design.
+    """
     return ModelChoice(
         design.fidelity,
         design.modes if design.fidelity == "modal" else 1,
@@ -69,7 +75,15 @@ def model_choice(design: Design) -> ModelChoice:
 
 
 def view_system(design: Design, bars: str | None = None) -> System:
-    """The carbody – bars system the page draws: reduced (Craig–Bampton) at ``fe``."""
+    """The carbody – bars system the page draws: reduced (Craig–Bampton) at ``fe``.
+
+    Parameters
+    ----------
+    design : Design
+        The page's design.
+    bars : str, optional
+        Bars variant (default that of ``design``).
+    """
     system = model_choice(design).build(design.vehicle, bars or design.bars)
     return reduce_system(system) if design.fidelity == "fe" else system
 
@@ -109,6 +123,11 @@ def mode_table(modes):
 
     The character and the mixed flag are the modes' own (:mod:`antibend.analysis.character`:
     a mode is mixed when no character holds more than half of its kinetic energy).
+
+    Parameters
+    ----------
+    modes : Modes
+        The modes of :func:`~antibend.analysis.modes.natural_modes`.
     """
     import pandas as pd
 
@@ -144,7 +163,15 @@ def _reference_key(design: Design, bars: str) -> tuple:
 
 
 def reference_curve(design: Design, bars: str) -> np.ndarray:
-    """``|H|`` at the carbody centre of ``design`` with the bars ``"none"`` or ``"spring"`` [m/m]."""
+    """``|H|`` at the carbody centre of ``design`` with the bars ``"none"`` or ``"spring"`` [m/m].
+
+    Parameters
+    ----------
+    design : Design
+        The page's design.
+    bars : str
+        ``"none"`` or ``"spring"``.
+    """
     key = _reference_key(design, bars)
     if key not in _REFERENCES:
         frf = frequency_response(
@@ -157,7 +184,13 @@ def reference_curve(design: Design, bars: str) -> np.ndarray:
 
 
 def response_view(design: Design) -> ResponseView:
-    """FRFs and modes of ``design`` (see :class:`ResponseView`)."""
+    """FRFs and modes of ``design`` (see :class:`ResponseView`).
+
+    Parameters
+    ----------
+    design : Design
+        The page's design.
+    """
     start = time.perf_counter()
     system = view_system(design)
     modes = natural_modes(system)
@@ -225,6 +258,13 @@ def bending_continuation(design: Design, values=None) -> Continuation:
 
 def comfort_curve(design: Design, speeds_kmh=SPEEDS_KMH):
     """``a_w`` [m/s²] against speed at the carbody centre and above each bogie, full vehicle.
+
+    Parameters
+    ----------
+    design : Design
+        The page's design.
+    speeds_kmh : sequence of float
+        Running speeds [km/h] (default 80 to 200 in steps of 10).
 
     Returns
     -------

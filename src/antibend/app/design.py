@@ -128,7 +128,13 @@ class Design:
             raise unknown_key(self.slider, parameter_keys(), "slider")
 
     def value(self, key: str):
-        """The value of parameter ``key`` [its SI unit] (None if unset)."""
+        """The value of parameter ``key`` [its SI unit] (None if unset).
+
+        Parameters
+        ----------
+        key : str
+            Dotted parameter key, e.g. ``"bars.length"``.
+        """
         return parameter_value(self.vehicle, key)
 
     def label(self) -> str:
@@ -137,13 +143,27 @@ class Design:
 
 
 def parameter_value(vehicle: Vehicle, key: str):
-    """The value of the dotted parameter ``key`` of ``vehicle`` (None if unset)."""
+    """The value of the dotted parameter ``key`` of ``vehicle`` (None if unset).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle.
+    key : str
+        Dotted parameter key, ``section.name``.
+    """
     section, name = key.split(".", 1)
     return getattr(getattr(vehicle, section), name)
 
 
 def field_text(value) -> str:
-    """The text of a value in a field or a URL: shortest round-tripping float, ``inf``, or ``unset``."""
+    """The text of a value in a field or a URL: shortest round-tripping float, ``inf``, or ``unset``.
+
+    Parameters
+    ----------
+    value : float or None
+        The parameter's value (None: unset).
+    """
     if value is None:
         return "unset"
     if math.isinf(value):
@@ -153,6 +173,15 @@ def field_text(value) -> str:
 
 def with_field(vehicle: Vehicle, key: str, text: str) -> Vehicle:
     """``vehicle`` with ``key`` set from a field's ``text``, read as ``--set KEY=TEXT`` is.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The current vehicle.
+    key : str
+        Dotted parameter key.
+    text : str
+        The field's text.
 
     Raises
     ------
@@ -164,7 +193,13 @@ def with_field(vehicle: Vehicle, key: str, text: str) -> Vehicle:
 
 
 def design_query(design: Design) -> dict[str, str]:
-    """The URL query of ``design``: what differs from its preset and from the default choices."""
+    """The URL query of ``design``: what differs from its preset and from the default choices.
+
+    Parameters
+    ----------
+    design : Design
+        The page's design.
+    """
     base = get_preset(design.preset)
     query = {} if design.preset == "apostol-mazilu-dumitriu" else {"preset": design.preset}
     for name in (*CHOICES, "slider", *_SIZES):
@@ -227,7 +262,15 @@ def design_from_query(query: Mapping, base: Design | None = None) -> Design:
 
 
 def slider_position(vehicle: Vehicle, key: str) -> float:
-    """The value of ``key`` the slider shows: its value, or for an unset key the one the model derives."""
+    """The value of ``key`` the slider shows: its value, or for an unset key the one the model derives.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The current vehicle.
+    key : str
+        Dotted parameter key.
+    """
     value = parameter_value(vehicle, key)
     if value is not None:
         return float(value)
@@ -242,6 +285,15 @@ def slider_values(vehicle: Vehicle, key: str, n: int = 25) -> np.ndarray:
     offers ``inf`` (rigid fastening).  An unset key starts from the value the model
     derives for it; values that make an invalid design (bars longer than the carbody, …)
     are left out; the current value is always included.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The current vehicle.
+    key : str
+        Dotted parameter key.
+    n : int
+        Points of the scale before the invalid designs are left out.
     """
     info = parameter_keys()[key]
     current = slider_position(vehicle, key)

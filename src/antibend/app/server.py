@@ -24,7 +24,15 @@ WORKERS = 3
 
 
 def page_factory(base: Design, executor):
-    """The function the server calls for each new browser session (restores a design from its URL)."""
+    """The function the server calls for each new browser session (restores a design from its URL).
+
+    Parameters
+    ----------
+    base : Design
+        The design the server was started with.
+    executor : concurrent.futures.Executor
+        Worker threads shared by the sessions.
+    """
 
     def page():
         pn.config.inline = True
@@ -35,7 +43,20 @@ def page_factory(base: Design, executor):
 
 
 def check_port(address: str, port: int) -> None:
-    """Raise OSError if ``address:port`` cannot be listened on (before the server binds it)."""
+    """Raise OSError if ``address:port`` cannot be listened on (before the server binds it).
+
+    Parameters
+    ----------
+    address : str
+        Host address to bind.
+    port : int
+        TCP port.
+
+    Raises
+    ------
+    OSError
+        If the address and port cannot be bound.
+    """
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
         probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         probe.bind((address, port))

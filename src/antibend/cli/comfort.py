@@ -14,7 +14,7 @@ from antibend.model.arrangements import BARS_VARIANTS
 from antibend.output.files import atomic_write, staged_folder
 from antibend.parameters import ParameterError, check_memory
 
-from .common import Number, Whole, check_outputs, cli, fidelity_options, parameter_options
+from .common import Number, Whole, as_option, check_outputs, cli, fidelity_options, parameter_options
 
 __all__ = ["comfort", "parse_speeds"]
 
@@ -64,14 +64,6 @@ def parse_speeds(text: str) -> list[float]:
     return [float(v) for v in speeds]
 
 
-def _as_flag(flag: str, function, *args):
-    """``function(*args)``, its :class:`ParameterError` naming the command-line ``flag`` instead."""
-    try:
-        return function(*args)
-    except ParameterError as err:
-        raise ParameterError(flag, err.value, err.allowed) from None
-
-
 def _progress(total: int, desc: str):
     try:
         from tqdm import tqdm
@@ -118,8 +110,8 @@ def comfort(vehicle, model, speeds, track, bars_variants, weighting, time_domain
     from antibend.ride.track import get_track
 
     speeds_kmh = parse_speeds(speeds)
-    spectrum = _as_flag("--track", get_track, track)
-    weight = _as_flag("--weighting", get_weighting, weighting)
+    spectrum = as_option("--track", get_track, track)
+    weight = as_option("--weighting", get_weighting, weighting)
     if weight.name == "wd":
         raise ParameterError("--weighting", weighting, "must be a vertical weighting: wb-en12299 or wb-iso")
     if time_domain and duration < 10:

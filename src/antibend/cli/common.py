@@ -13,13 +13,14 @@ import click
 
 from antibend.model.arrangements import BARS_VARIANTS, FIDELITIES, MAX_MODES, ModelChoice, check_model_size
 from antibend.output.files import check_distinct_outputs, check_output_file, check_output_folder
-from antibend.parameters import Vehicle, check_integer, check_number
+from antibend.parameters import ParameterError, Vehicle, check_integer, check_number
 from antibend.parameters.config import apply_overrides, load_vehicle
 from antibend.parameters.presets import PRESETS, get_preset
 
 __all__ = [
     "Number",
     "Whole",
+    "as_option",
     "bars_option",
     "check_outputs",
     "cli",
@@ -30,7 +31,18 @@ __all__ = [
 
 
 def option_name(param) -> str:
-    """The flag of a click parameter as the user types it (``--f-max``), for error messages."""
+    """The flag of a click parameter as the user types it (``--f-max``), for error messages.
+
+    Parameters
+    ----------
+    param : click.Parameter or None
+        The parameter; its longest flag is the name (its ``name``, or ``"value"``, without flags).
+
+    Returns
+    -------
+    str
+        The flag.
+    """
     opts = getattr(param, "opts", None) or [getattr(param, "name", "value")]
     return max(opts, key=len)
 
@@ -41,7 +53,9 @@ class Number(click.ParamType):
     Parameters
     ----------
     low, high : float, optional
-        Inclusive bounds (``low_open``: ``low < x``).
+        Inclusive bounds, in ``unit`` (``low_open``: ``low < x``); None: unbounded.
+    low_open : bool
+        Exclude ``low`` itself (``low < x``).
     unit : str
         Unit shown in the error.
     """
@@ -52,6 +66,22 @@ class Number(click.ParamType):
         self.low, self.high, self.low_open, self.unit = low, high, low_open, unit
 
     def convert(self, value, param, ctx):
+        """The option's value as a float, checked by :func:`antibend.parameters.check_number`.
+
+        Parameters
+        ----------
+        value : object
+            The option's value: text from the command line, or a default already converted.
+        param : click.Parameter or None
+            The option, whose flag names the error.
+        ctx : click.Context or None
+            The click context (unused).
+
+        Returns
+        -------
+        float
+            The checked value.
+        """
         if isinstance(value, float):
             text = value
         else:
@@ -65,7 +95,15 @@ class Number(click.ParamType):
 
 
 class Whole(click.ParamType):
-    """A whole-number option (``1e6`` accepted as 1000000) in ``[low, high]``."""
+    """A whole-number option (``1e6`` accepted as 1000000) in ``[low, high]``.
+
+    Parameters
+    ----------
+    low : int, optional
+        Least allowed value (inclusive); None: unbounded below.
+    high : int, optional
+        Greatest allowed value (inclusive); None: unbounded above.
+    """
 
     name = "integer"
 
@@ -73,6 +111,22 @@ class Whole(click.ParamType):
         self.low, self.high = low, high
 
     def convert(self, value, param, ctx):
+        """The option's value as an int, checked by :func:`antibend.parameters.check_integer`.
+
+        Parameters
+        ----------
+        value : object
+            The option's value: text from the command line, or a default already converted.
+        param : click.Parameter or None
+            The option, whose flag names the error.
+        ctx : click.Context or None
+            The click context (unused).
+
+        Returns
+        -------
+        int
+            The checked value.
+        """
         if not isinstance(value, int):
             text = str(value).strip()
             try:
@@ -205,3 +259,28 @@ def fidelity_options(func):
         return func(*args, model=model, **kwargs)
 
     return wrapper
+
+
+def as_option(flag: str, function, *args):
+    """``function(*args)``, its :class:`~antibend.parameters.ParameterError` naming the command-line ``flag``.
+
+    Library functions name their own arguments (e.g. ``name`` of
+    :func:`antibend.ride.track.get_track`); the command line names its options.  The
+    positional arguments after ``function`` are passed to it.
+
+    Parameters
+    ----------
+    flag : str
+        The option to name, e.g. ``"--track"``.
+    function : callable
+        The library function.
+
+    Returns
+    -------
+    object
+        What ``function`` returns.
+    """
+    try:
+        return function(*args)
+    except ParameterError as err:
+        raise ParameterError(flag, err.value, err.allowed) from None

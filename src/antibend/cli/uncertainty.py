@@ -12,7 +12,7 @@ from antibend.output.files import check_output_folder, staged_folder
 from antibend.parameters import ParameterError, require
 
 from .comfort import parse_speeds
-from .common import bars_option, cli, fidelity_options, parameter_options
+from .common import as_option, bars_option, cli, fidelity_options, parameter_options
 
 __all__ = ["uncertainty"]
 
@@ -129,11 +129,11 @@ def uncertainty(
     if "comfort" in outputs:
         if track is None or speeds is None:
             raise ParameterError("--track", track, "--output comfort needs --track NAME and --speeds LIST")
-        get_track(track)
+        as_option("--track", get_track, track)
         speeds_kmh = parse_speeds(speeds)
     elif track is not None or speeds is not None:
         raise ParameterError("--track", track, "--track and --speeds set comfort, which is not among --output")
-    weight = get_weighting(weighting)
+    weight = as_option("--weighting", get_weighting, weighting)
     if weight.name == "wd":
         raise ParameterError("--weighting", weighting, "must be a vertical weighting: wb-en12299 or wb-iso")
     if scheduler is not None:

@@ -30,7 +30,13 @@ N_LEAST_VIOLATING = 5
 
 
 def non_dominated(objectives: np.ndarray) -> np.ndarray:
-    """Indices of the non-dominated rows of ``objectives`` (all minimised), first of duplicates."""
+    """Indices of the non-dominated rows of ``objectives`` (all minimised), first of duplicates.
+
+    Parameters
+    ----------
+    objectives : array_like
+        Objective values (n, n_objectives), all minimised.
+    """
     f = np.asarray(objectives, float)
     _, first = np.unique(f, axis=0, return_index=True)
     f_u = f[first]
@@ -99,7 +105,13 @@ class DesignRun:
         return frame.reset_index(drop=True)
 
     def vehicle(self, i: int):
-        """The complete vehicle of history design ``i``."""
+        """The complete vehicle of history design ``i``.
+
+        Parameters
+        ----------
+        i : int
+            Index of the design in ``history``.
+        """
         return self.problem.vehicle_of([self.history.values[k][i] for k in self.problem.keys])
 
 
@@ -229,5 +241,11 @@ def optimise(
 
 
 def objective_columns(problem: DesignProblem) -> list[str]:
-    """Output columns of the problem's objectives."""
+    """Output columns of the problem's objectives.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        The design problem.
+    """
     return [OBJECTIVES[o][0] for o in problem.objectives]

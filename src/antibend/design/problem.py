@@ -89,7 +89,20 @@ class DesignVariable:
 
 
 def parse_vary(text: str, option: str = "--vary") -> DesignVariable:
-    """Parse ``KEY=LOW:HIGH`` (a known key, finite ``LOW < HIGH``)."""
+    """Parse ``KEY=LOW:HIGH`` (a known key, finite ``LOW < HIGH``).
+
+    Parameters
+    ----------
+    text : str
+        ``KEY=LOW:HIGH``.
+    option : str
+        Option named in the error messages.
+
+    Raises
+    ------
+    ParameterError
+        If ``text`` is malformed, the key unknown or the bounds invalid.
+    """
     form = "must be KEY=LOW:HIGH, e.g. bars.length=4:9"
     if "=" not in text:
         raise ParameterError(option, text, form)
@@ -113,7 +126,20 @@ def parse_vary(text: str, option: str = "--vary") -> DesignVariable:
 
 
 def parse_speeds(text: str, option: str = "--speeds") -> np.ndarray:
-    """``V1,V2,...`` or ``START:STOP:N`` (N ≥ 1 equally spaced, both ends included) [km/h]."""
+    """``V1,V2,...`` or ``START:STOP:N`` (N ≥ 1 equally spaced, both ends included) [km/h].
+
+    Parameters
+    ----------
+    text : str
+        ``V1,V2,...`` or ``START:STOP:N`` [km/h].
+    option : str
+        Option named in the error messages.
+
+    Raises
+    ------
+    ParameterError
+        If ``text`` is malformed or a speed is not positive and finite.
+    """
     n = None
     try:
         if ":" in text:
@@ -197,6 +223,9 @@ class DesignProblem:
         ``spring`` or ``beam``.
     model : ModelChoice
         Beam model (default: converged FE, through the reduced model).
+    frequency_hz : numpy.ndarray
+        Integration grid of the comfort objective [Hz] (default
+        :func:`~antibend.ride.batched.comfort_frequencies`).
     """
 
     vehicle: Vehicle
@@ -225,8 +254,11 @@ class DesignProblem:
             raise ParameterError("--objective", ",".join(self.objectives), "each objective once")
         if not 2 <= len(self.objectives) <= 3:
             raise ParameterError("--objective", ",".join(self.objectives), "NSGA-II here needs two or three objectives")
-        get_track(self.track)
-        get_weighting(self.weighting)
+        for flag, get, name in (("--track", get_track, self.track), ("--weighting", get_weighting, self.weighting)):
+            try:  # the problem names its fields by their command-line options, as the checks above
+                get(name)
+            except ParameterError as err:
+                raise ParameterError(flag, err.value, err.allowed) from None
         check_choice("--position", self.position, (*POSITIONS, "worst"))
         check_choice("--bars", self.bars, ("spring", "beam"))
         if not (math.isfinite(self.min_bending_hz) and self.min_bending_hz >= 0):
@@ -286,7 +318,13 @@ class DesignProblem:
         return tuple(names)
 
     def on_lattice(self, x: np.ndarray) -> np.ndarray:
-        """``x`` (n, n_var) with the shape-changing keys rounded to their lattice."""
+        """``x`` (n, n_var) with the shape-changing keys rounded to their lattice.
+
+        Parameters
+        ----------
+        x : numpy.ndarray
+            Designs (n, n_var), one column per variable [units of the keys].
+        """
         x = np.array(x, dtype=float, copy=True)
         for i, v in enumerate(self.variables):
             if v.step is not None:
@@ -302,7 +340,15 @@ class DesignProblem:
         return np.full(n, getattr(getattr(self.vehicle, section), name), dtype=float)
 
     def geometry_margin(self, values: dict, n: int) -> np.ndarray:
-        """``min(l_2, l_c - l_1)`` of every design [m] (supports on the carbody when ≥ 0)."""
+        """``min(l_2, l_c - l_1)`` of every design [m] (supports on the carbody when ≥ 0).
+
+        Parameters
+        ----------
+        values : dict of str to numpy.ndarray
+            Values per key (n,) [units of the keys]; other keys from the base vehicle.
+        n : int
+            Number of designs.
+        """
         lc = self._array(values, "carbody.length", n)
         length = self._array(values, "bars.length", n)
         if "bars.centre_position" in values:
@@ -313,7 +359,15 @@ class DesignProblem:
         return np.minimum(centre - length / 2, lc - (centre + length / 2))
 
     def bars_mass(self, values: dict, n: int) -> np.ndarray:
-        """Mass of the two bars ``2 rho_s (pi d²/4) l`` [kg] of every design."""
+        """Mass of the two bars ``2 rho_s (pi d²/4) l`` [kg] of every design.
+
+        Parameters
+        ----------
+        values : dict of str to numpy.ndarray
+            Values per key (n,) [units of the keys]; other keys from the base vehicle.
+        n : int
+            Number of designs.
+        """
         if self.bars == "none":
             return np.zeros(n)
         d = self._array(values, "bars.diameter", n)
@@ -326,6 +380,17 @@ class DesignProblem:
 
         ``extra`` gives further keys, one value per design (``{key: (n,) array}``), e.g. the
         uncertain parameters of :class:`~antibend.design.robust.RobustDesignProblem`.
+
+        Parameters
+        ----------
+        x : array_like
+            Designs (n, n_var) [units of the keys].
+        scheduler : str, optional
+            Address of a dask.distributed scheduler.
+        workers : int, optional
+            Local threads (default one per core).
+        extra : dict of str to numpy.ndarray, optional
+            Further keys, one value per design [units of the keys].
         """
         x = np.atleast_2d(np.asarray(x, dtype=float))
         n = len(x)
@@ -402,7 +467,13 @@ class DesignProblem:
         return DesignEvaluation(values, cols, obj, margins, a_w)
 
     def vehicle_of(self, design) -> Vehicle:
-        """The complete vehicle of one design (a row of ``x``)."""
+        """The complete vehicle of one design (a row of ``x``).
+
+        Parameters
+        ----------
+        design : sequence of float
+            Values of the variables, in the order of ``keys`` [units of the keys].
+        """
         values = {k: float(v) for k, v in zip(self.keys, design)}
         return update_vehicle(self.vehicle, values)
 

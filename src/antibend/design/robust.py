@@ -48,7 +48,16 @@ class RobustDesignProblem(DesignProblem):
     percentile : float
         Percentile of the comfort objective over the draws [%].
 
-    Other parameters as :class:`DesignProblem`.
+    Other Parameters
+    ----------------
+    vehicle, variables, objectives, track, speeds_kmh, position, weighting : object
+        As :class:`DesignProblem` (``speeds_kmh`` [km/h]).
+    min_bending_hz : float
+        Lowest carbody bending frequency allowed [Hz] (0: no constraint).
+    octave_rule, bars, model : object
+        As :class:`DesignProblem`.
+    frequency_hz : numpy.ndarray
+        Integration grid of the comfort objective [Hz].
     """
 
     distributions: tuple = ()
@@ -85,8 +94,20 @@ class RobustDesignProblem(DesignProblem):
         self.draws = transform(list(self.distributions), unit)
 
     def evaluate(self, x, *, scheduler: str | None = None, workers: int | None = None) -> DesignEvaluation:
-        """The nominal evaluation of ``x``, with the comfort objective replaced by its percentile
-        over the draws (column :data:`ROBUST_COLUMN`); ``n × samples`` designs in one batch."""
+        """The nominal evaluation of ``x``, with its comfort objective replaced by a percentile.
+
+        The percentile is over the draws (column :data:`ROBUST_COLUMN`); ``n × samples``
+        designs in one batch.
+
+        Parameters
+        ----------
+        x : array_like
+            Designs (n, n_var) [units of the keys].
+        scheduler : str, optional
+            Address of a dask.distributed scheduler.
+        workers : int, optional
+            Local threads (default one per core).
+        """
         x = np.atleast_2d(np.asarray(x, dtype=float))
         n, m = len(x), int(self.samples)
         nominal = super().evaluate(x, scheduler=scheduler, workers=workers)

@@ -131,6 +131,22 @@ def model_bytes(fidelity: str, modes: int, elements: int | None, bars: str = "be
     The model has ``n`` coordinates (``2 (elements + 1)`` per meshed beam, ``modes + 2``
     per modal beam); its damped modes come from a dense complex state matrix of order
     ``2 n`` (16 bytes an entry), of which the solvers hold about ten copies.
+
+    Parameters
+    ----------
+    fidelity : str
+        Beam model, one of :data:`FIDELITIES`.
+    modes : int
+        Bending modes per beam at ``fidelity="modal"`` [-].
+    elements : int or None
+        Carbody elements at ``fidelity="fe"`` (None: :data:`DEFAULT_ELEMENTS`) [-].
+    bars : str
+        Bars variant, one of :data:`BARS_VARIANTS` (``"none"``: the carbody alone).
+
+    Returns
+    -------
+    int
+        The estimate [bytes] (a Python int, exact however large).
     """
     beams = 1 if bars == "none" else 2
     if fidelity == "fe":
@@ -144,6 +160,31 @@ def check_model_size(fidelity: str, modes, elements, bars: str = "beam", keys=("
     """``(modes, elements)`` checked: whole numbers in range, and a model that fits in memory.
 
     ``keys`` are the names of the two arguments in errors (library arguments or CLI options).
+    The memory is checked only at ``fidelity="fe"``.
+
+    Parameters
+    ----------
+    fidelity : str
+        Beam model, one of :data:`FIDELITIES`.
+    modes : int
+        Bending modes per beam, from 1 to :data:`MAX_MODES` (numpy integers too) [-].
+    elements : int or None
+        Carbody elements, at least 2 (None: :data:`DEFAULT_ELEMENTS`) [-].
+    bars : str
+        Bars variant, one of :data:`BARS_VARIANTS`.
+    keys : tuple of str
+        Names of ``modes`` and ``elements`` in the errors.
+
+    Returns
+    -------
+    tuple
+        ``(modes, elements)`` as ints (``elements`` None if given None).
+
+    Raises
+    ------
+    ParameterError
+        A number out of range, or (:class:`~antibend.parameters.resources.ResourceLimit`) a
+        finite-element model larger than the memory limit.
     """
     modes = check_integer(keys[0], modes, low=1, high=MAX_MODES)
     if elements is not None:

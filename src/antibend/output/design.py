@@ -26,7 +26,17 @@ def _axes_columns(run: DesignRun) -> tuple[str, str]:
 
 
 def pareto_figure(run: DesignRun, reference: dict, no_bars: dict):
-    """The front (two of its objectives), every evaluated design, the reference bars and no bars."""
+    """The front (two of its objectives), every evaluated design, the reference bars and no bars.
+
+    Parameters
+    ----------
+    run : DesignRun
+        The optimisation run.
+    reference : dict
+        Columns of the base vehicle's bars (:meth:`DesignProblem.reference`).
+    no_bars : dict
+        Columns of the vehicle without bars (:meth:`DesignProblem.no_bars`).
+    """
     from matplotlib.figure import Figure
 
     x, y = _axes_columns(run)
@@ -62,8 +72,19 @@ def _table(header, rows) -> str:
 
 
 def design_report(run: DesignRun, reference: dict, no_bars: dict) -> str:
-    """``report.md``: problem, settings, the knee design and comfort against speed for it,
-    the reference bars and no bars."""
+    """``report.md``: problem, settings, the knee design and comfort against speed for it.
+
+    Comfort is also given for the reference bars and no bars.
+
+    Parameters
+    ----------
+    run : DesignRun
+        The optimisation run.
+    reference : dict
+        Columns of the base vehicle's bars (:meth:`DesignProblem.reference`).
+    no_bars : dict
+        Columns of the vehicle without bars (:meth:`DesignProblem.no_bars`).
+    """
     p = run.problem
     d = p.describe()
     cols = run.history.columns
@@ -147,7 +168,24 @@ def design_report(run: DesignRun, reference: dict, no_bars: dict) -> str:
 
 
 def write_design_outputs(run: DesignRun, reference: dict, no_bars: dict, folder) -> list[Path]:
-    """Write ``pareto.csv``, ``designs/NNN.toml``, ``pareto.png``, ``history.csv``, ``report.md`` into ``folder``."""
+    """Write ``pareto.csv``, ``designs/NNN.toml``, ``pareto.png``, ``history.csv``, ``report.md`` into ``folder``.
+
+    Parameters
+    ----------
+    run : DesignRun
+        The optimisation run.
+    reference : dict
+        Columns of the base vehicle's bars (:meth:`DesignProblem.reference`).
+    no_bars : dict
+        Columns of the vehicle without bars (:meth:`DesignProblem.no_bars`).
+    folder : str or pathlib.Path
+        Output folder (its ``designs`` subfolder is created).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
     from antibend.output.plots import save_png
 
     folder = Path(folder)

@@ -40,7 +40,17 @@ TMP_PREFIX = ".antibend-tmp-"
 
 
 class OutputError(ParameterError):
-    """An output could not be written (full disk, file-size limit, …); nothing was changed."""
+    """An output could not be written (full disk, file-size limit, …); nothing was changed.
+
+    Parameters
+    ----------
+    key : str
+        The option or argument that names the output (e.g. ``"--out"``).
+    value : str
+        The output path.
+    allowed : str
+        What went wrong, e.g. the operating system's reason.
+    """
 
 
 def _mode_read_only(path: Path) -> bool:

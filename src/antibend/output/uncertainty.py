@@ -27,7 +27,13 @@ def _label(result: UncertaintyResult, name: str) -> str:
 
 
 def histogram_figure(result: UncertaintyResult):
-    """One histogram per output, the deterministic (nominal) value marked by a vertical line."""
+    """One histogram per output, the deterministic (nominal) value marked by a vertical line.
+
+    Parameters
+    ----------
+    result : UncertaintyResult
+        The propagation's samples.
+    """
     from matplotlib.figure import Figure as MplFigure
 
     names = list(result.outputs)
@@ -53,7 +59,13 @@ def histogram_figure(result: UncertaintyResult):
 
 
 def sobol_figure(sobol):
-    """Bar chart of S1 and ST (with their confidence intervals) per input, one panel per output."""
+    """Bar chart of S1 and ST (with their confidence intervals) per input, one panel per output.
+
+    Parameters
+    ----------
+    sobol : pandas.DataFrame
+        The indices of :meth:`UncertaintyResult.sobol`.
+    """
     from matplotlib.figure import Figure as MplFigure
 
     outputs = list(dict.fromkeys(sobol.output))
@@ -73,7 +85,21 @@ def sobol_figure(sobol):
 
 
 def report_markdown(result: UncertaintyResult, summary, sobol=None, convergence=None, messages=()) -> str:
-    """``report.md``: what produced the run (vehicle, model, track, weighting, distributions, seed) and what it found."""
+    """``report.md``: what produced the run (vehicle, model, track, weighting, distributions, seed) and what it found.
+
+    Parameters
+    ----------
+    result : UncertaintyResult
+        The propagation's samples.
+    summary : pandas.DataFrame
+        :meth:`UncertaintyResult.summary` of ``result``.
+    sobol : pandas.DataFrame, optional
+        The indices of :meth:`UncertaintyResult.sobol`.
+    convergence : pandas.DataFrame, optional
+        The indices of :meth:`UncertaintyResult.convergence`.
+    messages : sequence of str
+        Warnings to list in the report.
+    """
     lines = ["# Uncertainty propagation", ""]
     for key, value in result.attrs.items():
         lines.append(f"* {key}: {value}")
@@ -142,8 +168,29 @@ def report_markdown(result: UncertaintyResult, summary, sobol=None, convergence=
 
 
 def write_uncertainty(result: UncertaintyResult, folder, *, sobol=None, convergence=None, messages=()) -> list[Path]:
-    """Write ``samples.nc``, ``summary.csv``, ``sobol.csv`` (Sobol' design), ``convergence.csv``,
-    ``histograms.png``, ``sobol.png`` and ``report.md`` into ``folder``; the paths written."""
+    """Write the samples, their summary and the Sobol' indices into ``folder``; the paths written.
+
+    The files are ``samples.nc``, ``summary.csv``, ``sobol.csv`` (Sobol' design),
+    ``convergence.csv``, ``histograms.png``, ``sobol.png`` and ``report.md``.
+
+    Parameters
+    ----------
+    result : UncertaintyResult
+        The propagation's samples.
+    folder : str or pathlib.Path
+        Output folder.
+    sobol : pandas.DataFrame, optional
+        The indices of :meth:`UncertaintyResult.sobol` (``sobol.csv``, ``sobol.png``).
+    convergence : pandas.DataFrame, optional
+        The indices of :meth:`UncertaintyResult.convergence` (``convergence.csv``).
+    messages : sequence of str
+        Warnings to list in the report.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
     from antibend.output.plots import save_png
 
     folder = Path(folder)
@@ -163,7 +210,16 @@ def write_uncertainty(result: UncertaintyResult, folder, *, sobol=None, converge
 
 
 def robust_fronts_figure(fronts, description: dict):
-    """Nominal and robust fronts side by side: bars' mass against a_w, nominal and 95th percentile."""
+    """Nominal and robust fronts side by side: bars' mass against a_w, nominal and 95th percentile.
+
+    Parameters
+    ----------
+    fronts : pandas.DataFrame
+        Designs of both fronts: columns ``front`` (``nominal`` or ``robust``), ``bars_mass_kg``,
+        ``comfort_aw`` and ``comfort_aw_p95``.
+    description : dict
+        What produced the fronts (its ``track`` and ``weighting`` title the figure).
+    """
     from matplotlib.figure import Figure as MplFigure
 
     mfig = MplFigure(figsize=(7.0, 4.2), layout="constrained")
@@ -184,8 +240,25 @@ def robust_fronts_figure(fronts, description: dict):
 
 
 def write_robust_fronts(fronts, description: dict, folder) -> list[Path]:
-    """``fronts.csv`` (both fronts, each design's nominal and 95th-percentile a_w), ``fronts.png``
-    and ``robust.md`` (what produced them) into ``folder``."""
+    """Write ``fronts.csv``, ``fronts.png`` and ``robust.md`` into ``folder``.
+
+    ``fronts.csv`` holds both fronts, each design's nominal and 95th-percentile a_w;
+    ``robust.md`` what produced them.
+
+    Parameters
+    ----------
+    fronts : pandas.DataFrame
+        Designs of both fronts (see :func:`robust_fronts_figure`).
+    description : dict
+        What produced the fronts, listed in ``robust.md``.
+    folder : str or pathlib.Path
+        Output folder.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
     from antibend.output.plots import save_png
 
     folder = Path(folder)

@@ -25,6 +25,18 @@ def base_preset(vehicle: Vehicle, preset: str | None = None) -> str:
 
     ``preset`` if given; else the vehicle's own name when it is a preset's (``--set`` keeps
     the preset's name); else :data:`DEFAULT_PRESET` (a parameter file may rename a vehicle).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    preset : str, optional
+        Preset name to compare with; None: found from the vehicle's name as above.
+
+    Returns
+    -------
+    str
+        The preset name.
     """
     if preset is not None:
         return preset
@@ -82,6 +94,19 @@ def vehicle_record(vehicle: Vehicle, preset: str | None = None) -> dict[str, Any
     """The vehicle for a JSON document: ``{"name", "preset", "changed": {key: [value, preset value]}}``.
 
     Infinite values are written as the string ``"inf"`` (JSON has no infinity).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    preset : str, optional
+        Preset name to compare with (default: :func:`base_preset`).
+
+    Returns
+    -------
+    dict
+        ``name`` (the vehicle's), ``preset`` (the preset compared with) and ``changed``
+        (``section.field`` → ``[value, preset value]``, see :func:`vehicle_changes`).
     """
     return {
         "name": vehicle.name,
@@ -92,6 +117,19 @@ def vehicle_record(vehicle: Vehicle, preset: str | None = None) -> dict[str, Any
 
 def vehicle_summary(vehicle: Vehicle, preset: str | None = None) -> str:
     """One line naming the vehicle and, if any, what it changes against its preset.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    preset : str, optional
+        Preset name to compare with (default: :func:`base_preset`).
+
+    Returns
+    -------
+    str
+        The vehicle's name (and its preset's, if different), then each changed key
+        with its value and the preset's.
 
     Examples
     --------

@@ -26,11 +26,32 @@ _FALLBACK = 4 * 2**30
 
 
 class ResourceLimit(ParameterError):
-    """An option asks for more memory than the limit (see :func:`check_memory`)."""
+    """An option asks for more memory than the limit (see :func:`check_memory`).
+
+    Parameters
+    ----------
+    key : str
+        The CLI option or library argument that sets the size.
+    value : object
+        Its value.
+    allowed : str
+        What the memory would be and the limit it exceeds.
+    """
 
 
 def format_bytes(n: float) -> str:
-    """``n`` bytes in binary units, e.g. ``'447 GiB'``."""
+    """``n`` bytes in binary units, e.g. ``'447 GiB'``.
+
+    Parameters
+    ----------
+    n : int or float
+        A size [bytes] (a Python int too large for a float gives ``inf``).
+
+    Returns
+    -------
+    str
+        The size to three significant digits, in B, KiB, MiB, GiB, TiB or PiB.
+    """
     try:
         n = float(n)
     except OverflowError:  # an int with hundreds of digits

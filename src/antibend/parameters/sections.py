@@ -188,6 +188,30 @@ def check_number(
 
     Bools, text, None, nan and (unless ``allow_inf``) infinities are refused; numpy
     scalars are accepted.  ``low``/``high`` are inclusive unless ``low_open``/``high_open``.
+
+    Parameters
+    ----------
+    key : str
+        Name of the argument (for the error message).
+    value : object
+        The value given.
+    low : float, optional
+        Lower bound, in the unit of ``value``; None: unbounded below.
+    high : float, optional
+        Upper bound, in the unit of ``value``; None: unbounded above.
+    low_open : bool
+        Exclude ``low`` itself (``low < x``).
+    high_open : bool
+        Exclude ``high`` itself (``x < high``).
+    unit : str
+        Unit, for the message (e.g. ``"m/s"``).
+    allow_inf : bool
+        Accept infinities (``+inf`` even above ``high``).
+
+    Returns
+    -------
+    float
+        The checked value.
     """
     span = _range_text(low, high, low_open, high_open, allow_inf) + (f" [{unit}]" if unit else "")
     if not _is_real(value):
@@ -206,7 +230,26 @@ def check_number(
 
 
 def check_integer(key: str, value, *, low: int | None = None, high: int | None = None) -> int:
-    """``value`` as an int if it is a whole number (numpy integers accepted) in ``[low, high]``."""
+    """``value`` as an int if it is a whole number (numpy integers accepted) in ``[low, high]``.
+
+    A float with a whole value (e.g. ``3.0``) is accepted; bools are refused.
+
+    Parameters
+    ----------
+    key : str
+        Name of the argument (for the error message).
+    value : object
+        The value given.
+    low : int, optional
+        Least allowed value (inclusive); None: unbounded below.
+    high : int, optional
+        Greatest allowed value (inclusive); None: unbounded above.
+
+    Returns
+    -------
+    int
+        The checked value.
+    """
     span = _range_text(low, high, False, False, False, whole=True)
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
         if _is_real(value) and math.isfinite(float(value)) and float(value).is_integer():
@@ -220,12 +263,38 @@ def check_integer(key: str, value, *, low: int | None = None, high: int | None =
 
 
 def check_seed(key: str, value) -> int:
-    """A seed for :func:`numpy.random.default_rng`: a whole number from 0 to 2**63 - 1."""
+    """A seed for :func:`numpy.random.default_rng`: a whole number from 0 to 2**63 - 1.
+
+    Parameters
+    ----------
+    key : str
+        Name of the argument (for the error message).
+    value : object
+        The value given.
+
+    Returns
+    -------
+    int
+        The checked seed.
+    """
     return check_integer(key, value, low=0, high=2**63 - 1)
 
 
 def check_flag(key: str, value) -> bool:
-    """A bool (numpy bools accepted); ParameterError for anything else (e.g. the text ``"no"``)."""
+    """A bool (numpy bools accepted); ParameterError for anything else (e.g. the text ``"no"``).
+
+    Parameters
+    ----------
+    key : str
+        Name of the argument (for the error message).
+    value : object
+        The value given.
+
+    Returns
+    -------
+    bool
+        The checked value.
+    """
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
     raise ParameterError(key, value, "must be True or False")
@@ -256,7 +325,26 @@ class _Whole(int):
 
 
 def check_array(key: str, values, *, low: float | None = None, high: float | None = None, min_size: int = 1):
-    """``values`` as a 1-D float array of finite numbers in ``[low, high]``, at least ``min_size`` of them."""
+    """``values`` as a 1-D float array of finite numbers in ``[low, high]``, at least ``min_size`` of them.
+
+    Parameters
+    ----------
+    key : str
+        Name of the argument (for the error message).
+    values : array_like
+        The values given (a scalar counts as one value).
+    low : float, optional
+        Least allowed value (inclusive), in the unit of ``values``; None: unbounded below.
+    high : float, optional
+        Greatest allowed value (inclusive), in the unit of ``values``; None: unbounded above.
+    min_size : int
+        Least number of values.
+
+    Returns
+    -------
+    numpy.ndarray
+        The checked values, 1-D, float.
+    """
     try:
         arr = np.atleast_1d(np.asarray(values, dtype=float))
     except (TypeError, ValueError, OverflowError):
@@ -281,7 +369,22 @@ def _short(values) -> str:
 
 
 def check_name(key: str, value, names) -> str:
-    """``value`` if it is one of ``names`` (text); else ParameterError with the closest name."""
+    """``value`` if it is one of ``names`` (text); else ParameterError with the closest name.
+
+    Parameters
+    ----------
+    key : str
+        Name of the argument (for the error message).
+    value : object
+        The value given.
+    names : iterable of str
+        The allowed names.
+
+    Returns
+    -------
+    str
+        The checked name.
+    """
     names = list(names)
     if isinstance(value, str) and value in names:
         return value
@@ -323,7 +426,23 @@ def _param(default, unit: str, doc: str, low: float, high: float | None, *, low_
 
 
 def check_parameter(key: str, value: Any, meta) -> float | None:
-    """``value`` checked against the range in the field metadata ``meta`` of parameter ``key``."""
+    """``value`` checked against the range in the field metadata ``meta`` of parameter ``key``.
+
+    Parameters
+    ----------
+    key : str
+        Dotted key of the parameter, ``section.field`` (for the error message).
+    value : object
+        The value given, in the parameter's unit; None only for an optional parameter.
+    meta : mapping
+        The field metadata: ``unit``, ``check`` (the range as text), ``low``, ``high``,
+        ``low_open``, ``inf`` and ``optional``.
+
+    Returns
+    -------
+    float or None
+        The checked value (None for an optional parameter left unset).
+    """
     if value is None:
         if meta["optional"]:
             return None

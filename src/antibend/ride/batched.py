@@ -63,6 +63,13 @@ def comfort_frequencies(band_hz=DEFAULT_BAND_HZ, n: int = DEFAULT_POINTS) -> np.
     the half-bandwidth of a 2 %-damped mode (the carbody bending); against the single-design
     grid crowded around every mode (:func:`antibend.ride.random_response.response_frequencies`)
     a_w agrees within 1e-3 (tested).
+
+    Parameters
+    ----------
+    band_hz : tuple of float
+        ``(f_min, f_max)`` [Hz], ``0 < f_min < f_max``.
+    n : int
+        Number of points, at least 2.
     """
     f_lo, f_hi = band_hz
     if not (0 < f_lo < f_hi and np.isfinite(f_hi)):
@@ -73,7 +80,13 @@ def comfort_frequencies(band_hz=DEFAULT_BAND_HZ, n: int = DEFAULT_POINTS) -> np.
 
 
 def trapezoid_weights(x: np.ndarray) -> np.ndarray:
-    """Weights ``w`` with ``w @ y == scipy.integrate.trapezoid(y, x)``."""
+    """Weights ``w`` with ``w @ y == scipy.integrate.trapezoid(y, x)``.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Sample points (n,).
+    """
     dx = np.diff(x)
     w = np.zeros(len(x))
     w[:-1] += dx / 2
@@ -157,7 +170,13 @@ class BatchedComfort:
     attrs: dict = field(default_factory=dict)
 
     def worst(self, position: str = "worst") -> np.ndarray:
-        """Largest a_w over the speeds at ``position`` (``worst``: over every position too) (n,) [m/s²]."""
+        """Largest a_w over the speeds at ``position`` (``worst``: over every position too) (n,) [m/s²].
+
+        Parameters
+        ----------
+        position : str
+            One of ``positions``, or ``worst``.
+        """
         check_choice("position", position, (*self.positions, "worst"))
         a = self.weighted_rms if position == "worst" else self.weighted_rms[:, :, [self.positions.index(position)]]
         return a.max(axis=(1, 2))
@@ -231,7 +250,7 @@ def batched_comfort(
     track: TrackSpectrum | str,
     speeds_kmh,
     bars: str = "beam",
-    model: ModelChoice = ModelChoice("fe"),
+    model: ModelChoice | None = None,
     weighting: Weighting | str = "wb-en12299",
     positions=("centre", "front", "rear"),
     frequency_hz=None,
@@ -253,8 +272,10 @@ def batched_comfort(
         Track irregularity (e.g. ``"ore-low"``).
     speeds_kmh : array_like
         Running speeds [km/h].
-    bars, model : str, ModelChoice
-        Bars variant and beam model (default: converged FE through the reduced model).
+    bars : str
+        Bars variant.
+    model : ModelChoice, optional
+        Beam model (default ``ModelChoice("fe")``: converged FE through the reduced model).
     weighting : Weighting or str
         Frequency weighting (default EN 12299's Wb).
     positions : sequence of str
@@ -275,8 +296,15 @@ def batched_comfort(
     -------
     BatchedComfort
     """
-    track = get_track(track) if isinstance(track, str) else track
-    w = get_weighting(weighting) if isinstance(weighting, str) else weighting
+    model = ModelChoice("fe") if model is None else model
+    try:  # name this function's own arguments, not get_track's and get_weighting's
+        track = get_track(track) if isinstance(track, str) else track
+    except ParameterError as err:
+        raise ParameterError("track", err.value, err.allowed) from None
+    try:
+        w = get_weighting(weighting) if isinstance(weighting, str) else weighting
+    except ParameterError as err:
+        raise ParameterError("weighting", err.value, err.allowed) from None
     speeds_kmh = np.atleast_1d(np.asarray(speeds_kmh, dtype=float))
     for v in speeds_kmh:
         check_positive("speeds_kmh", float(v), "km/h")

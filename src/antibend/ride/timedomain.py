@@ -231,6 +231,20 @@ def time_history_bytes(system: System, duration_s: float, sample_rate_hz: float 
     Per time step: the wheelset inputs, the profile's samples and harmonics, the
     three weighted signals of every output and the states of the recursion, all
     float64, with a factor 2 for temporaries.
+
+    Parameters
+    ----------
+    system : System
+        The full-vehicle model to be simulated (its inputs, coordinates and default outputs).
+    duration_s : float
+        Run length ``T`` [s].
+    sample_rate_hz : float
+        Sampling rate [Hz].
+
+    Returns
+    -------
+    float
+        The estimate [bytes].
     """
     n_steps = float(duration_s) * float(sample_rate_hz)
     n_out = len(default_outputs(system))

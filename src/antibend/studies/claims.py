@@ -180,7 +180,17 @@ class Comparison:
 
 @dataclass(frozen=True)
 class Part:
-    """One test of a statement: what was tested, whether it passed, and the numbers."""
+    """One test of a statement: what was tested, whether it passed, and the numbers.
+
+    Attributes
+    ----------
+    test : str
+        What was tested, in one sentence.
+    passed : bool or None
+        Whether the test passed; None when it was not judged.
+    numbers : dict
+        The numbers the test was decided on, by name.
+    """
 
     test: str
     passed: bool | None
@@ -261,7 +271,24 @@ class ReproduceResult:
         return vehicle_summary(self.vehicle)
 
     def verdict(self, identifier: str, model: str) -> Verdict:
-        """The verdict on ``identifier`` in the model of fidelity ``model``."""
+        """The verdict on ``identifier`` in the model of fidelity ``model``.
+
+        Parameters
+        ----------
+        identifier : str
+            The statement, a key of :data:`STATEMENTS` (e.g. ``"F6"``).
+        model : str
+            Fidelity of the model (e.g. ``"paper"``).
+
+        Returns
+        -------
+        Verdict
+
+        Raises
+        ------
+        KeyError
+            No verdict on that statement in that model.
+        """
         for v in self.verdicts:
             if v.identifier == identifier and v.model == model:
                 return v
@@ -338,6 +365,18 @@ def bars_between_supports_bending(system: System, modes=None) -> float:
     the mode the article calls the bars' bending; with stiff ones the bars' ends follow the
     carbody and the bars bow between their supports, a shape whose kinetic energy projects
     mostly onto the free–free *bounce* shape (the energy label then reads "bars bounce").
+
+    Parameters
+    ----------
+    system : System
+        A carbody–bars model with bars.
+    modes : Modes, optional
+        The undamped modes of ``system``; None computes them.
+
+    Returns
+    -------
+    float
+        The frequency [Hz], or nan if no mode fits.
     """
     modes = modes or natural_modes(system.with_damping(False))
     strain = _strain_shares(system, modes.shapes)
@@ -380,6 +419,14 @@ def _free_free_bars_bending(vehicle: Vehicle, model: ModelChoice) -> float:
 
 def claim_data(vehicle: Vehicle, run: dict) -> dict:
     """The numbers the statements are judged on, for one model's :func:`run_studies` output.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters of the run.
+    run : dict
+        One model's :func:`~antibend.studies.article.run_studies` output (its ``model`` is the
+        :class:`~antibend.model.arrangements.ModelChoice` the numbers are computed in).
 
     Returns
     -------
@@ -644,7 +691,26 @@ def _near_peak(peaks, f_hz: float, rel: float = 0.05):
 
 
 def judge(identifier: str, d: dict, comparisons: list[Comparison]) -> Verdict:
-    """Judge one statement on one model's :func:`claim_data` ``d`` and its comparisons."""
+    """Judge one statement on one model's :func:`claim_data` ``d`` and its comparisons.
+
+    Parameters
+    ----------
+    identifier : str
+        The statement, a key of :data:`STATEMENTS` (e.g. ``"F6"``).
+    d : dict
+        :func:`claim_data` of one model, with ``fourth_gaps`` added as :func:`judge_all` does.
+    comparisons : list of Comparison
+        That model's printed numbers beside the computed ones (:func:`compare_numbers`).
+
+    Returns
+    -------
+    Verdict
+
+    Raises
+    ------
+    KeyError
+        ``identifier`` is not a statement.
+    """
     fid = d["model"].fidelity
     refs = d["refs"]
     by_case = {(c.quantity, c.case): c for c in comparisons}

@@ -118,7 +118,13 @@ class Distribution:
         return 0.0 if self.kind == "lognormal" else p[0]
 
     def transform(self, unit: np.ndarray) -> np.ndarray:
-        """Values for unit samples ``unit`` in (0, 1) by the percent-point function [unit of key]."""
+        """Values for unit samples ``unit`` in (0, 1) by the percent-point function [unit of key].
+
+        Parameters
+        ----------
+        unit : numpy.ndarray
+            Samples in (0, 1) [-].
+        """
         return self.frozen.ppf(unit)
 
     def highest(self) -> float:

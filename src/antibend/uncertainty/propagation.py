@@ -134,6 +134,20 @@ class UncertaintyResult:
 
         ``base`` uses the first ``base`` base points only (default all). An output with a
         sample without a value (NaN) gets NaN indices.
+
+        Parameters
+        ----------
+        num_resamples : int
+            Bootstrap resamples of the confidence intervals.
+        conf_level : float
+            Level of the confidence intervals [-].
+        base : int, optional
+            Base points used (default all).
+
+        Raises
+        ------
+        ParameterError
+            If the design is not ``sobol``.
         """
         import pandas as pd
 
@@ -153,6 +167,15 @@ class UncertaintyResult:
 
         :class:`pandas.DataFrame` ``base_samples, key, output, S1, S1_conf, ST, ST_conf``
         (levels below 2 base points are left out).
+
+        Parameters
+        ----------
+        num_resamples : int
+            Bootstrap resamples of the confidence intervals.
+        conf_level : float
+            Level of the confidence intervals [-].
+        levels : int
+            Number of nested designs.
         """
         import pandas as pd
 
@@ -167,8 +190,18 @@ class UncertaintyResult:
         return pd.concat(frames, ignore_index=True)
 
     def warnings(self, sobol=None, width: float = CONFIDENCE_WARNING_WIDTH) -> list[str]:
-        """Messages for outputs with samples without a value and for confidence intervals wider than ``width``
-        (the full width, twice the ``*_conf`` half-width)."""
+        """Messages for outputs with samples without a value and for confidence intervals too wide.
+
+        An interval is too wide when its full width (twice the ``*_conf`` half-width) exceeds
+        ``width``.
+
+        Parameters
+        ----------
+        sobol : pandas.DataFrame, optional
+            The indices of :meth:`sobol` whose intervals are checked.
+        width : float
+            Largest full width of a confidence interval [-].
+        """
         msgs = []
         for name, y in self.outputs.items():
             bad = int(np.count_nonzero(~np.isfinite(y)))

@@ -31,6 +31,13 @@ UNIT_CLIP = 1e-9
 
 
 def is_power_of_two(n: int) -> bool:
+    """Whether ``n`` is a power of two (1, 2, 4, …).
+
+    Parameters
+    ----------
+    n : int
+        The number tested.
+    """
     return n >= 1 and (n & (n - 1)) == 0
 
 
@@ -72,5 +79,13 @@ def sample_unit(n_inputs: int, samples: int, method: str = "sobol", seed: int = 
 
 
 def transform(distributions: list[Distribution], unit: np.ndarray) -> dict[str, np.ndarray]:
-    """Values of each input for unit samples ``unit`` (rows, d): ``{key: (rows,)}`` [unit of each key]."""
+    """Values of each input for unit samples ``unit`` (rows, d): ``{key: (rows,)}`` [unit of each key].
+
+    Parameters
+    ----------
+    distributions : list of Distribution
+        The inputs, one per column of ``unit``.
+    unit : numpy.ndarray
+        Samples in (0, 1) (rows, d) [-].
+    """
     return {d.key: d.transform(unit[:, i]) for i, d in enumerate(distributions)}

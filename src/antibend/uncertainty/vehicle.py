@@ -39,12 +39,26 @@ OUTPUTS = ("bending", "peak", "comfort")
 
 
 def comfort_output_name(position: str, speed_kmh: float) -> str:
-    """``weighted_rms_<position>_<speed>kmh``."""
+    """``weighted_rms_<position>_<speed>kmh``.
+
+    Parameters
+    ----------
+    position : str
+        Floor position (``centre``, ``front``, ``rear``).
+    speed_kmh : float
+        Running speed [km/h].
+    """
     return f"weighted_rms_{position}_{speed_kmh:g}kmh"
 
 
 def support(dist: Distribution) -> tuple[float, float]:
-    """The values the sampling can give ``dist``: its percent points at ``UNIT_CLIP`` and ``1 − UNIT_CLIP``."""
+    """The values the sampling can give ``dist``: its percent points at ``UNIT_CLIP`` and ``1 − UNIT_CLIP``.
+
+    Parameters
+    ----------
+    dist : Distribution
+        The sampled parameter.
+    """
     return float(dist.transform(UNIT_CLIP)), float(dist.transform(1.0 - UNIT_CLIP))
 
 
@@ -61,8 +75,8 @@ class VehicleModel:
         The sampled keys; their supports bound the part-factor fits.
     bars : str
         Bars variant.
-    model : ModelChoice
-        Beam model (``fe`` through the reduced-order model).
+    model : ModelChoice, optional
+        Beam model (default ``ModelChoice()``; ``fe`` through the reduced-order model).
     track : str, optional
         Track spectrum (``comfort`` only), e.g. ``"ore-high"``.
     speeds_kmh : sequence of float
@@ -82,7 +96,7 @@ class VehicleModel:
         distributions,
         *,
         bars: str = "beam",
-        model: ModelChoice = ModelChoice(),
+        model: ModelChoice | None = None,
         track: str | None = None,
         speeds_kmh=(),
         positions=("centre",),
@@ -92,6 +106,7 @@ class VehicleModel:
         self.outputs = tuple(dict.fromkeys(check_choice("outputs", o, OUTPUTS) for o in outputs))
         if not self.outputs:
             raise ParameterError("outputs", "(none)", f"give at least one of {', '.join(OUTPUTS)}")
+        model = ModelChoice() if model is None else model
         self.vehicle, self.bars, self.model, self.scheduler = vehicle, bars, model, scheduler
         self.distributions = tuple(distributions)
         self.bounds = {d.key: support(d) for d in self.distributions}

@@ -57,7 +57,13 @@ _KINDS = ("mass", "damping", "stiffness")
 
 
 def part_matrices(system) -> tuple[tuple, np.ndarray]:
-    """Signature ``(kinds, sources, n_dof, n_inputs)`` and stacked part matrices of ``system``."""
+    """Signature ``(kinds, sources, n_dof, n_inputs)`` and stacked part matrices of ``system``.
+
+    Parameters
+    ----------
+    system : System
+        The system whose ``terms()`` are stacked.
+    """
     terms = system.terms()
     sig = (tuple(t[0] for t in terms), tuple(t[1] for t in terms), system.n_dof, system.n_inputs)
     return sig, np.stack([t[2] for t in terms])
@@ -216,7 +222,18 @@ class DesignParts:
         return len(self.group)
 
     def matrices(self, rows) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Full ``(M, C, K)`` (len(rows), N, N) of designs ``rows`` (all of one shape group)."""
+        """Full ``(M, C, K)`` (len(rows), N, N) of designs ``rows`` (all of one shape group).
+
+        Parameters
+        ----------
+        rows : array_like of int
+            Indices of the designs, all in one shape group (see ``group``).
+
+        Raises
+        ------
+        ValueError
+            If ``rows`` span more than one shape group.
+        """
         rows = np.asarray(rows)
         g = int(self.group[rows[0]])
         if np.any(self.group[rows] != g):
@@ -381,6 +398,15 @@ class DesignResult:
         With ``family``, of the lowest mode whose label is ``label`` or ``label N`` (e.g. the
         bars' lowest bending-shaped mode, ``bars bending 3`` when the first two are carried by
         the carbody on stiff fastenings).
+
+        Parameters
+        ----------
+        label : str
+            Mode label, one of ``labels`` (e.g. ``"carbody bending"``).
+        which : str
+            ``"natural"`` for the natural frequency; any other value gives the damped one.
+        family : bool
+            Also match the labels ``label N``.
         """
         freq = self.natural_frequency_hz if which == "natural" else self.damped_frequency_hz
         members = [i for i, lab in enumerate(self.labels) if lab == label or (family and lab.startswith(label + " "))]
@@ -406,7 +432,7 @@ def evaluate_designs(
     vehicle: Vehicle,
     values: dict,
     bars: str = "beam",
-    model: ModelChoice = ModelChoice(),
+    model: ModelChoice | None = None,
     *,
     damped: bool = True,
     n_modes: int | None = None,
@@ -423,8 +449,10 @@ def evaluate_designs(
         Base design (every key not in ``values``).
     values : dict of str to array_like
         One value per design for each varied key [units of the keys].
-    bars, model : str, ModelChoice
-        Bars variant and beam model (``fe``: the reduced-order model of
+    bars : str
+        Bars variant.
+    model : ModelChoice, optional
+        Beam model (default ``ModelChoice()``; ``fe``: the reduced-order model of
         :mod:`antibend.model.reduction`, with the base design's mode counts).
     damped : bool
         Keep damping.
@@ -449,6 +477,7 @@ def evaluate_designs(
     >>> r.frequency_of("carbody bending").shape
     (2,)
     """
+    model = ModelChoice() if model is None else model
     build = system_builder(vehicle, bars, model, damped)
     if parts is None:
         parts = design_parts(build, values, bounds=bounds)

@@ -292,6 +292,19 @@ def system_builder(vehicle: Vehicle, bars: str, model: ModelChoice, damped: bool
     base design's fixed-interface mode counts (every design has the same size);
     ``full_vehicle`` builds :func:`antibend.model.vehicle.build_vehicle_system` instead of
     the carbody–bars system.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Base design (every key not in ``values``).
+    bars : str
+        Bars variant.
+    model : ModelChoice
+        Beam model.
+    damped : bool
+        Keep damping.
+    full_vehicle : bool
+        Build the full vehicle instead of the carbody–bars system.
     """
     return _builder(vehicle, bars, model, damped, full_vehicle)
 

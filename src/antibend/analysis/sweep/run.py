@@ -115,6 +115,15 @@ def label_codes(primary, secondary, mixed, names) -> tuple[np.ndarray, tuple[str
     """Compact label indices and the labels that occur, from the character indices of modes.
 
     The labels are those of :func:`antibend.analysis.character.character_labels`.
+
+    Parameters
+    ----------
+    primary, secondary : numpy.ndarray of int
+        Index into ``names`` of each mode's leading and second character.
+    mixed : numpy.ndarray of bool
+        Whether each mode is mixed (labelled ``primary + secondary``).
+    names : sequence of str
+        The character names.
     """
     v = len(names)
     code = np.where(mixed, v + primary.astype(np.int64) * v + secondary, primary)
@@ -139,6 +148,21 @@ def evaluate_plan(
     ``scheduler`` on that dask.distributed cluster.  Returns each field of
     :func:`~antibend.analysis.sweep.solve.evaluate_chunk` (``detail`` included) with the grid's
     shape in front of its own.
+
+    Parameters
+    ----------
+    plan : SweepPlan
+        The sweep.
+    chunk : int
+        Designs per task (capped so the work arrays stay bounded).
+    scheduler : str, optional
+        Address of a dask.distributed scheduler (default: local threads).
+    progress : callable, optional
+        Called with the number of designs just finished.
+    workers : int, optional
+        Local threads (default one per core).
+    detail : bool
+        Passed to :func:`~antibend.analysis.sweep.solve.evaluate_chunk`.
     """
     # Bound the work arrays: ~_STATE_ENTRIES state-matrix entries per chunk (a few hundred MB in all).
     chunk = max(1, min(chunk, _STATE_ENTRIES // (2 * plan.n_dof) ** 2))
