@@ -259,7 +259,7 @@ def damping_ratios(s: np.ndarray, partner: np.ndarray, omega: np.ndarray) -> tup
     body: its pole is small against the largest pole AND its undamped frequency is rounding
     against the highest (eigh resolves ω² to ~eps ω_max², so rigid modes come out below
     ~1e-8 ω_max) — with the first test alone, a fine mesh's overdamped element modes
-    (|s| up to ~1e10) would make every low mode look rigid.
+    (``|s|`` up to ~1e10) would make every low mode look rigid.
 
     Parameters
     ----------

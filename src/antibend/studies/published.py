@@ -106,7 +106,7 @@ class PublishedNumber:
 
 _INF = float("inf")
 
-#: Table 3: damped carbody bending peak of |H_c(l_c/2)| [Hz], rows k_z [N/m], columns K [-].
+#: Table 3: damped carbody bending peak of ``|H_c(l_c/2)|`` [Hz], rows k_z [N/m], columns K [-].
 TABLE3 = tuple(
     PublishedNumber("carbody bending peak", "Table 3", {"vertical_stiffness": kz, "K": factor}, value, 2)
     for kz, row in (

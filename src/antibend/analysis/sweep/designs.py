@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from antibend.analysis.sweep.plan import plan_scattered, system_builder
+from antibend.analysis.sweep.plan import KINDS, part_matrices, part_ratios, plan_scattered, system_builder
 from antibend.analysis.sweep.run import run_sweep
 from antibend.model.arrangements import ModelChoice
 from antibend.parameters import ParameterError, Vehicle, parameter_keys, unknown_key
@@ -46,39 +46,12 @@ __all__ = [
     "design_parts",
     "evaluate_designs",
     "fit_factor_model",
-    "part_matrices",
 ]
 
 #: Candidate (numerator, denominator) degrees of a part's factor, simplest first.
 _DEGREES = ((0, 0), (1, 0), (2, 0), (1, 1), (3, 0), (4, 0), (2, 1), (2, 2), (4, 1), (4, 2))
 #: Relative tolerance of the factor fits and of the product-rule check.
 FIT_RTOL = 1e-10
-_KINDS = ("mass", "damping", "stiffness")
-
-
-def part_matrices(system) -> tuple[tuple, np.ndarray]:
-    """Signature ``(kinds, sources, n_dof, n_inputs)`` and stacked part matrices of ``system``.
-
-    Parameters
-    ----------
-    system : System
-        The system whose ``terms()`` are stacked.
-    """
-    terms = system.terms()
-    sig = (tuple(t[0] for t in terms), tuple(t[1] for t in terms), system.n_dof, system.n_inputs)
-    return sig, np.stack([t[2] for t in terms])
-
-
-def _ratios(base: np.ndarray, other: np.ndarray) -> np.ndarray | None:
-    b = base.reshape(len(base), -1)
-    o = other.reshape(len(other), -1)
-    nb = np.einsum("ij,ij->i", b, b)
-    rho = np.where(nb > 0, np.einsum("ij,ij->i", o, b) / np.where(nb > 0, nb, 1.0), 0.0)
-    resid = np.abs(o - rho[:, None] * b).max(axis=1)
-    scale = np.maximum(np.abs(o).max(axis=1), np.abs(b).max(axis=1))
-    if np.any(resid > 1e-11 * scale):
-        return None
-    return rho
 
 
 @dataclass(frozen=True)
@@ -161,7 +134,7 @@ def fit_factor_model(build, key: str, bounds: tuple[float, float], n_samples: in
     rhos = []
     for v in np.concatenate([nodes, checks]):
         sig, parts = part_matrices(build({key: float(v)}))
-        rho = _ratios(base, parts) if sig == sig0 else None
+        rho = part_ratios(base, parts) if sig == sig0 else None
         if rho is None:
             return None
         rhos.append(rho)
@@ -323,7 +296,7 @@ def design_parts(
             raise ParameterError("values", ", ".join(shape), "changes the model's size")
         systems.append(s)
         parts.append(p)
-    kinds = np.array([_KINDS.index(k) for k in sig0[0]])
+    kinds = np.array([KINDS.index(k) for k in sig0[0]])
     coef = np.ones((n, len(kinds)))
     for key in scaling:
         coef *= models[key](arrays[key])
@@ -352,7 +325,7 @@ def _check_designs(dp: DesignParts, build, n_checks: int) -> None:
         sig, actual = part_matrices(build({k: float(dp.values[k][i]) for k in dp.keys}))
         m = dp.matrices([i])
         for k in range(3):
-            want = actual[np.array([_KINDS.index(s) for s in sig[0]]) == k].sum(axis=0)
+            want = actual[np.array([KINDS.index(s) for s in sig[0]]) == k].sum(axis=0)
             got = m[k][0]
             if np.abs(got - want).max() > 1e-9 * max(np.abs(want).max(), 1e-300):
                 raise ParameterError(

@@ -44,7 +44,17 @@ from antibend.model.arrangements import ModelChoice
 from antibend.parameters import ParameterError, Vehicle, check_integer, check_memory
 from antibend.parameters.config import update_vehicle
 
-__all__ = ["DEFAULT_CHUNK", "Block", "SweepPlan", "plan_scattered", "plan_sweep", "system_builder"]
+__all__ = [
+    "DEFAULT_CHUNK",
+    "KINDS",
+    "Block",
+    "SweepPlan",
+    "part_matrices",
+    "part_ratios",
+    "plan_scattered",
+    "plan_sweep",
+    "system_builder",
+]
 
 #: Designs per chunk of the batched solve (bounds memory to ~ a few hundred MB).
 DEFAULT_CHUNK = 20_000
@@ -57,18 +67,31 @@ MAX_SHAPE_COMBINATIONS = 100_000
 
 
 # Parts --------------------------------------------------------------------------------
-_KINDS = ("mass", "damping", "stiffness")
+#: The kinds of part matrices, in the order of their codes.
+KINDS = ("mass", "damping", "stiffness")
 
 
-def _parts(system) -> tuple[tuple, np.ndarray]:
-    """Signature (kinds, sources, n_dof, n_inputs) and the stacked part matrices of ``system``."""
+def part_matrices(system) -> tuple[tuple, np.ndarray]:
+    """Signature ``(kinds, sources, n_dof, n_inputs)`` and stacked part matrices of ``system``.
+
+    Parameters
+    ----------
+    system : System
+        The system whose ``terms()`` are stacked.
+    """
     terms = system.terms()
     sig = (tuple(t[0] for t in terms), tuple(t[1] for t in terms), system.n_dof, system.n_inputs)
     return sig, np.stack([t[2] for t in terms])
 
 
-def _ratios(base: np.ndarray, other: np.ndarray) -> np.ndarray | None:
-    """Per-part factor ``other_j = rho_j base_j``; None if some part is not a multiple of its base."""
+def part_ratios(base: np.ndarray, other: np.ndarray) -> np.ndarray | None:
+    """Per-part factor ``other_j = rho_j base_j``; None if some part is not a multiple of its base.
+
+    Parameters
+    ----------
+    base, other : numpy.ndarray
+        Stacked part matrices (n_parts, N, N) of two systems of the same signature.
+    """
     b = base.reshape(len(base), -1)
     o = other.reshape(len(other), -1)
     nb = np.einsum("ij,ij->i", b, b)
@@ -359,14 +382,14 @@ def plan_sweep(
     check_memory(
         "grid", " × ".join(str(a.size) for a in axes), n_designs * (26 * reported + 16), "the sweep's result arrays"
     )
-    sig0, parts0 = _parts(base)
+    sig0, parts0 = part_matrices(base)
 
     scaling, shape, factors = [], [], []
     for ia, axis in enumerate(axes):
         rhos = []
         for value in axis.values:
-            sig, parts = _parts(build({axis.key: float(value)}))
-            rho = _ratios(parts0, parts) if sig == sig0 else None
+            sig, parts = part_matrices(build({axis.key: float(value)}))
+            rho = part_ratios(parts0, parts) if sig == sig0 else None
             if rho is None:
                 break
             rhos.append(rho)
@@ -386,13 +409,13 @@ def plan_sweep(
     systems = [build({axes[i].key: float(v) for i, v in zip(shape, combo)}) for combo in combos]
     parts_list, rows, labellings = [], [], []
     for s in systems:
-        sig, parts = _parts(s)
+        sig, parts = part_matrices(s)
         if sig[0] != sig0[0] or sig[2:] != sig0[2:]:
             raise ParameterError("--grid", ", ".join(axes[i].key for i in shape), "changes the model's size")
         parts_list.append(parts)
         rows.append(s.output_rows([s.points["carbody centre"]])[0])
         labellings.append(_labelling(s))
-    kinds = np.array([_KINDS.index(k) for k in sig0[0]])
+    kinds = np.array([KINDS.index(k) for k in sig0[0]])
     mass_part = {src: j for j, (kind, src) in enumerate(zip(sig0[0], sig0[1])) if kind == "mass"}
     body_names = [b.name for b in base.free_bodies]
     # Shape components per combination (a FE mesh may have more of them for a longer bar):
@@ -453,7 +476,7 @@ def _check_products(plan: SweepPlan, build, n_checks: int) -> None:
         values = {a.key: float(a.values[i]) for a, i in zip(plan.axes, idx)}
         terms = build(values).terms()
         actual = np.stack([t[2] for t in terms])
-        actual_kinds = np.array([_KINDS.index(t[0]) for t in terms])
+        actual_kinds = np.array([KINDS.index(t[0]) for t in terms])
         g = int(np.ravel_multi_index([idx[i] for i in plan.shape_axes], [shape[i] for i in plan.shape_axes]))
         coef = np.ones(len(plan.kinds))
         for a, f in zip(plan.scaling_axes, plan.factors):
@@ -488,10 +511,10 @@ def plan_scattered(
     damped : bool
         Keep damping.
     """
-    sig0, parts0 = _parts(system)
+    sig0, parts0 = part_matrices(system)
     coefficients = np.asarray(coefficients, dtype=float)
     axis = GridAxis("design", np.arange(len(coefficients)))
-    kinds = np.array([_KINDS.index(k) for k in sig0[0]])
+    kinds = np.array([KINDS.index(k) for k in sig0[0]])
     lab = _labelling(system)
     if lab is None:
         raise ParameterError("--fidelity", fidelity, "mode labels cannot be computed for this model")
