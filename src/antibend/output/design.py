@@ -8,6 +8,7 @@ import numpy as np
 
 from antibend.design import OBJECTIVES, DesignRun
 from antibend.output.files import atomic_write, save_vehicle
+from antibend.output.tables import md_table
 
 __all__ = ["design_report", "pareto_figure", "write_design_outputs"]
 
@@ -65,12 +66,6 @@ def pareto_figure(run: DesignRun, reference: dict, no_bars: dict):
     return fig
 
 
-def _table(header, rows) -> str:
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(r) + " |" for r in rows]
-    return "\n".join(lines)
-
-
 def design_report(run: DesignRun, reference: dict, no_bars: dict) -> str:
     """``report.md``: problem, settings, the knee design and comfort against speed for it.
 
@@ -97,7 +92,7 @@ def design_report(run: DesignRun, reference: dict, no_bars: dict) -> str:
         "",
         "## Problem",
         "",
-        _table(
+        md_table(
             ["varied key", "low", "high", "lattice step"],
             [
                 [v.key, f"{v.low:g}", f"{v.high:g}", "continuous" if v.step is None else f"{v.step:g}"]
@@ -155,7 +150,7 @@ def design_report(run: DesignRun, reference: dict, no_bars: dict) -> str:
     ref_aw = reference["comfort"].max(axis=1)
     nob_aw = no_bars["comfort"].max(axis=1)
     lines.append(
-        _table(
+        md_table(
             ["speed [km/h]", "knee", "reference bars", "no bars"],
             [
                 [f"{v:g}", f"{a:.4f}", f"{b:.4f}", f"{c:.4f}"]
