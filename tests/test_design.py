@@ -253,6 +253,32 @@ def test_designs_off_the_carbody_are_infeasible_not_errors():
     assert run.feasible_found and np.all(run.to_pandas()["geometry_margin_m"] >= 0)
 
 
+@pytest.mark.parametrize("others", [[], ["bars.diameter=0.08:0.25"]])
+def test_rigid_reference_fastenings_with_the_longitudinal_factor_varied(others):
+    # The reference vehicle's K is infinite (rigid fastenings), outside any finite bounds of
+    # the factor fits: its reference and no-bars rows come from the vehicle itself, and agree
+    # with the single-design path (natural_modes of the built system, the comfort loop).
+    from antibend.ride.batched import comfort_frequencies
+    from antibend.ride.comfort import weighted_rms
+    from antibend.ride.random_response import random_response, wheelset_transfer
+    from antibend.ride.track import get_track
+
+    variables = [parse_vary("fastening.longitudinal_factor=1:20")] + [parse_vary(v) for v in others]
+    problem = _problem(variables=variables, speeds_kmh=[120.0])
+    base = reference_vehicle()
+    assert base.fastening.longitudinal_factor == np.inf
+    f, track = comfort_frequencies(), get_track("ore-low")
+    for bars, row in (("beam", problem.reference()), ("none", problem.no_bars())):
+        transfer = wheelset_transfer(system_builder(base, bars, PAPER, full_vehicle=True)({}), f, ["carbody centre"])
+        a_w = weighted_rms(f, random_response(transfer, track, 120 / 3.6).psd, "wb-en12299").max()
+        assert row["comfort_aw"] == pytest.approx(a_w, rel=1e-9)
+        modes = natural_modes(system_builder(base, bars, PAPER)({}))
+        bending = modes.natural_frequency_hz[list(modes.label).index("carbody bending")]
+        assert row["carbody_bending_hz"] == pytest.approx(bending, rel=1e-9)
+    run = optimise(problem, population=8, generations=2, seed=4)
+    assert run.feasible_found and len(run.front) >= 1
+
+
 @pytest.mark.slow
 def test_design_files_are_accepted_by_comfort_and_reproduce(tmp_path):
     out = tmp_path / "d"

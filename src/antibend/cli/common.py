@@ -223,19 +223,26 @@ def bars_option(func):
     )(func)
 
 
-def fidelity_options(func):
+def fidelity_options(func=None, *, default: str = "paper"):
     """Add ``--fidelity``, ``--modes``, ``--elements``; pass ``model`` (a ModelChoice).
+
+    Used bare (``@fidelity_options``) or with another default fidelity
+    (``@fidelity_options(default="fe")``), which the help then shows.
 
     Parameters
     ----------
-    func : callable
+    func : callable, optional
         The click command function.
+    default : str
+        The fidelity when ``--fidelity`` is not given.
     """
+    if func is None:
+        return functools.partial(fidelity_options, default=default)
 
     @click.option(
         "--fidelity",
         type=click.Choice(FIDELITIES),
-        default="paper",
+        default=default,
         show_default=True,
         help="Beam model: the article's one mode, N modes, or finite elements.",
     )

@@ -6,7 +6,6 @@ import sys
 
 import click
 
-from antibend.model.arrangements import ModelChoice
 from antibend.parameters import ParameterError, require
 
 from .common import bars_option, cli, fidelity_options, parameter_options
@@ -17,7 +16,7 @@ __all__ = ["design"]
 @cli.command()
 @parameter_options
 @bars_option
-@fidelity_options
+@fidelity_options(default="fe")  # the one-mode model misjudges the bars
 @click.option(
     "--vary",
     "varies",
@@ -33,7 +32,7 @@ __all__ = ["design"]
     metavar="comfort|mass|bending",
     help="Objective (repeatable; default comfort and mass): largest a_w, bars' mass, carbody bending frequency (maximised).",
 )
-@click.option("--track", required=True, help="Track spectrum, e.g. ore-low, ore-high, fra-3.")
+@click.option("--track", required=True, help="Track spectrum, e.g. ore-low, ore-high, fra3.")
 @click.option("--speeds", required=True, metavar="LIST|START:STOP:N", help="Speeds [km/h]: V1,V2,... or START:STOP:N.")
 @click.option("--position", default="worst", show_default=True, help="centre, front, rear, or worst (the largest).")
 @click.option("--weighting", default="wb-en12299", show_default=True, help="Frequency weighting of a_w.")
@@ -108,9 +107,6 @@ def design(
     from antibend.output.design import write_design_outputs
     from antibend.output.files import check_output_folder, staged_folder
 
-    ctx = click.get_current_context()
-    if ctx.get_parameter_source("fidelity") == click.core.ParameterSource.DEFAULT:
-        model = ModelChoice("fe", 1, model.elements)  # the one-mode model misjudges the bars
     check_output_folder(out)
     if bars == "none":
         raise ParameterError("--bars", bars, "designing bars needs --bars spring or --bars beam")

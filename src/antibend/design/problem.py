@@ -339,6 +339,22 @@ class DesignProblem:
         section, name = key.split(".")
         return np.full(n, getattr(getattr(self.vehicle, section), name), dtype=float)
 
+    def _engine_values(self, values: dict) -> dict:
+        """``values`` without the keys that keep the base vehicle's value in every design.
+
+        The batched engine takes those from the vehicle itself, which is how a base value
+        outside the factor fits is evaluated, e.g. rigid fastenings (``K = inf``) for the
+        reference bars when ``fastening.longitudinal_factor`` is varied over finite bounds.
+        The engine needs one key at least: ``bars.length`` at its base value then.
+        """
+        base = self.base_design()[0]
+        own = {k: base[i] for i, k in enumerate(self.keys)}
+        kept = {k: v for k, v in values.items() if not (k in own and np.all(v == own[k]))}
+        if kept:
+            return kept
+        n = len(next(iter(values.values())))
+        return {"bars.length": np.full(n, self.vehicle.bars.length)}
+
     def geometry_margin(self, values: dict, n: int) -> np.ndarray:
         """``min(l_2, l_c - l_1)`` of every design [m] (supports on the carbody when ≥ 0).
 
@@ -406,7 +422,7 @@ class DesignProblem:
         }
         a_w = np.full((n, len(self.speeds_kmh), 3 if self.position == "worst" else 1), np.nan)
         if np.any(ok):
-            sub = {k: v[ok] for k, v in values.items()}
+            sub = self._engine_values({k: v[ok] for k, v in values.items()})
             bounds = {v.key: (v.low, v.high) for v in self.variables}
             modes = evaluate_designs(
                 self.vehicle,
@@ -493,8 +509,7 @@ class DesignProblem:
 
     def no_bars(self) -> dict:
         """Comfort (per speed and position) and carbody bending frequency of the vehicle without bars."""
-        key = self.keys[0]
-        value = {key: self.base_design()[:, 0]}
+        value = self._engine_values({k: v for k, v in zip(self.keys, self.base_design().T)})
         positions = ("centre", "front", "rear") if self.position == "worst" else (self.position,)
         ride = batched_comfort(
             self.vehicle,
