@@ -476,6 +476,47 @@ def test_robust_objective_is_the_95th_percentile_of_the_single_design_comfort(ve
     np.testing.assert_allclose(ev.columns["comfort_aw"], plain.evaluate(x).columns["comfort_aw"], rtol=1e-9)
 
 
+def test_robust_bending_and_its_constraint_are_the_low_percentile_of_the_single_design_modes(vehicle):
+    # Second method: natural_modes of each draw's vehicle; the robust bending objective and the
+    # bending constraint take the (100 - P)th percentile over the draws, the comfort the P-th.
+    pytest.importorskip("pymoo")
+    from antibend.analysis.modes import natural_modes
+    from antibend.analysis.sweep.plan import system_builder
+    from antibend.design import parse_vary
+    from antibend.design.robust import RobustDesignProblem
+    from antibend.parameters import update_vehicle
+
+    p = RobustDesignProblem(
+        vehicle,
+        [parse_vary("bars.diameter=0.08:0.25")],
+        objectives=("bending", "mass"),
+        track="ore-low",
+        speeds_kmh=[120.0],
+        model=_paper(),
+        min_bending_hz=12.0,
+        distributions=(parse_distribution("fastening.longitudinal_factor=uniform:0.5:5"),),
+        samples=6,
+        seed=3,
+        percentile=80,
+    )
+    assert p.robust_columns["bending"] == "carbody_bending_hz_p20"
+    ev = p.evaluate(np.array([[0.17]]))
+    bending = []
+    for j in range(p.samples):
+        v = update_vehicle(
+            vehicle,
+            {"bars.diameter": 0.17, "fastening.longitudinal_factor": p.draws["fastening.longitudinal_factor"][j]},
+        )
+        m = natural_modes(system_builder(v, "beam", _paper())({}))
+        bending.append(m.natural_frequency_hz[list(m.label).index("carbody bending")])
+    low = np.percentile(bending, 20)
+    assert ev.columns["carbody_bending_hz_p20"][0] == pytest.approx(low, rel=1e-9)
+    assert ev.objectives[0, 0] == pytest.approx(-low, rel=1e-9)
+    assert ev.margins[0, p.constraint_names.index("bending_margin_hz")] == pytest.approx(low - 12.0, rel=1e-9)
+    # the nominal (K = inf) bending frequency stays in its column, above every draw's
+    assert ev.columns["carbody_bending_hz"][0] > max(bending)
+
+
 def test_robust_design_writes_both_fronts(tmp_path):
     pytest.importorskip("pymoo")
     import pandas as pd
@@ -501,6 +542,8 @@ def test_robust_design_writes_both_fronts(tmp_path):
         (["--robust"], "give the uncertain parameters"),
         (["--robust", "--dist", "bars.lever_arm=uniform:1:1.2"], "is a design variable"),
         (["--robust", "--dist", "carbody.mass=normal:34000:-3"], "SD > 0"),
+        (["--robust", "--dist", "carbody.mass=normal:34000:1500", "--robust-percentile", "30"], "--robust-percentile"),
+        (["--robust", "--dist", "carbody.mass=normal:34000:1500", "--robust-samples", "1"], "--robust-samples"),
     ],
 )
 def test_robust_design_errors_are_one_line(tmp_path, capsys, extra, needle):

@@ -18,6 +18,7 @@ from antibend.parameters.config import apply_overrides, load_vehicle
 from antibend.parameters.presets import PRESETS, get_preset
 
 __all__ = [
+    "with_options",
     "Number",
     "Whole",
     "as_option",
@@ -291,3 +292,30 @@ def as_option(flag: str, function, *args):
         return function(*args)
     except ParameterError as err:
         raise ParameterError(flag, err.value, err.allowed) from None
+
+
+def with_options(options: dict, function, *args, **kwargs):
+    """``function(*args, **kwargs)``, its :class:`~antibend.parameters.ParameterError` naming the option.
+
+    As :func:`as_option` for a function of several arguments: an error naming one of the
+    keys of ``options`` (the library's argument names) is raised again naming its value
+    (the command-line option); other errors pass unchanged.
+
+    Parameters
+    ----------
+    options : dict of str to str
+        Command-line option of each argument name, e.g. ``{"population": "--population"}``.
+    function : callable
+        The library function or class.
+
+    Returns
+    -------
+    object
+        What ``function`` returns.
+    """
+    try:
+        return function(*args, **kwargs)
+    except ParameterError as err:
+        if err.key in options:
+            raise ParameterError(options[err.key], err.value, err.allowed) from None
+        raise

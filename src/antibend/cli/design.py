@@ -8,7 +8,7 @@ import click
 
 from antibend.parameters import ParameterError, require
 
-from .common import bars_option, cli, fidelity_options, parameter_options
+from .common import bars_option, cli, fidelity_options, parameter_options, with_options
 
 __all__ = ["design"]
 
@@ -59,8 +59,8 @@ __all__ = ["design"]
 @click.option(
     "--robust",
     is_flag=True,
-    help="Also minimise the 95th percentile of the comfort objective over --dist (common draws); "
-    "nominal and robust fronts side by side.",
+    help="Also optimise over --dist (common draws): the unfavourable percentile of each objective and "
+    "constraint; nominal and robust fronts side by side.",
 )
 @click.option(
     "--dist",
@@ -71,6 +71,13 @@ __all__ = ["design"]
 )
 @click.option(
     "--robust-samples", type=int, default=32, show_default=True, help="Draws of the --dist parameters per design."
+)
+@click.option(
+    "--robust-percentile",
+    type=float,
+    default=95.0,
+    show_default=True,
+    help="P [%, 50 to < 100]: the P-th percentile of a_w and mass, the (100 - P)-th of the bending frequency.",
 )
 @click.option("--out", "out", required=True, type=click.Path(file_okay=False), help="Output folder.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
@@ -93,6 +100,7 @@ def design(
     robust,
     dists,
     robust_samples,
+    robust_percentile,
     out,
     quiet,
 ):
@@ -103,24 +111,22 @@ def design(
         antibend design --vary bars.length=4:9 --vary bars.diameter=0.08:0.25
         --track ore-low --speeds 80:200:7 --out D
     """
-    from antibend.design import DesignProblem, optimise, parse_speeds, parse_vary
+    from antibend.design import DesignProblem, parse_speeds, parse_vary
     from antibend.output.design import write_design_outputs
     from antibend.output.files import check_output_folder, staged_folder
 
     check_output_folder(out)
     if bars == "none":
         raise ParameterError("--bars", bars, "designing bars needs --bars spring or --bars beam")
-    variables = [parse_vary(v) for v in varies]
-    speeds_kmh = parse_speeds(speeds)
-    if population < 4:
-        raise ParameterError("--population", population, "must be a whole number >= 4 (NSGA-II pairs its members)")
-    if generations < 1:
-        raise ParameterError("--generations", generations, "must be a whole number >= 1")
+    variables = [parse_vary(v, "--vary") for v in varies]
+    speeds_kmh = parse_speeds(speeds, "--speeds")
     if scheduler is not None:
         require("distributed", "--scheduler", "sweep")
     require("pymoo", "antibend design", "design")
     distributions = _robust_distributions(robust, dists)
-    problem = DesignProblem(
+    problem = with_options(
+        OPTIONS,
+        DesignProblem,
         vehicle,
         variables,
         objectives=tuple(objectives) or ("comfort", "mass"),
@@ -133,14 +139,78 @@ def design(
         bars=bars,
         model=model,
     )
-    robust_problem = _robust_problem(problem, distributions, robust_samples, seed) if robust else None
+    settings = dict(population=population, generations=generations, seed=seed, scheduler=scheduler, quiet=quiet)
+    with_options(OPTIONS, _check_settings, population, generations)
+    robust_problem = None
+    if robust:
+        robust_problem = _robust_problem(problem, distributions, robust_samples, robust_percentile, seed)
+    run = _optimise(problem, "design", **settings)
+    reference, no_bars = problem.reference(), problem.no_bars()
+    robust_run = None
+    if robust_problem is not None:
+        robust_run = _optimise(robust_problem, "robust design", **settings)
+        comparison = _fronts(run, robust_run)
+    with staged_folder(out) as stage:
+        write_design_outputs(run, reference, no_bars, stage)
+        if robust_run is not None:
+            from antibend.output.uncertainty import write_robust_fronts
+
+            (stage / "robust").mkdir()
+            write_design_outputs(robust_run, robust_problem.reference(), no_bars, stage / "robust")
+            write_robust_fronts(comparison, robust_problem, stage)
+    d = problem.describe()
+    click.echo(f"{d['vehicle']}, {d['model']}; {d['track']}; {d['weighting']}")
+    for name, r in (("", run), ("robust: ", robust_run)):
+        if r is None:
+            continue
+        if r.feasible_found:
+            click.echo(f"{name}wrote {out}: {len(r.front)} Pareto designs of {len(r.generation)} evaluated")
+        else:
+            click.echo(
+                f"{name}no design within the bounds meets the constraints; wrote {out}: "
+                f"the {len(r.front)} least-violating designs with their margins"
+            )
+
+
+#: The command-line option of each argument of the design problem and the optimiser.
+OPTIONS = {
+    "variables": "--vary",
+    "objectives": "--objective",
+    "track": "--track",
+    "weighting": "--weighting",
+    "position": "--position",
+    "bars": "--bars",
+    "min_bending_hz": "--min-bending-frequency",
+    "octave_rule": "--octave-rule",
+    "population": "--population",
+    "generations": "--generations",
+    "scheduler": "--scheduler",
+    "distributions": "--dist",
+    "samples": "--robust-samples",
+    "percentile": "--robust-percentile",
+}
+
+
+def _check_settings(population, generations) -> None:
+    """The optimiser's settings, checked before any computation."""
+    from antibend.design.optimise import check_settings
+
+    check_settings(population, generations)
+
+
+def _optimise(problem, desc, *, population, generations, seed, scheduler, quiet):
+    """NSGA-II on ``problem`` with a progress bar per generation (unless ``quiet``)."""
+    from antibend.design import optimise
+
     bar = None
     if not quiet and sys.stderr.isatty():
         from tqdm import tqdm
 
-        bar = tqdm(total=generations, desc="design", unit="generation", file=sys.stderr, leave=False)
+        bar = tqdm(total=generations, desc=desc, unit="generation", file=sys.stderr, leave=False)
     try:
-        run = optimise(
+        return with_options(
+            OPTIONS,
+            optimise,
             problem,
             population=population,
             generations=generations,
@@ -151,27 +221,6 @@ def design(
     finally:
         if bar is not None:
             bar.close()
-    reference, no_bars = problem.reference(), problem.no_bars()
-    robust_run = None
-    if robust:
-        robust_run, comparison = _robust_run(robust_problem, run, population, generations, seed, quiet)
-    with staged_folder(out) as stage:
-        write_design_outputs(run, reference, no_bars, stage)
-        if robust_run is not None:
-            from antibend.output.uncertainty import write_robust_fronts
-
-            (stage / "robust").mkdir()
-            write_design_outputs(robust_run, robust_run.problem.reference(), no_bars, stage / "robust")
-            write_robust_fronts(comparison, robust_run.problem.describe(), stage)
-    d = problem.describe()
-    click.echo(f"{d['vehicle']}, {d['model']}; {d['track']}; {d['weighting']}")
-    if run.feasible_found:
-        click.echo(f"wrote {out}: {len(run.front)} Pareto designs of {len(run.generation)} evaluated")
-    else:
-        click.echo(
-            f"no design within the bounds meets the constraints; wrote {out}: "
-            f"the {len(run.front)} least-violating designs with their margins"
-        )
 
 
 def _robust_distributions(robust: bool, dists) -> list:
@@ -188,44 +237,36 @@ def _robust_distributions(robust: bool, dists) -> list:
     return [parse_distribution(d) for d in dists]
 
 
-def _robust_problem(problem, distributions, samples, seed):
+def _robust_problem(problem, distributions, samples, percentile, seed):
     """The robust version of ``problem`` (its checks run before any optimisation)."""
     import dataclasses
 
     from antibend.design.robust import RobustDesignProblem
 
     fields = {f.name: getattr(problem, f.name) for f in dataclasses.fields(problem) if f.init}
-    return RobustDesignProblem(**fields, distributions=tuple(distributions), samples=samples, seed=seed)
+    return with_options(
+        OPTIONS,
+        RobustDesignProblem,
+        **fields,
+        distributions=tuple(distributions),
+        samples=samples,
+        percentile=percentile,
+        seed=seed,
+    )
 
 
-def _robust_run(robust, nominal_run, population, generations, seed, quiet):
-    """The robust optimisation (same settings and seed) and both fronts under both objectives."""
-    from antibend.design import optimise
-    from antibend.design.robust import ROBUST_COLUMN
-
-    problem = nominal_run.problem
-    bar = None
-    if not quiet and sys.stderr.isatty():
-        from tqdm import tqdm
-
-        bar = tqdm(total=generations, desc="robust design", unit="generation", file=sys.stderr, leave=False)
-    try:
-        run = optimise(
-            robust,
-            population=population,
-            generations=generations,
-            seed=seed,
-            progress=(lambda g, n: bar.update(1)) if bar else None,
-        )
-    finally:
-        if bar is not None:
-            bar.close()
-    nominal = nominal_run.to_pandas()
-    x = nominal[list(problem.keys)].to_numpy()
-    nominal[ROBUST_COLUMN] = robust.evaluate(x).columns[ROBUST_COLUMN] if len(x) else []
-    nominal.insert(0, "front", "nominal")
-    other = run.to_pandas()
-    other.insert(0, "front", "robust")
+def _fronts(nominal_run, robust_run):
+    """Both fronts, each design under the nominal and the robust objectives (one table)."""
     import pandas as pd
 
-    return run, pd.concat([nominal, other], ignore_index=True)
+    robust = robust_run.problem
+    nominal = nominal_run.to_pandas()
+    x = nominal[list(robust.keys)].to_numpy()
+    ev = robust.evaluate(x) if len(x) else None
+    for column in robust.robust_columns.values():
+        if ev is not None and column in ev.columns:
+            nominal[column] = ev.columns[column]
+    nominal.insert(0, "front", "nominal")
+    other = robust_run.to_pandas()
+    other.insert(0, "front", "robust")
+    return pd.concat([nominal, other], ignore_index=True)

@@ -177,6 +177,16 @@ def uncertainty(
         sobol = result.sobol()
         convergence = result.convergence()
     messages = result.warnings(sobol)
+    if vm.tracked:
+        result.attrs["bending_mode"] += (
+            f"; {vm.refined} of {vm.tracked} samples crossed a veering or a large change of shape and were "
+            "followed on a refined path"
+        )
+    if vm.unresolved:
+        messages.append(
+            f"bending: the carbody bending mode of {vm.unresolved} of {vm.tracked} samples could not be followed "
+            "with every step's MAC >= 0.9 in 64 steps; their values are the best continuation found"
+        )
     elapsed = time.perf_counter() - t0
 
     from antibend.output.uncertainty import write_uncertainty

@@ -21,9 +21,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from antibend.design.problem import OBJECTIVES, DesignEvaluation, DesignProblem
-from antibend.parameters import ParameterError, require
+from antibend.parameters import ParameterError, check_integer, require
 
-__all__ = ["DesignRun", "non_dominated", "objective_columns", "optimise"]
+__all__ = ["DesignRun", "check_settings", "non_dominated", "objective_columns", "optimise"]
 
 #: Least-violating designs reported when no design meets the constraints.
 N_LEAST_VIOLATING = 5
@@ -115,6 +115,25 @@ class DesignRun:
         return self.problem.vehicle_of([self.history.values[k][i] for k in self.problem.keys])
 
 
+def check_settings(population, generations) -> None:
+    """Check the optimiser's settings (before any computation).
+
+    Parameters
+    ----------
+    population : int
+        Designs per generation (at least 4: NSGA-II pairs its members).
+    generations : int
+        Generations (at least 1).
+
+    Raises
+    ------
+    ParameterError
+        Naming ``population`` or ``generations``.
+    """
+    check_integer("population", population, low=4)
+    check_integer("generations", generations, low=1)
+
+
 def optimise(
     problem: DesignProblem,
     *,
@@ -148,10 +167,7 @@ def optimise(
     -------
     DesignRun
     """
-    if int(population) != population or population < 4:
-        raise ParameterError("--population", population, "must be a whole number >= 4 (NSGA-II pairs its members)")
-    if int(generations) != generations or generations < 1:
-        raise ParameterError("--generations", generations, "must be a whole number >= 1")
+    check_settings(population, generations)
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.config import Config
     from pymoo.core.problem import Problem
@@ -161,11 +177,11 @@ def optimise(
     Config.warnings["not_compiled"] = False
     client = None
     if scheduler is not None:
-        distributed = require("distributed", "--scheduler", "sweep")
+        distributed = require("distributed", "scheduler", "sweep")
         try:
             client = distributed.Client(scheduler, timeout="4s")
         except (OSError, TimeoutError, ValueError) as err:
-            raise ParameterError("--scheduler", scheduler, f"no dask scheduler answers there ({err})") from None
+            raise ParameterError("scheduler", scheduler, f"no dask scheduler answers there ({err})") from None
 
     batches: list[DesignEvaluation] = []
 

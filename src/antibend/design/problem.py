@@ -88,7 +88,7 @@ class DesignVariable:
     step: float | None = None
 
 
-def parse_vary(text: str, option: str = "--vary") -> DesignVariable:
+def parse_vary(text: str, option: str = "variable") -> DesignVariable:
     """Parse ``KEY=LOW:HIGH`` (a known key, finite ``LOW < HIGH``).
 
     Parameters
@@ -125,7 +125,7 @@ def parse_vary(text: str, option: str = "--vary") -> DesignVariable:
     return DesignVariable(key, low, high)
 
 
-def parse_speeds(text: str, option: str = "--speeds") -> np.ndarray:
+def parse_speeds(text: str, option: str = "speeds_kmh") -> np.ndarray:
     """``V1,V2,...`` or ``START:STOP:N`` (N ≥ 1 equally spaced, both ends included) [km/h].
 
     Parameters
@@ -245,26 +245,26 @@ class DesignProblem:
         self.variables = tuple(self.variables)
         keys = [v.key for v in self.variables]
         if not keys:
-            raise ParameterError("--vary", "(none)", "give at least one KEY=LOW:HIGH")
+            raise ParameterError("variables", "(none)", "give at least one design variable")
         dup = [k for k in keys if keys.count(k) > 1]
         if dup:
-            raise ParameterError("--vary", dup[0], "each key may be varied once")
-        self.objectives = tuple(check_choice("--objective", o, tuple(OBJECTIVES)) for o in self.objectives)
+            raise ParameterError("variables", dup[0], "each key may be varied once")
+        self.objectives = tuple(check_choice("objectives", o, tuple(OBJECTIVES)) for o in self.objectives)
         if len(set(self.objectives)) != len(self.objectives):
-            raise ParameterError("--objective", ",".join(self.objectives), "each objective once")
+            raise ParameterError("objectives", ",".join(self.objectives), "each objective once")
         if not 2 <= len(self.objectives) <= 3:
-            raise ParameterError("--objective", ",".join(self.objectives), "NSGA-II here needs two or three objectives")
-        for flag, get, name in (("--track", get_track, self.track), ("--weighting", get_weighting, self.weighting)):
-            try:  # the problem names its fields by their command-line options, as the checks above
+            raise ParameterError("objectives", ",".join(self.objectives), "NSGA-II here needs two or three objectives")
+        for field_name, get, name in (("track", get_track, self.track), ("weighting", get_weighting, self.weighting)):
+            try:  # named by the problem's own fields
                 get(name)
             except ParameterError as err:
-                raise ParameterError(flag, err.value, err.allowed) from None
-        check_choice("--position", self.position, (*POSITIONS, "worst"))
-        check_choice("--bars", self.bars, ("spring", "beam"))
+                raise ParameterError(field_name, err.value, err.allowed) from None
+        check_choice("position", self.position, (*POSITIONS, "worst"))
+        check_choice("bars", self.bars, ("spring", "beam"))
         if not (math.isfinite(self.min_bending_hz) and self.min_bending_hz >= 0):
-            raise ParameterError("--min-bending-frequency", self.min_bending_hz, "must be >= 0 [Hz]")
+            raise ParameterError("min_bending_hz", self.min_bending_hz, "must be >= 0 [Hz]")
         if self.octave_rule and self.bars != "beam":
-            raise ParameterError("--octave-rule", self.bars, "needs --bars beam (springs have no bending mode)")
+            raise ParameterError("octave_rule", self.bars, "needs beam bars (springs have no bending mode)")
         self.speeds_kmh = np.atleast_1d(np.asarray(self.speeds_kmh, float))
         # Each key's variables at both bounds must make a vehicle (ranges, geometry of a lone key).
         for v in self.variables:
@@ -273,7 +273,7 @@ class DesignProblem:
                     update_vehicle(self.vehicle, {v.key: bound})
                 except ParameterError as err:
                     raise ParameterError(
-                        "--vary", f"{v.key}={v.low:g}:{v.high:g}", f"a bound is not allowed: {err}"
+                        "variables", f"{v.key}={v.low:g}:{v.high:g}", f"a bound is not allowed: {err}"
                     ) from None
         self._builders = {
             "carbody": system_builder(self.vehicle, self.bars, self.model),

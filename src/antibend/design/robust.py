@@ -1,17 +1,27 @@
-r"""Robust design: the comfort objective as a high percentile over uncertain parameters.
+r"""Robust design: objectives and constraints as percentiles over uncertain parameters.
 
 A design's ride depends on parameters nobody can quote exactly (the fastening stiffnesses,
-the payload, the damping).  :class:`RobustDesignProblem` replaces the comfort objective of
-:class:`~antibend.design.problem.DesignProblem` — the largest :math:`a_w` over the speeds —
-by its ``percentile`` (95th by default) over ``samples`` draws of the given distributions
-(:mod:`antibend.uncertainty`), so that the front shows the ride a design keeps in most cars,
-not in the nominal one.
+the payload, the damping).  :class:`RobustDesignProblem` evaluates every design of
+:class:`~antibend.design.problem.DesignProblem` on ``samples`` draws of the given
+distributions (:mod:`antibend.uncertainty`) and takes, at ``percentile`` ``P`` (95 by
+default), the unfavourable tail of each quantity over the draws:
+
+* ``comfort`` — the ``P``-th percentile of the largest :math:`a_w` over the speeds
+  (column ``comfort_aw_pP``), the ride a design keeps in all but ``100 − P`` % of the cars;
+* ``bending`` and the constraint ``--min-bending-frequency`` — the ``(100 − P)``-th percentile
+  of the carbody bending frequency (``carbody_bending_hz_p<100−P>``), the frequency all but
+  ``100 − P`` % of the cars exceed;
+* the octave rule — the ``(100 − P)``-th percentile of its margin;
+* ``mass`` — the ``P``-th percentile of the bars' mass (it varies only with an uncertain
+  ``bars.density``).
+
+The geometry margin does not depend on the draws.  The nominal values stay in the
+columns beside the robust ones.
 
 *Common random numbers*: the draws are made once (seeded Monte Carlo), and every design of
 every generation is evaluated on the same ones, so two designs differ only by their own
 values and the robust front is as smooth as the nominal one.  Each generation is still one
-batch: its ``n`` designs × ``samples`` draws go through the batched engine together.  The
-other objectives and the constraints stay those of the nominal design.
+batch: its ``n`` designs × ``samples`` draws go through the batched engine together.
 """
 
 from __future__ import annotations
@@ -26,10 +36,7 @@ from antibend.parameters import ParameterError
 from antibend.uncertainty.sampling import sample_unit, transform
 from antibend.uncertainty.vehicle import support
 
-__all__ = ["ROBUST_COLUMN", "RobustDesignProblem"]
-
-#: Column of the comfort objective's percentile over the draws.
-ROBUST_COLUMN = "comfort_aw_p95"
+__all__ = ["RobustDesignProblem"]
 
 
 @dataclass
@@ -46,7 +53,8 @@ class RobustDesignProblem(DesignProblem):
     seed : int
         Seed of the draws.
     percentile : float
-        Percentile of the comfort objective over the draws [%].
+        ``P``: the percentile of the unfavourable tail over the draws [%] (see the module
+        docstring), between 50 and 100.
 
     Other Parameters
     ----------------
@@ -69,35 +77,46 @@ class RobustDesignProblem(DesignProblem):
         super().__post_init__()
         self.distributions = tuple(self.distributions)
         if not self.distributions:
-            raise ParameterError("--dist", "(none)", "robust design needs at least one KEY=KIND:P1:P2")
+            raise ParameterError("distributions", "(none)", "robust design needs at least one uncertain parameter")
         keys = [d.key for d in self.distributions]
         for k in keys:
             if k in self.keys:
-                raise ParameterError("--dist", k, "is a design variable (--vary); it cannot also be uncertain")
+                raise ParameterError("distributions", k, "is a design variable; it cannot also be uncertain")
             if keys.count(k) > 1:
-                raise ParameterError("--dist", k, "each key may have one distribution only")
-        if "comfort" not in self.objectives:
-            raise ParameterError("--robust", ",".join(self.objectives), "robust design needs the comfort objective")
+                raise ParameterError("distributions", k, "each key may have one distribution only")
         if isinstance(self.samples, bool) or not isinstance(self.samples, (int, np.integer)) or self.samples < 2:
-            raise ParameterError("--robust-samples", self.samples, "must be a whole number >= 2")
-        if not 0 < self.percentile < 100:
-            raise ParameterError("percentile", self.percentile, "must be between 0 and 100")
+            raise ParameterError("samples", self.samples, "must be a whole number >= 2")
+        if isinstance(self.percentile, bool) or not (50 <= float(self.percentile) < 100):
+            raise ParameterError("percentile", self.percentile, "must be a number from 50 to below 100 [%]")
+        self.percentile = float(self.percentile)
         for name, build in self._builders.items():
             for d in self.distributions:
                 model = fit_factor_model(build, d.key, support(d))
                 if model is None:
                     raise ParameterError(
-                        "--dist", d.key, "must be a key that scales the model (a stiffness, mass or damping)"
+                        "distributions", d.key, "must be a key that scales the model (a stiffness, mass or damping)"
                     )
                 self._models[name][d.key] = model
         unit = sample_unit(len(self.distributions), int(self.samples), "montecarlo", int(self.seed))
         self.draws = transform(list(self.distributions), unit)
 
-    def evaluate(self, x, *, scheduler: str | None = None, workers: int | None = None) -> DesignEvaluation:
-        """The nominal evaluation of ``x``, with its comfort objective replaced by a percentile.
+    @property
+    def robust_columns(self) -> dict[str, str]:
+        """Column of each robust quantity: ``comfort``, ``bending``, ``mass`` and the margins."""
+        hi, lo = f"p{self.percentile:g}", f"p{100 - self.percentile:g}"
+        return {
+            "comfort": f"comfort_aw_{hi}",
+            "bending": f"carbody_bending_hz_{lo}",
+            "mass": f"bars_mass_kg_{hi}",
+            "bending_margin_hz": f"bending_margin_hz_{lo}",
+            "octave_margin_hz": f"octave_margin_hz_{lo}",
+        }
 
-        The percentile is over the draws (column :data:`ROBUST_COLUMN`); ``n × samples``
-        designs in one batch.
+    def evaluate(self, x, *, scheduler: str | None = None, workers: int | None = None) -> DesignEvaluation:
+        """The nominal evaluation of ``x`` with its objectives and margins taken over the draws.
+
+        ``n × samples`` designs in one batch; the percentiles are those of the module
+        docstring, in the columns :attr:`robust_columns`.
 
         Parameters
         ----------
@@ -117,21 +136,41 @@ class RobustDesignProblem(DesignProblem):
             workers=workers,
             extra={k: np.tile(v, n) for k, v in self.draws.items()},
         )
-        a_w = drawn.columns["comfort_aw"].reshape(n, m)
-        robust = np.full(n, np.nan)
-        ok = np.all(np.isfinite(a_w), axis=1)
-        robust[ok] = np.percentile(a_w[ok], self.percentile, axis=1)
-        columns = {**nominal.columns, ROBUST_COLUMN: robust}
-        objectives = nominal.objectives.copy()
-        objectives[:, self.objectives.index("comfort")] = robust
-        return DesignEvaluation(nominal.values, columns, objectives, nominal.margins, nominal.comfort)
+
+        def tail(column, q):
+            a = drawn.columns[column].reshape(n, m)
+            out = np.full(n, np.nan)
+            ok = np.all(np.isfinite(a), axis=1)
+            out[ok] = np.percentile(a[ok], q, axis=1)
+            return out
+
+        hi, lo = self.percentile, 100 - self.percentile
+        names = self.robust_columns
+        robust = {
+            "comfort": tail("comfort_aw", hi),
+            "bending": tail("carbody_bending_hz", lo),
+            "mass": tail("bars_mass_kg", hi),
+        }
+        columns = {**nominal.columns, **{names[k]: v for k, v in robust.items()}}
+        margins = nominal.margins.copy()
+        for i, name in enumerate(self.constraint_names):
+            if name in names:
+                columns[names[name]] = tail(name, lo)
+                margins[:, i] = columns[names[name]]
+        geometry = nominal.columns["geometry_margin_m"]
+        margins = np.where(np.isnan(margins), np.minimum(geometry, -1.0)[:, None], margins)
+        sign = {"comfort": 1.0, "mass": 1.0, "bending": -1.0}
+        objectives = np.column_stack([sign[o] * robust[o] for o in self.objectives])
+        return DesignEvaluation(nominal.values, columns, objectives, margins, nominal.comfort)
 
     def describe(self) -> dict:
         """As :meth:`DesignProblem.describe`, with the distributions, draws and percentile."""
         d = super().describe()
+        lo = 100 - self.percentile
         d["robust"] = (
-            f"comfort objective = {self.percentile:g}th percentile of {OBJECTIVES['comfort'][0]} over "
-            f"{self.samples} common draws (seed {self.seed}) of "
+            f"objectives and constraints over {self.samples} common draws (seed {self.seed}) of "
             + ", ".join(f"{x.key}={x.text}" for x in self.distributions)
+            + f": the {self.percentile:g}th percentile of {OBJECTIVES['comfort'][0]} and of the bars' mass, "
+            f"the {lo:g}th percentile of the carbody bending frequency and of the octave margin"
         )
         return d

@@ -209,19 +209,21 @@ def write_uncertainty(result: UncertaintyResult, folder, *, sobol=None, converge
     return written
 
 
-def robust_fronts_figure(fronts, description: dict):
-    """Nominal and robust fronts side by side: bars' mass against a_w, nominal and 95th percentile.
+def robust_fronts_figure(fronts, problem):
+    """Nominal and robust fronts side by side: bars' mass against a_w, nominal and at the percentile.
 
     Parameters
     ----------
     fronts : pandas.DataFrame
         Designs of both fronts: columns ``front`` (``nominal`` or ``robust``), ``bars_mass_kg``,
-        ``comfort_aw`` and ``comfort_aw_p95``.
-    description : dict
-        What produced the fronts (its ``track`` and ``weighting`` title the figure).
+        ``comfort_aw`` and the robust comfort column of ``problem``.
+    problem : RobustDesignProblem
+        The robust problem (its columns, percentile and description).
     """
     from matplotlib.figure import Figure as MplFigure
 
+    column = problem.robust_columns["comfort"]
+    description = problem.describe()
     mfig = MplFigure(figsize=(7.0, 4.2), layout="constrained")
     ax = mfig.subplots()
     styles = {"nominal": "C0", "robust": "C3"}
@@ -230,7 +232,15 @@ def robust_fronts_figure(fronts, description: dict):
         if not len(f):
             continue
         ax.plot(f.bars_mass_kg, f.comfort_aw, "o-", color=colour, ms=4, lw=1, label=f"{front} front: nominal a_w")
-        ax.plot(f.bars_mass_kg, f.comfort_aw_p95, "s--", color=colour, ms=4, lw=1, label=f"{front} front: p95 a_w")
+        ax.plot(
+            f.bars_mass_kg,
+            f[column],
+            "s--",
+            color=colour,
+            ms=4,
+            lw=1,
+            label=f"{front} front: p{problem.percentile:g} a_w",
+        )
     ax.set_xlabel("bars' mass [kg]")
     ax.set_ylabel("a_w, largest over the speeds [m/s²]")
     ax.grid(True, alpha=0.3)
@@ -239,18 +249,18 @@ def robust_fronts_figure(fronts, description: dict):
     return mfig
 
 
-def write_robust_fronts(fronts, description: dict, folder) -> list[Path]:
+def write_robust_fronts(fronts, problem, folder) -> list[Path]:
     """Write ``fronts.csv``, ``fronts.png`` and ``robust.md`` into ``folder``.
 
-    ``fronts.csv`` holds both fronts, each design's nominal and 95th-percentile a_w;
+    ``fronts.csv`` holds both fronts, each design's nominal and robust columns;
     ``robust.md`` what produced them.
 
     Parameters
     ----------
     fronts : pandas.DataFrame
         Designs of both fronts (see :func:`robust_fronts_figure`).
-    description : dict
-        What produced the fronts, listed in ``robust.md``.
+    problem : RobustDesignProblem
+        The robust problem, described in ``robust.md``.
     folder : str or pathlib.Path
         Output folder.
 
@@ -262,15 +272,19 @@ def write_robust_fronts(fronts, description: dict, folder) -> list[Path]:
     from antibend.output.plots import save_png
 
     folder = Path(folder)
+    description = problem.describe()
+    columns = ", ".join(f"`{c}`" for c in problem.robust_columns.values() if c in fronts)
     lines = ["# Nominal and robust fronts", ""] + [f"* {k}: {v}" for k, v in description.items()]
     lines += [
         "",
-        "`fronts.csv`: the designs of both fronts, each with its a_w on the nominal vehicle "
-        "(`comfort_aw`) and its 95th percentile over the common draws (`comfort_aw_p95`).",
+        "`fronts.csv`: the designs of both fronts, each with its values on the nominal vehicle "
+        f"(`comfort_aw`, `bars_mass_kg`, `carbody_bending_hz`) and over the common draws ({columns}): "
+        f"the {problem.percentile:g}th percentile of a_w and mass, the {100 - problem.percentile:g}th of the "
+        "bending frequency and margins.",
         "",
     ]
     return [
         atomic_write(folder / "fronts.csv", fronts.to_csv(index=False, float_format="%.8g")),
-        save_png(robust_fronts_figure(fronts, description), folder / "fronts.png"),
+        save_png(robust_fronts_figure(fronts, problem), folder / "fronts.png"),
         atomic_write(folder / "robust.md", "\n".join(lines)),
     ]

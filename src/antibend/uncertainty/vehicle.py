@@ -3,11 +3,13 @@ r"""The vehicle as a batched model of its uncertain parameters: bending frequenc
 :class:`VehicleModel` maps ``{key: (n,) array}`` (one value per sample) onto the outputs of
 interest, every sample of a batch at once through the batched engine:
 
-* ``bending`` — ``bending_frequency_hz``: the undamped carbody bending frequency [Hz], the
-  lowest mode the engine labels ``carbody bending`` (dominant body by kinetic energy, then its
-  dominant shape: :func:`antibend.analysis.sweep.designs.evaluate_designs`);
-* ``peak`` — ``peak_frequency_hz`` and ``peak_magnitude``: the damped carbody bending peak of
-  ``|H_c(l_c/2)|`` and its height [Hz, m/m] (the quantity of
+* ``bending`` — ``bending_frequency_hz``: the undamped carbody bending frequency [Hz] of the
+  nominal design's carbody bending mode **followed** to each sample by MAC continuation
+  (:func:`antibend.analysis.tracking.track_designs`), so that where the carbody bending and the
+  bars' bounce veer (k_z ≈ 100–300 MN/m, K = ∞ in the article's model) a sample keeps the branch
+  rather than jumping to the mode the energy label would pick;
+* ``peak`` — ``peak_frequency_hz`` and ``peak_magnitude``: the damped peak of that tracked mode
+  in ``|H_c(l_c/2)|`` and its height [Hz, m/m] (the quantity of
   :func:`antibend.analysis.peaks.carbody_bending_peak`);
 * ``comfort`` — ``weighted_rms_<position>_<speed>kmh``: the weighted rms acceleration
   :math:`a_w` (ISO 2631-1) of the full vehicle on the random track at each speed and floor
@@ -21,8 +23,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from antibend.analysis.sweep.designs import design_parts, evaluate_designs
+from antibend.analysis.sweep.designs import design_parts
 from antibend.analysis.sweep.plan import system_builder
+from antibend.analysis.tracking import track_designs
 from antibend.model.arrangements import ModelChoice
 from antibend.model.vehicle import POSITIONS
 from antibend.parameters import ParameterError, Vehicle, check_choice
@@ -121,6 +124,9 @@ class VehicleModel:
                 raise ParameterError("speeds_kmh", "(none)", "the comfort output needs at least one speed")
             if not self.positions:
                 raise ParameterError("positions", "(none)", "the comfort output needs at least one position")
+        #: Samples whose carbody bending mode was tracked, refined (a path of more than one
+        #: step) and left unresolved (no path of ``2**max_depth`` steps kept every MAC ≥ 0.9).
+        self.tracked = self.refined = self.unresolved = 0
         self._builders: dict[bool, object] = {}
         self._factor_models: dict[bool, dict] = {False: {}, True: {}}
 
@@ -151,6 +157,11 @@ class VehicleModel:
             "bars": self.bars,
             "model": self.model.description + (" (Craig–Bampton reduced)" if self.model.fidelity == "fe" else ""),
         }
+        if "bending" in self.outputs or "peak" in self.outputs:
+            attrs["bending_mode"] = (
+                "the nominal design's carbody bending mode, followed to each sample by MAC continuation "
+                "(antibend.analysis.tracking.track_designs)"
+            )
         if "comfort" in self.outputs:
             attrs.update(
                 track=f"{self.track.name}: {self.track.description}",
@@ -199,15 +210,23 @@ class VehicleModel:
         varied, n = self._designs(values)
         out: dict[str, np.ndarray] = {}
         if "bending" in self.outputs or "peak" in self.outputs:
-            parts = self._parts(varied, False)
-            res = evaluate_designs(
-                self.vehicle, varied, self.bars, self.model, damped=True, parts=parts, scheduler=self.scheduler
+            res = track_designs(
+                self.vehicle,
+                varied,
+                self.bars,
+                self.model,
+                damped=True,
+                scheduler=self.scheduler,
+                factor_models=self._factor_models[False],
             )
+            self.tracked += n
+            self.refined += int(np.count_nonzero(res.depth > 0))
+            self.unresolved += int(np.count_nonzero(~res.resolved))
             if "bending" in self.outputs:
-                out["bending_frequency_hz"] = res.frequency_of("carbody bending")
+                out["bending_frequency_hz"] = res.natural_frequency_hz
             if "peak" in self.outputs:
-                out["peak_frequency_hz"] = np.asarray(res.peak_frequency_hz, float)
-                out["peak_magnitude"] = np.asarray(res.peak_magnitude, float)
+                out["peak_frequency_hz"] = res.peak_frequency_hz
+                out["peak_magnitude"] = res.peak_magnitude
         if "comfort" in self.outputs:
             parts = self._parts(varied, True)
             c = batched_comfort(
