@@ -253,6 +253,26 @@ def test_designs_off_the_carbody_are_infeasible_not_errors():
     assert run.feasible_found and np.all(run.to_pandas()["geometry_margin_m"] >= 0)
 
 
+@pytest.mark.parametrize(
+    "vary",
+    [
+        "bars.length=4:9",
+        "bars.diameter=0.08:0.25",
+        "bars.lever_arm=0.8:1.5",
+        "bars.centre_position=10:16",
+        "fastening.vertical_stiffness=1e8:1e11",
+        "fastening.longitudinal_factor=0.5:5",
+    ],
+)
+def test_each_key_the_issue_names_can_be_varied_on_the_reference_vehicle(vary):
+    problem = _problem(variables=[parse_vary(vary), parse_vary("bars.density=7000:8000")], speeds_kmh=[120.0])
+    run = optimise(problem, population=6, generations=2, seed=1)
+    front = run.history.objectives[run.front]
+    assert run.feasible_found and len(front) and np.all(np.isfinite(front))
+    reference, no_bars = problem.reference(), problem.no_bars()
+    assert np.isfinite(reference["comfort_aw"]) and np.isfinite(no_bars["comfort_aw"])
+
+
 @pytest.mark.parametrize("others", [[], ["bars.diameter=0.08:0.25"]])
 def test_rigid_reference_fastenings_with_the_longitudinal_factor_varied(others):
     # The reference vehicle's K is infinite (rigid fastenings), outside any finite bounds of
