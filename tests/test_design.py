@@ -182,6 +182,30 @@ def test_default_run_is_fe_and_every_design_rechecks_one_by_one(tmp_path):
         assert row["geometry_margin_m"] >= 0
 
 
+def test_summary_json_is_the_front_and_report_as_data(tmp_path, capsys):
+    import json
+
+    out = tmp_path / "d"
+    argv = ["design", "--vary", "bars.length=4:9", "--vary", "bars.diameter=0.08:0.25", "--track", "ore-low"]
+    argv += ["--speeds", "100,180", "--fidelity", "paper", "--population", "8", "--generations", "2", "--quiet"]
+    assert main([*argv, "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    front = _read_csv(out / "pareto.csv")
+    assert summary["front_size"] == len(front) and summary["keys"] == ["bars.length", "bars.diameter"]
+    rows = summary["rows"]
+    assert rows["heaviest"]["bars_mass_kg"] == pytest.approx(front.bars_mass_kg.max(), rel=1e-12)
+    assert rows["lightest"]["bars_mass_kg"] == pytest.approx(front.bars_mass_kg.min(), rel=1e-12)
+    # each row's largest a_w is its comfort objective, found at the speed and position it names
+    for r in rows.values():
+        a = np.array(r["comfort"])
+        assert a.max() == pytest.approx(r["comfort_aw"], rel=1e-12)
+        i, j = np.unravel_index(a.argmax(), a.shape)
+        assert (summary["speeds_kmh"][i], summary["positions"][j]) == (r["worst_speed_kmh"], r["worst_position"])
+    # the report's table is made from the same rows
+    report = (out / "report.md").read_text()
+    assert f"| reference bars | 5.28 | 0.17 | {rows['reference']['bars_mass_kg']:.1f} |" in report
+
+
 def test_unmet_constraint_ends_normally_with_the_least_violating_designs(tmp_path, capsys):
     out = tmp_path / "d"
     argv = ["design", "--vary", "bars.diameter=0.08:0.25", "--vary", "bars.lever_arm=0.8:1.5", "--track", "ore-low"]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -10,7 +11,7 @@ from antibend.design import OBJECTIVES, DesignRun
 from antibend.output.files import atomic_write, save_vehicle
 from antibend.output.tables import md_table
 
-__all__ = ["design_report", "pareto_figure", "write_design_outputs"]
+__all__ = ["ROW_NAMES", "design_report", "design_summary", "design_table", "pareto_figure", "write_design_outputs"]
 
 _LABELS = {
     "comfort_aw": "a_w, largest over the speeds [m/s²]",
@@ -82,7 +83,6 @@ def design_report(run: DesignRun, reference: dict, no_bars: dict) -> str:
     """
     p = run.problem
     d = p.describe()
-    cols = run.history.columns
     k = run.knee
     lines = [
         "# Bars design",
@@ -119,28 +119,9 @@ def design_report(run: DesignRun, reference: dict, no_bars: dict) -> str:
             "No design within the bounds meets every constraint: `pareto.csv` lists the "
             f"{len(run.front)} least-violating designs with their margins."
         )
+    summary = design_summary(run, reference, no_bars)
+    lines += ["", design_table(summary, ("knee", "reference", "no_bars")), ""]
     lines += [
-        "",
-        "| design | " + " | ".join(p.keys) + " | bars' mass [kg] | a_w [m/s²] | carbody bending [Hz] |",
-        "|" + "---|" * (len(p.keys) + 4),
-    ]
-
-    def row(name, values, c):
-        return (
-            f"| {name} | "
-            + " | ".join(f"{v:.4g}" for v in values)
-            + (f" | {c['bars_mass_kg']:.1f} | {c['comfort_aw']:.4f} | {c['carbody_bending_hz']:.3f} |")
-        )
-
-    lines.append(row("knee", [run.history.values[key][k] for key in p.keys], {c: cols[c][k] for c in cols}))
-    lines.append(row("reference bars", p.base_design()[0], reference))
-    lines.append(
-        "| no bars | "
-        + " | ".join("–" for _ in p.keys)
-        + f" | 0 | {no_bars['comfort_aw']:.4f} | {no_bars['carbody_bending_hz']:.3f} |"
-    )
-    lines += [
-        "",
         "## Comfort against speed",
         "",
         f"a_w [m/s²] at {d['position']} (worst: the largest over centre, front, rear).",
@@ -162,8 +143,111 @@ def design_report(run: DesignRun, reference: dict, no_bars: dict) -> str:
     return "\n".join(lines)
 
 
+#: Rows of :func:`design_summary` and their names in tables.
+ROW_NAMES = {
+    "knee": "knee",
+    "reference": "reference bars",
+    "no_bars": "no bars",
+    "lightest": "lightest on the front",
+    "heaviest": "heaviest on the front",
+}
+
+
+def _row(values: dict, columns: dict, comfort: np.ndarray, speeds, positions) -> dict:
+    worst = np.unravel_index(np.nanargmax(comfort), comfort.shape)
+    return {
+        # JSON has no infinity: rigid fastenings (K = inf) are written "inf".
+        "values": {k: float(v) if np.isfinite(v) else str(float(v)) for k, v in values.items()},
+        "bars_mass_kg": float(columns["bars_mass_kg"]),
+        "comfort_aw": float(columns["comfort_aw"]),
+        "carbody_bending_hz": float(columns["carbody_bending_hz"]),
+        "worst_speed_kmh": float(speeds[worst[0]]),
+        "worst_position": positions[worst[1]],
+        "comfort": [[float(a) for a in per_speed] for per_speed in comfort],
+    }
+
+
+def design_summary(run: DesignRun, reference: dict, no_bars: dict) -> dict:
+    """What the run found, as data (``summary.json``): the knee, the reference bars, no bars and the
+    front's lightest and heaviest designs, each with its values, mass, a_w, bending frequency, the
+    speed and position of its largest a_w and a_w per speed and position.
+
+    Parameters
+    ----------
+    run : DesignRun
+        The optimisation run.
+    reference : dict
+        Columns of the base vehicle's bars (:meth:`DesignProblem.reference`).
+    no_bars : dict
+        Columns of the vehicle without bars (:meth:`DesignProblem.no_bars`).
+    """
+    p = run.problem
+    cols = run.history.columns
+    speeds = [float(v) for v in p.speeds_kmh]
+    positions = ["centre", "front", "rear"] if p.position == "worst" else [p.position]
+    mass = cols["bars_mass_kg"][run.front]
+
+    def design(i):
+        i = int(i)
+        values = {key: run.history.values[key][i] for key in p.keys}
+        return _row(values, {c: cols[c][i] for c in cols}, run.history.comfort[i], speeds, positions)
+
+    rows = {
+        "knee": design(run.knee),
+        "reference": _row(dict(zip(p.keys, p.base_design()[0])), reference, reference["comfort"], speeds, positions),
+        "no_bars": _row({}, no_bars, no_bars["comfort"], speeds, positions),
+        "lightest": design(run.front[np.argmin(mass)]),
+        "heaviest": design(run.front[np.argmax(mass)]),
+    }
+    return {
+        "description": {k: str(v) for k, v in p.describe().items()},
+        "keys": list(p.keys),
+        "evaluated": int(len(run.generation)),
+        "front_size": int(len(run.front)),
+        "feasible_found": bool(run.feasible_found),
+        "speeds_kmh": speeds,
+        "positions": positions,
+        "rows": rows,
+    }
+
+
+def design_table(summary: dict, rows, *, names: dict | None = None, key_names: dict | None = None) -> str:
+    """A Markdown table of some rows of :func:`design_summary`: values, mass, a_w, bending frequency.
+
+    Parameters
+    ----------
+    summary : dict
+        From :func:`design_summary` (or ``summary.json``).
+    rows : sequence of str
+        Rows, among :data:`ROW_NAMES`.
+    names : dict, optional
+        Row names (default :data:`ROW_NAMES`).
+    key_names : dict, optional
+        Column name of each varied key (default the key).
+    """
+    names = {**ROW_NAMES, **(names or {})}
+    keys = summary["keys"]
+    head = ["design", *[(key_names or {}).get(k, k) for k in keys]]
+    head += ["bars' mass [kg]", "a_w [m/s²]", "carbody bending [Hz]"]
+    body = []
+    for name in rows:
+        r = summary["rows"][name]
+        values = [f"{float(r['values'][k]):.4g}" if k in r["values"] else "–" for k in keys]
+        body.append(
+            [
+                names[name],
+                *values,
+                f"{r['bars_mass_kg']:.1f}",
+                f"{r['comfort_aw']:.4f}",
+                f"{r['carbody_bending_hz']:.3f}",
+            ]
+        )
+    return md_table(head, body)
+
+
 def write_design_outputs(run: DesignRun, reference: dict, no_bars: dict, folder) -> list[Path]:
-    """Write ``pareto.csv``, ``designs/NNN.toml``, ``pareto.png``, ``history.csv``, ``report.md`` into ``folder``.
+    """Write ``pareto.csv``, ``designs/NNN.toml``, ``pareto.png``, ``history.csv``, ``report.md`` and
+    ``summary.json`` (:func:`design_summary`) into ``folder``.
 
     Parameters
     ----------
@@ -195,4 +279,6 @@ def write_design_outputs(run: DesignRun, reference: dict, no_bars: dict, folder)
     written.append(atomic_write(folder / "history.csv", header + run.history_frame().to_csv(index=False)))
     written.append(save_png(pareto_figure(run, reference, no_bars), folder / "pareto.png"))
     written.append(atomic_write(folder / "report.md", design_report(run, reference, no_bars)))
+    summary = json.dumps(design_summary(run, reference, no_bars), indent=1)
+    written.append(atomic_write(folder / "summary.json", summary + "\n"))
     return written
