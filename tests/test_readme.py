@@ -10,6 +10,7 @@ the run it makes anyway).
 from __future__ import annotations
 
 import importlib.util
+import re
 from pathlib import Path
 
 import pytest
@@ -36,7 +37,50 @@ def test_generated_blocks_round_trip():
 
 def test_readme_has_the_generated_blocks():
     blocks = _script().readme_blocks((ROOT / "README.md").read_text(encoding="utf-8"))
-    assert set(blocks) == {"reproduce-numbers", "verdicts", "table3-excerpt", "comfort-table"}
+    assert set(blocks) == {
+        "reproduce-numbers",
+        "verdicts",
+        "table3-excerpt",
+        "comfort-table",
+        "design-table",
+        "design-findings",
+        "uncertainty-table",
+        "uncertainty-findings",
+    }
+
+
+def _readme_commands() -> list[str]:
+    """Every ``antibend`` command line of the README's bash blocks, continuation lines joined."""
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    commands = []
+    for block in re.findall(r"```bash\n(.*?)```", text, re.S):
+        for line in block.replace("\\\n", " ").splitlines():
+            line = " ".join(line.split("#")[0].split())
+            if line.startswith("antibend "):
+                commands.append(line)
+    return commands
+
+
+@pytest.mark.parametrize("name, out", [("DESIGN_ARGS", "design-ore-low"), ("UNCERTAINTY_ARGS", "uncertainty-fe")])
+def test_the_readme_shows_the_commands_its_numbers_come_from(name, out):
+    mf = _script()
+    assert mf.command_text(getattr(mf, name), out) in _readme_commands()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name, blocks", [("DESIGN_ARGS", "design_blocks"), ("UNCERTAINTY_ARGS", "uncertainty_blocks")])
+def test_readme_design_and_uncertainty_numbers_match_a_run(tmp_path, capsys, name, blocks):
+    # The README's own command (checked above), run here rather than by the documentation
+    # tests: its table and the numbers of its findings are made from the run's outputs.
+    mf = _script()
+    args = [*getattr(mf, name)]
+    if "--quiet" not in args:
+        args.append("--quiet")
+    assert main([*args, "--out", str(tmp_path / "run")]) == 0
+    capsys.readouterr()
+    quoted = mf.readme_blocks((ROOT / "README.md").read_text(encoding="utf-8"))
+    for block, text in getattr(mf, blocks)(tmp_path / "run").items():
+        assert quoted[block] == text, f"README block {block} is stale: run python docs/make_figures.py"
 
 
 @pytest.mark.slow

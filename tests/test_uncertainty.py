@@ -78,10 +78,13 @@ def test_wide_interval_warns():
     assert not big.warnings(big.sobol())
 
 
-def test_same_seed_same_numbers_other_seed_other_numbers():
-    a = propagate(ishigami, ISHIGAMI, 2**6, seed=11)
-    b = propagate(ishigami, ISHIGAMI, 2**6, seed=11)
-    c = propagate(ishigami, ISHIGAMI, 2**6, seed=12)
+@pytest.mark.parametrize("seed", [0, 11])
+def test_same_seed_same_numbers_other_seed_other_numbers(seed):
+    # Seed 0 too: SALib leaves its bootstrap unseeded for a falsy seed, which gave other
+    # confidence intervals at every run of the default --seed 0.
+    a = propagate(ishigami, ISHIGAMI, 2**6, seed=seed)
+    b = propagate(ishigami, ISHIGAMI, 2**6, seed=seed)
+    c = propagate(ishigami, ISHIGAMI, 2**6, seed=seed + 1)
     np.testing.assert_array_equal(a.inputs, b.inputs)
     np.testing.assert_array_equal(a.outputs["y"], b.outputs["y"])
     assert a.sobol().equals(b.sobol())

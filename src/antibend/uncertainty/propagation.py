@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from antibend.parameters import ParameterError, check_choice, require
+from antibend.parameters import ParameterError, check_choice, check_seed, require
 from antibend.uncertainty.distributions import Distribution
 from antibend.uncertainty.sampling import sample_unit, transform
 
@@ -70,8 +70,12 @@ def sobol_indices(
         nan = np.full(n_inputs, np.nan)
         return {"S1": nan, "S1_conf": nan, "ST": nan, "ST_conf": nan}
     problem = {"num_vars": n_inputs, "names": [f"x{i}" for i in range(n_inputs)], "bounds": [[0.0, 1.0]] * n_inputs}
+    # SALib seeds its bootstrap only when ``seed`` is truthy (``if seed:``): seed 0 would leave the
+    # intervals to the global generator, different at every run. The resamples are seeded with
+    # ``seed + 1``, so every seed, 0 included, gives the same intervals every time.
+    seed = check_seed("seed", seed)
     res = analyze.analyze(
-        problem, y, calc_second_order=False, num_resamples=num_resamples, conf_level=conf_level, seed=seed
+        problem, y, calc_second_order=False, num_resamples=num_resamples, conf_level=conf_level, seed=seed + 1
     )
     return {k: np.asarray(res[k], float) for k in ("S1", "S1_conf", "ST", "ST_conf")}
 
