@@ -23,6 +23,7 @@ __all__ = [
     "PUBLISHED_FREQUENCIES",
     "TABLE3",
     "TABLE3_NOTES",
+    "TABLE3_SWAPPED",
     "PublishedBracket",
     "PublishedFrequency",
     "PublishedNumber",
@@ -128,6 +129,10 @@ TABLE3_NOTES = {
     "the bars' bounce; the computed value is the tracked branch's peak (the energy label alone would "
     "take the upper one)",
 }
+
+#: The cell of :data:`TABLE3` whose printed digits are probably swapped, with the value it stands for
+#: (:data:`TABLE3_NOTES`); the read-outs of ``antibend.studies.claims`` are judged on that value there.
+TABLE3_SWAPPED = {(1e8, 2.0): 10.70}
 
 #: Bar length study (the text with its Fig. 13; k_z = 10 GN/m, bars centred): the end values only.
 BAR_LENGTH_ENDS = tuple(
