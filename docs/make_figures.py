@@ -100,7 +100,7 @@ def reproduce_blocks(folder: Path) -> dict[str, str]:
 def comfort_block(folder: Path) -> str:
     """The README's comfort table from a ``comfort.csv``: a_w / N_MVZ at 80, 160, 200 km/h."""
     with open(folder / "comfort.csv") as fh:
-        rows = list(csv.DictReader(fh))
+        rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
     get = {(float(r["speed_kmh"]), r["bars"], r["position"]): r for r in rows}
     speeds = (80.0, 160.0, 200.0)
     bars = [b for b in dict.fromkeys(r["bars"] for r in rows)]

@@ -128,6 +128,69 @@ def test_a_modified_vehicle_is_named_in_every_output(capsys, tmp_path):
     assert doc["vehicle"]["changed"] == {"bars.length": [6.08, 5.28]}
 
 
+def _comment_lines(path):
+    with open(path, encoding="utf-8") as fh:
+        return [line.rstrip("\n") for line in fh if line.startswith("#")]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("changed", [True, False], ids=["modified", "preset"])
+def test_comfort_sweep_and_convergence_name_their_vehicle(capsys, tmp_path, monkeypatch, changed):
+    """Every output of comfort, sweep and convergence names the vehicle and what it changes."""
+    xr = pytest.importorskip("xarray")
+    import antibend.output.plots as plots
+
+    change = ["--set", "bars.diameter=0.1"] if changed else []
+    preset = "apostol-mazilu-dumitriu"
+    named = f"{preset}, modified: bars.diameter = 0.1 (preset 0.17)" if changed else preset
+    titles = {}
+    save_png = plots.save_png
+
+    def keep_title(fig, path):  # the PNGs' titles, read before they are drawn
+        titles[os.path.basename(path)] = fig._suptitle.get_text() if fig._suptitle else ""
+        return save_png(fig, path)
+
+    monkeypatch.setattr(plots, "save_png", keep_title)
+
+    def check_line(line):
+        assert line == f"# vehicle: {named}"
+        assert ("modified" in line) is changed  # the preset alone: its name, no changes
+
+    # comfort: CSV header, JSON settings, report and both figures
+    out = tmp_path / "comfort"
+    argv = ["comfort", "--speeds", "100", "--track", "ore-low", "--bars", "beam", *change, "--out", str(out)]
+    assert run(capsys, *argv)[0] == 0
+    check_line(_comment_lines(out / "comfort.csv")[0])
+    settings = json.loads((out / "comfort.json").read_text())
+    assert settings["vehicle"] == named
+    assert settings["vehicle_record"] == {
+        "name": preset,
+        "preset": preset,
+        "changed": {"bars.diameter": [0.1, 0.17]} if changed else {},
+    }
+    assert f"* vehicle: {named};" in (out / "report.md").read_text()
+    for png in ("comfort_speed.png", "psd_centre.png"):
+        assert titles[png].splitlines()[0] == f"{named}, {settings['model']}"
+    # sweep: netCDF attributes and CSV header
+    grid = ["--grid", "fastening.vertical_stiffness=1e6:1e8:2:log", "--quiet", *change]
+    assert run(capsys, "sweep", *grid, "--out", str(tmp_path / "s.nc"))[0] == 0
+    with xr.open_dataset(tmp_path / "s.nc", engine="scipy") as ds:
+        attrs = dict(ds.attrs)
+    assert attrs["vehicle"] == named and attrs["preset"] == preset
+    assert json.loads(attrs["vehicle_changed"]) == ({"bars.diameter": [0.1, 0.17]} if changed else {})
+    assert run(capsys, "sweep", *grid, "--out", str(tmp_path / "s.csv"))[0] == 0
+    lines = _comment_lines(tmp_path / "s.csv")
+    check_line(lines[0])
+    assert lines[1].startswith("# model: bars=beam, ") and "fastening.vertical_stiffness=1e6:1e8:2:log" in lines[1]
+    # convergence: its three CSVs, figure and report
+    out = tmp_path / "conv"
+    assert run(capsys, "convergence", "--study", "reference", *change, "--out", str(out))[0] == 0
+    for name in ("convergence.csv", "orders.csv", "summary.csv"):
+        check_line(_comment_lines(out / name)[0])
+    assert titles["convergence.png"].splitlines()[-1] == named
+    assert f"Vehicle: `{named}`." in (out / "convergence.md").read_text()
+
+
 ERRORS = [
     (["modes", "--set", "carbody.mass=0"], "carbody.mass"),
     (["modes", "--set", "carbody.mass=-3"], "carbody.mass"),

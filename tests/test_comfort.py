@@ -216,8 +216,9 @@ def test_simulate_bad_input_names_the_parameter(system, kwargs, name):
 
 
 def _read(path):
+    """The rows of a comfort.csv (after its ``#`` comment lines)."""
     with open(path, newline="") as fh:
-        return list(csv.DictReader(fh))
+        return list(csv.DictReader(line for line in fh if not line.startswith("#")))
 
 
 def test_comfort_command_writes_everything(capsys, tmp_path):
@@ -229,7 +230,7 @@ def test_comfort_command_writes_everything(capsys, tmp_path):
     _, err = capsys.readouterr()
     assert code == 0, err
     with open(out / "comfort.csv", newline="") as fh:
-        header = next(csv.reader(fh))
+        header = next(csv.reader(line for line in fh if not line.startswith("#")))
     assert header == ["speed_kmh", "bars", "position", "weighted_rms", "sperling_wz", "n_mvz"]
     rows = _read(out / "comfort.csv")
     assert len(rows) == 2 * 2 * 3

@@ -66,7 +66,7 @@ def test_cli_convergence_writes_its_files(tmp_path, capsys):
     for name in ("convergence.csv", "orders.csv", "summary.csv", "convergence.png", "convergence.md"):
         assert (out / name).stat().st_size > 0
     with open(out / "summary.csv") as fh:
-        rows = list(csv.DictReader(fh))
+        rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
     assert [r["case"] for r in rows] == ["no bars", "spring model", "bars as beams, built-in fastening"]
     text = (out / "convergence.md").read_text()
     assert "Observed order" in text and "within the 0.01 % target" in text

@@ -244,7 +244,9 @@ def test_cli_writes_files_that_load_back(tmp_path, capsys, suffix):
     else:
         import pandas as pd
 
-        frame = pd.read_csv(out).set_index(["fastening.vertical_stiffness", "fastening.longitudinal_factor", "mode"])
+        frame = pd.read_csv(out, comment="#").set_index(
+            ["fastening.vertical_stiffness", "fastening.longitudinal_factor", "mode"]
+        )
         ds = frame.to_xarray()
     assert ds["natural_frequency_hz"].dims == ("fastening.vertical_stiffness", "fastening.longitudinal_factor", "mode")
     assert ds["natural_frequency_hz"].shape == (3, 2, 6)

@@ -105,7 +105,13 @@ def _progress(total: int, desc: str):
 )
 @click.option("--out", "out", type=click.Path(file_okay=False), required=True, help="Output folder.")
 def comfort(vehicle, model, speeds, track, bars_variants, weighting, time_domain, duration, seed, out):
-    """Ride comfort of the full vehicle on a random track against speed: CSV, plots and report.md."""
+    """Ride comfort of the full vehicle on a random track against speed: CSV, plots and report.md.
+
+    ``comfort.csv`` starts with two ``#`` comment lines naming the vehicle (and what it changes
+    against its preset), the model, track and weighting; read it with
+    ``pandas.read_csv(path, comment="#")``.  ``comfort.json`` holds the settings, its
+    ``vehicle_record`` the changes as data.
+    """
     from antibend.ride.comfort import get_weighting
     from antibend.ride.track import get_track
 
@@ -159,7 +165,12 @@ def _write(study, out_dir: Path) -> None:
     from antibend.output.plots import save_png
     from antibend.output.tables import csv_text
 
-    atomic_write(out_dir / "comfort.csv", csv_text(COLUMNS, [[row[c] for c in COLUMNS] for row in study.rows]))
+    s = study.settings
+    header = (
+        f"# vehicle: {s['vehicle']}\n# model: {s['model']} (fidelity {s['fidelity']}); "
+        f"track: {s['track']}; weighting: {s['weighting']}\n"
+    )
+    atomic_write(out_dir / "comfort.csv", header + csv_text(COLUMNS, [[row[c] for c in COLUMNS] for row in study.rows]))
     atomic_write(out_dir / "comfort.json", json.dumps(study.settings, indent=2) + "\n")
     save_png(study.psd_figure(), out_dir / "psd_centre.png")
     save_png(study.speed_figure(), out_dir / "comfort_speed.png")

@@ -21,13 +21,16 @@ def _fmt(x, spec: str) -> str:
     return "" if x is None or (isinstance(x, float) and not math.isfinite(x)) else format(x, spec)
 
 
-def convergence_figure(result):
+def convergence_figure(result, vehicle=None):
     """Log–log relative error of the carbody bending and the bars' modes against ``h`` and ``N``.
 
     Parameters
     ----------
     result : ConvergenceResult
         A :func:`antibend.studies.convergence.convergence_study` result.
+    vehicle : Vehicle, optional
+        The parameters the study ran on, named in the title
+        (:func:`antibend.parameters.vehicle_summary`).
     """
     import numpy as np
     from matplotlib.figure import Figure
@@ -80,7 +83,12 @@ def convergence_figure(result):
     axes[1, 0].plot([], [], "k--", label="bars bending")
     for ax in axes.ravel():
         ax.legend(fontsize=7)
-    fig.suptitle("Convergence of the undamped natural frequencies (studies of the article)", fontsize=11)
+    title = "Convergence of the undamped natural frequencies (studies of the article)"
+    if vehicle is not None:
+        from antibend.parameters import vehicle_summary
+
+        title += f"\n{vehicle_summary(vehicle)}"
+    fig.suptitle(title, fontsize=11)
     return fig
 
 
@@ -101,6 +109,7 @@ def convergence_markdown(vehicle, result, summary, elapsed: float) -> str:
     import numpy as np
 
     from antibend.model.arrangements import DEFAULT_ELEMENTS
+    from antibend.parameters import vehicle_summary
 
     default = np.array([s["default_error"] for s in summary], float)
     fe_orders = np.array([s["fe_order"] for s in summary], float)
@@ -112,7 +121,7 @@ def convergence_markdown(vehicle, result, summary, elapsed: float) -> str:
     lines = [
         "# Is one bending mode enough? Convergence of the carbody bending frequency",
         "",
-        f"Vehicle: `{vehicle.name}`. {len(summary)} cases from the studies: {', '.join(studies)} "
+        f"Vehicle: `{vehicle_summary(vehicle)}`. {len(summary)} cases from the studies: {', '.join(studies)} "
         f"(run in {elapsed:.0f} s). Reference for every error: the finite-element model with "
         f"{result.reference_elements} carbody elements (same element size on the bars). "
         f"Finite-element meshes: {', '.join(map(str, result.elements))} carbody elements (default "
@@ -199,9 +208,15 @@ def _bars_lines(result) -> list[str]:
     help="Groups of cases to run (repeatable; default all): reference cases, Figs. 7–11, Table 3, Fig. 13.",
 )
 def convergence(vehicle, out, studies):
-    """Carbody bending and bars' frequencies against mode count and element size."""
+    """Carbody bending and bars' frequencies against mode count and element size.
+
+    Every file names the vehicle (and what it changes against its preset): the CSVs in a
+    first ``#`` comment line (read them with ``pandas.read_csv(path, comment="#")``), the
+    figure in its title, convergence.md in its first paragraph.
+    """
     from antibend.output.plots import save_png
     from antibend.output.tables import csv_text
+    from antibend.parameters import vehicle_summary
     from antibend.studies.convergence import CONVERGENCE_STUDIES, case_summary, convergence_study, study_cases
 
     check_output_folder(out)
@@ -212,11 +227,12 @@ def convergence(vehicle, out, studies):
     elapsed = time.perf_counter() - start
     rows, orders = result.to_pandas()
     header = list(summary[0]) if summary else []
+    named = f"# vehicle: {vehicle_summary(vehicle)}\n"
     with staged_folder(out) as stage:
-        atomic_write(stage / "convergence.csv", rows.to_csv(index=False, float_format="%.12g"))
-        atomic_write(stage / "orders.csv", orders.to_csv(index=False, float_format="%.6g"))
-        atomic_write(stage / "summary.csv", csv_text(header, [[s[k] for k in header] for s in summary]))
-        save_png(convergence_figure(result), stage / "convergence.png")
+        atomic_write(stage / "convergence.csv", named + rows.to_csv(index=False, float_format="%.12g"))
+        atomic_write(stage / "orders.csv", named + orders.to_csv(index=False, float_format="%.6g"))
+        atomic_write(stage / "summary.csv", named + csv_text(header, [[s[k] for k in header] for s in summary]))
+        save_png(convergence_figure(result, vehicle), stage / "convergence.png")
         atomic_write(stage / "convergence.md", convergence_markdown(vehicle, result, summary, elapsed))
     folder = Path(out)
     click.echo(f"wrote {folder}/convergence.md, convergence.png and the tables in {elapsed:.1f} s")

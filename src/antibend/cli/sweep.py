@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import sys
 import time
 from pathlib import Path
@@ -10,7 +11,7 @@ import click
 import numpy as np
 
 from antibend.output.files import atomic_write
-from antibend.parameters import ParameterError, ResourceLimit, require
+from antibend.parameters import ParameterError, ResourceLimit, require, vehicle_record, vehicle_summary
 
 from .common import Whole, bars_option, check_outputs, cli, fidelity_options, parameter_options
 
@@ -20,11 +21,22 @@ _FORMATS = (".nc", ".csv")
 
 
 def dataset_bytes(ds, path: Path) -> bytes | str:
-    """``ds`` encoded for ``path``: netCDF (scipy engine, netCDF3) for ``.nc``, CSV for ``.csv``."""
+    """``ds`` encoded for ``path``: netCDF (scipy engine, netCDF3) for ``.nc``, CSV for ``.csv``.
+
+    The CSV starts with ``#`` comment lines naming the vehicle, the model and the grid
+    (``ds.attrs`` ``vehicle``, ``model`` and ``grid``, when present).
+    """
     if path.suffix == ".nc":
         return bytes(ds.to_netcdf(path=None, engine="scipy"))
     frame = ds.to_dataframe().reset_index()
-    return frame.to_csv(index=False)
+    a = ds.attrs
+    header = ""
+    if "vehicle" in a:
+        header += f"# vehicle: {a['vehicle']}\n"
+    if "model" in a:
+        damping = "" if "damped" not in a else ("; damped" if a["damped"] == "True" else "; undamped")
+        header += f"# model: bars={a.get('bars', '')}, {a['model']}{damping}; grid: {a.get('grid', '')}\n"
+    return header + frame.to_csv(index=False)
 
 
 @cli.command()
@@ -64,6 +76,10 @@ def sweep(vehicle, bars, model, grids, out, undamped, n_modes, chunk, scheduler,
 
     With --track KEY the carbody bending mode is also followed along the axis KEY at every
     point of the other axes (mode branches through veering), as antibend.analysis.tracking.track_mode.
+
+    The file names its vehicle: netCDF attributes vehicle (name and changes against the
+    preset), preset and vehicle_changed (JSON); a CSV starts with # comment lines (read it
+    with pandas.read_csv(path, comment="#")).
     """
     from antibend.analysis.sweep import parse_grid, plan_sweep, run_sweep
 
@@ -94,6 +110,10 @@ def sweep(vehicle, bars, model, grids, out, undamped, n_modes, chunk, scheduler,
             bar.close()
     ds = result.to_xarray()
     ds.attrs["grid"] = " ".join(grids)
+    record = vehicle_record(vehicle)
+    ds.attrs["vehicle"] = vehicle_summary(vehicle)  # the name, and what it changes against its preset
+    ds.attrs["preset"] = record["preset"]
+    ds.attrs["vehicle_changed"] = json.dumps(record["changed"])
     if track is not None:
         _add_tracking(ds, vehicle, axes, track, model, bars, not undamped, quiet)
     atomic_write(path, dataset_bytes(ds, path))

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 from antibend.analysis.modes import natural_modes
 from antibend.model.vehicle import POSITIONS, build_vehicle_system
-from antibend.parameters import Vehicle
+from antibend.parameters import Vehicle, vehicle_record, vehicle_summary
 from antibend.ride.comfort import Weighting, sperling_index, weighted_rms
 from antibend.ride.random_response import (
     DEFAULT_BAND_HZ,
@@ -44,7 +44,10 @@ class ComfortStudy:
     responses : dict
         ``(bars, speed_kmh)`` → :class:`~antibend.ride.random_response.RandomResponse`.
     settings : dict
-        Track, weighting, model, speeds, band and run settings (for every output).
+        Vehicle, track, weighting, model, speeds, band and run settings (for every output):
+        ``vehicle`` is the one-line :func:`~antibend.parameters.vehicle_summary` (the
+        vehicle's name and what it changes against its preset), ``vehicle_record`` the
+        :func:`~antibend.parameters.vehicle_record`.
     bending_hz : dict
         ``bars`` → damped frequency of the full vehicle's carbody bending mode [Hz].
     bars_middle_rms : dict
@@ -284,7 +287,8 @@ def comfort_study(
     order = {b: i for i, b in enumerate(variants)} | {p: i for i, p in enumerate(POSITIONS)}
     rows.sort(key=lambda r: (r["speed_kmh"], order[r["bars"]], order[r["position"]]))
     settings = {
-        "vehicle": vehicle.name,
+        "vehicle": vehicle_summary(vehicle),
+        "vehicle_record": vehicle_record(vehicle),
         "track": track.name,
         "track_description": track.description,
         "psd_convention": "one-sided; track S(Omega) in m^2/(rad/m); acceleration PSD in (m/s^2)^2/Hz",
