@@ -95,6 +95,22 @@ def test_table3_cells_at_their_printed_precision(result):
         )
 
 
+def test_fastening_series_carbody_bending_is_the_tracked_branch(result):
+    """The series' carbody bending at 100 MN/m, K = inf, is Table 3's cell, reached along k_z."""
+    for model in ("paper", "fe"):
+        data = result.data[model]
+        series = {r["vertical_stiffness"]: r for r in data["series"]}
+        cell = next(r for r in data["table3"] if r["vertical_stiffness"] == 1e8 and math.isinf(r["K"]))
+        # two continuations, along k_z (the series) and along K (Table 3), end on the same mode
+        assert series[1e8]["carbody_bending_peak_hz"] == pytest.approx(cell["peak_frequency_hz"], rel=1e-9)
+    paper = {r["vertical_stiffness"]: r for r in result.data["paper"]["series"]}
+    # In the article's model that mode is the lower of the veering pair (Table 3: 12.20 Hz, printed
+    # to 0.01 Hz); the energy label at 100 MN/m picks the other, more than 2 Hz higher.
+    assert paper[1e8]["carbody_bending_peak_hz"] == pytest.approx(12.20, abs=0.005)
+    assert paper[1e8]["carbody_bending_label_hz"] > paper[1e8]["carbody_bending_hz"] + 2.0
+    assert paper[1e8]["carbody_bending_share"] < 0.5
+
+
 def test_bar_length_end_values(result):
     rows = {(r["K"], r["bar_length"]): r["peak_frequency_hz"] for r in result.runs["paper"]["bar_length"]}
     # The text with Fig. 13: 11.04 → 11.84 Hz (K = 2), 12.16 → 13.14 Hz (K = 5), 0.01 Hz printed.

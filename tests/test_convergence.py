@@ -60,6 +60,36 @@ def test_fe_order_is_four_and_modal_model_converges_slowly():
     assert abs(summary["no bars"]["paper_error"]) < 1e-4
 
 
+@pytest.mark.slow
+def test_carbody_bending_is_found_by_its_shape_where_the_label_changes_identity():
+    """Longest bars (8.48 m, K = 2): the carbody bending veers with the bars' bounce.
+
+    The modal models' bases are nested (N free–free modes per beam are the first N of the
+    next), so by Rayleigh–Ritz every eigenvalue of a fixed rank falls with N towards the
+    converged one, which it never passes (Courant–Fischer): the same mode, found by its shape,
+    converges monotonically from above; the lowest mode labelled carbody bending does not.
+    """
+    from antibend.model.arrangements import build_system
+    from antibend.studies.convergence import MODES, mode_frequencies
+
+    case = next(c for c in study_cases(reference_vehicle(), ["bar length"]) if c.name.endswith("K = 2, l = 8.48 m"))
+    result = convergence_study(reference_vehicle(), [case], elements=(8, 16))
+    rows = [r for r in result.rows if r["mode"] == "carbody bending"]
+    # every resolution has one mode so close to the reference's shape (MAC > 1/2: no tie)
+    assert all(r["mac"] > 0.5 for r in rows)
+    assert all(r["mac"] > 0.999 for r in rows if r["model"] == "fe")
+    modal = sorted((r for r in rows if r["model"] == "modal"), key=lambda r: r["modes"])
+    f = np.array([r["frequency_hz"] for r in modal])
+    assert [r["modes"] for r in modal] == list(MODES)
+    assert np.all(np.diff(f) < 0) and np.all(f > modal[0]["reference_hz"] * (1 - 1e-7))
+    assert np.all(np.diff([r["mac"] for r in modal]) > 0)  # the shape converges too
+    labelled = [
+        mode_frequencies(build_system(case.vehicle, "beam", "modal", modes=n))["carbody bending"] for n in MODES
+    ]
+    assert not np.all(np.diff(labelled) < 0)  # the label jumps to the other branch on the way
+    assert labelled[-1] == pytest.approx(f[-1], rel=1e-12)  # and agrees once converged enough
+
+
 def test_cli_convergence_writes_its_files(tmp_path, capsys):
     out = tmp_path / "conv"
     assert main(["convergence", "--out", str(out), "--study", "reference"]) == 0

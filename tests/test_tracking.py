@@ -125,6 +125,48 @@ def test_table3_mixed_cell_follows_the_carbody_bending_branch_along_kz(vehicle):
     assert branch.peak_frequency_hz[-1] == pytest.approx(along_k.peak_frequency_hz[-1], rel=1e-12)
 
 
+def test_fastening_series_follows_the_carbody_bending_through_the_veering(vehicle):
+    """Figs. 7–11's series over k_z: the branch is continuous where the energy label jumps.
+
+    Checked on the modes themselves: the MAC between neighbouring designs' shapes, with the
+    mass matrix (k_z changes only the stiffness, so every design has the same coordinates).
+    """
+    from antibend.studies.article import fastening_branch, with_fastening
+
+    kz = np.geomspace(1e7, 1e10, 31)
+    branch = fastening_branch(vehicle, kz)
+    tracked, labelled, f_tracked, f_labelled = [], [], [], []
+    for i, k in enumerate(kz):
+        system = build_system(with_fastening(vehicle, vertical_stiffness=k, longitudinal_factor=np.inf), "beam")
+        modes = natural_modes(system.with_damping(False))
+        mass = system.mass
+        j, lab = branch.mode_index[i], modes.find("carbody bending")
+        assert branch.natural_frequency_hz[i] == pytest.approx(modes.natural_frequency_hz[j], rel=1e-10)
+        tracked.append(modes.shapes[:, j])
+        labelled.append(modes.shapes[:, lab])
+        f_tracked.append(modes.natural_frequency_hz[j])
+        f_labelled.append(modes.natural_frequency_hz[lab])
+
+    def mac(a, b):
+        return (a @ mass @ b) ** 2 / ((a @ mass @ a) * (b @ mass @ b))
+
+    mac_tracked = np.array([mac(a, b) for a, b in zip(tracked, tracked[1:])])
+    mac_labelled = np.array([mac(a, b) for a, b in zip(labelled, labelled[1:])])
+    step_tracked = np.abs(np.diff(np.log(f_tracked)))
+    step_labelled = np.abs(np.diff(np.log(f_labelled)))
+    # the branch: every step a trusted continuation, no jump in frequency (steps of k_z: 10^0.1)
+    assert mac_tracked.min() >= MAC_MIN and step_tracked.max() < 0.02
+    # the energy label: one step to the other eigenvalue branch, a jump of more than 10 %
+    jump = int(np.argmin(mac_labelled))
+    assert mac_labelled[jump] < 0.5 and step_labelled[jump] > 0.1
+    # ... where the carbody bending and the bars' bounce mix: the branch's carbody-bending
+    # share passes one half between 100 and 400 MN/m, at the label's jump
+    share = branch.carbody_bending_share
+    cross = int(np.flatnonzero(np.diff(np.sign(share - 0.5)))[0])
+    assert 1e8 <= kz[cross] < kz[cross + 1] <= 4e8 and cross == jump
+    np.testing.assert_array_equal(np.isclose(f_tracked, f_labelled, rtol=1e-12), share >= 0.5)
+
+
 def test_branch_agrees_with_natural_modes_at_every_value(vehicle):
     branch = track_mode(vehicle, "fastening.vertical_stiffness", [1e7, 1e8, 1e9])
     for i, kz in enumerate(branch.values):

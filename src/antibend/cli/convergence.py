@@ -144,9 +144,11 @@ def convergence_markdown(vehicle, result, summary, elapsed: float) -> str:
         "concentrated moments put a jump in the carbody's curvature that smooth free–free modes "
         "resolve slowly, while the mesh has a node at every connection.",
         *_bars_lines(result),
-        "* Where two modes veer (e.g. the bars' bounce crossing the carbody bending for the longest "
-        "bars) the lowest mode of a label can change identity between resolutions; such cases show "
-        "irregular errors in the figure and a poor fit.",
+        "* The carbody bending at each resolution is the mode whose shape matches the reference mesh's "
+        "carbody bending (MAC at common points along the beams; smallest MAC over all cases and "
+        f"resolutions {_smallest_mac(result):.2f}), not the lowest mode of that label: where it veers with "
+        "the bars' bounce (the longest bars) the label changes identity between resolutions. The bars' "
+        "modes are the lowest of their label; where they veer their errors are irregular and the fit poor.",
         "",
         "## Carbody bending frequency per case",
         "",
@@ -165,12 +167,19 @@ def convergence_markdown(vehicle, result, summary, elapsed: float) -> str:
         "## Files",
         "",
         "* `convergence.png`: relative error against element size and mode count (log–log).",
-        "* `convergence.csv`: every case, model, resolution and mode (frequency, reference, error).",
+        "* `convergence.csv`: every case, model, resolution and mode (frequency, reference, error; "
+        "for the carbody bending its MAC with the reference's).",
         "* `orders.csv`: the fitted order per case, model and mode.",
         "* `summary.csv`: the table above.",
         "",
     ]
     return "\n".join(lines)
+
+
+def _smallest_mac(result) -> float:
+    """The smallest MAC of the carbody bending with the reference's, over every row."""
+    macs = [r["mac"] for r in result.rows if r["mode"] == "carbody bending" and math.isfinite(r.get("mac", math.nan))]
+    return min(macs) if macs else math.nan
 
 
 def _bars_lines(result) -> list[str]:

@@ -20,7 +20,7 @@ from antibend.analysis.modes import natural_modes
 from antibend.analysis.peaks import response_peaks
 from antibend.analysis.results import FrequencyResponse, ModeNotFound
 from antibend.analysis.sweep.grid import GridAxis
-from antibend.analysis.tracking import track_branches
+from antibend.analysis.tracking import Branch, track_branches, track_mode
 from antibend.model.arrangements import ModelChoice
 from antibend.model.system import System
 from antibend.parameters import Vehicle
@@ -38,6 +38,7 @@ __all__ = [
     "STIFF_FASTENINGS",
     "WEAK_FASTENINGS",
     "bar_length_study",
+    "fastening_branch",
     "fastening_series",
     "fourth_resonance_zoom",
     "longitudinal_study",
@@ -169,6 +170,36 @@ def fastening_series(
     state = "with" if damped else "without"
     number = {"fig07": "Fig. 7", "fig09": "Fig. 9", "fig10": "Fig. 10", "fig11": "Fig. 11"}.get(name, name)
     return Figure(name, f"{number}: bars as beams, K = inf, {state} damping: |H_c(l_c/2)| and |H(l/2)|", panels)
+
+
+def fastening_branch(vehicle: Vehicle, stiffnesses, model: ModelChoice | None = None) -> Branch:
+    """The carbody-bending branch of one fastening series (Figs. 7, 9, 10, 11), followed along ``k_z``.
+
+    Bars as beams, ``K = inf``, with damping (for the peaks).  The carbody bending is
+    followed by MAC continuation (:func:`antibend.analysis.tracking.track_mode`, refined
+    where the MAC drops) from the series' design where it is least mixed, as Table 3 follows
+    it along K: where the carbody bending and the bars' bounce veer (100–300 MN/m in the
+    article's model) the energy label of neighbouring designs can jump from one eigenvalue
+    branch to the other, the branch does not.  Each of the article's series (its weak and its
+    stiff fastenings) is one branch.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters (the fastening's ``k_z`` and ``K`` are replaced).
+    stiffnesses : sequence of float
+        Vertical fastening stiffnesses ``k_z`` of the series [N/m], in the order of the figure.
+    model : ModelChoice, optional
+        Beam model (default: the article's).
+
+    Returns
+    -------
+    Branch
+        Over ``stiffnesses`` (its ``carbody_bending_share`` tells how much of the followed
+        mode is carbody bending at each ``k_z``).
+    """
+    base = with_fastening(vehicle, longitudinal_factor=math.inf)
+    return track_mode(base, "fastening.vertical_stiffness", stiffnesses, model=model or ModelChoice())
 
 
 def antiresonance_near(system: System, f_pole: float, point: str = "carbody centre") -> float | None:

@@ -33,6 +33,7 @@ from antibend.studies.article import (
     LONGITUDINAL_FACTORS,
     STIFF_FASTENINGS,
     WEAK_FASTENINGS,
+    fastening_branch,
     with_bar_length,
     with_fastening,
 )
@@ -433,7 +434,10 @@ def claim_data(vehicle: Vehicle, run: dict) -> dict:
     dict
         ``refs`` (no bars / spring model: undamped frequencies, damped peak and its
         magnitude), ``series`` (per ``k_z`` of Figs. 7–11 at ``K = inf``: undamped mode
-        frequencies, resonance counts, damped peaks, amplitude ratios), ``table3``,
+        frequencies, resonance counts, damped peaks, amplitude ratios; the carbody bending
+        is the series' branch followed along ``k_z``,
+        :func:`~antibend.studies.article.fastening_branch`, its energy label kept as
+        ``carbody_bending_label_hz``), ``table3``,
         ``bar_length`` (with the bars' and the carbody's bending frequencies per length).
     """
     model: ModelChoice = run["model"]
@@ -451,6 +455,13 @@ def claim_data(vehicle: Vehicle, run: dict) -> dict:
             "system": s,
         }
     series = []
+    # The carbody bending of each series is its branch, followed along k_z (fastening_branch).
+    branch = {
+        k: (b, i)
+        for ks in (WEAK_FASTENINGS, STIFF_FASTENINGS)
+        for b in (fastening_branch(vehicle, ks, model),)
+        for i, k in enumerate(ks)
+    }
     for k in WEAK_FASTENINGS + STIFF_FASTENINGS:
         v = with_fastening(vehicle, vertical_stiffness=k, longitudinal_factor=math.inf)
         damped = model.build(v, "beam")
@@ -468,7 +479,10 @@ def claim_data(vehicle: Vehicle, run: dict) -> dict:
             "vertical_stiffness": k,
             "carbody_bounce_hz": _freq(m, "carbody bounce"),
             "carbody_pitch_hz": _freq(m, "carbody pitch"),
-            "carbody_bending_hz": _freq(m, "carbody bending"),
+            "carbody_bending_hz": float(branch[k][0].natural_frequency_hz[branch[k][1]]),
+            "carbody_bending_share": float(branch[k][0].carbody_bending_share[branch[k][1]]),
+            "carbody_bending_peak_hz": float(branch[k][0].peak_frequency_hz[branch[k][1]]),
+            "carbody_bending_label_hz": _freq(m, "carbody bending"),
             "bars_modes_hz": bars_f,
             "bars_bending_label_hz": _freq(m, "bars bending"),
             "bars_bending_damping_ratio": float(md.damping_ratio[md.find("bars bending")])
@@ -780,7 +794,10 @@ def judge(identifier: str, d: dict, comparisons: list[Comparison]) -> Verdict:
             )
         )
         lo, hi = _series(d, (WEAK_FASTENINGS[0],))[0], _series(d, (WEAK_FASTENINGS[-1],))[0]
-        car = {q: hi[q] / lo[q] - 1 for q in ("carbody_bounce_hz", "carbody_bending_hz")}
+        # "The carbody's resonances" against "the bars'": both by character (the bars' modes are
+        # labelled by energy), not the tracked branch, which past a veering is the bars' bounce
+        # itself (the converged model veers between 1 and 10 MN/m).
+        car = {q: hi[q] / lo[q] - 1 for q in ("carbody_bounce_hz", "carbody_bending_label_hz")}
         bars = {f"bars mode {i + 1}": hi["bars_modes_hz"][i] / lo["bars_modes_hz"][i] - 1 for i in range(2)}
         ok = max(abs(x) for x in car.values()) <= ONLY_THE_BARS * min(abs(x) for x in bars.values())
         P.append(
@@ -790,7 +807,7 @@ def judge(identifier: str, d: dict, comparisons: list[Comparison]) -> Verdict:
                 car | bars,
             )
         )
-        reading = "the printed frequencies at their precision; 'practically only the bars' resonances move' as carbody shifts at least ten times smaller than the bars' over the weak series."
+        reading = "the printed frequencies at their precision; 'practically only the bars' resonances move' as carbody shifts at least ten times smaller than the bars' over the weak series, the carbody's and the bars' resonances both named by their energy character."
     elif identifier == "F9":
         stiff = _series(d, STIFF_FASTENINGS)
         counts = {_kz(r["vertical_stiffness"]): r["resonances_carbody"] for r in stiff}

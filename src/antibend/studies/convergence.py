@@ -27,6 +27,26 @@ The dense eigen-solver's absolute rounding grows with the largest eigenvalue
 (:data:`REFERENCE_ELEMENTS`, relative rounding about 1e-8) and the order is
 fitted on meshes at least four times coarser than it.
 
+Which mode is the carbody bending at each resolution.  The bars' modes are the lowest
+mode of their energy label.  The carbody bending is instead the mode whose shape matches
+the reference mesh's carbody bending (labelled by energy there): the modal assurance
+criterion of the two shapes sampled at the same :data:`SAMPLES` points along each beam
+(vertical displacement, weighted by the square root of the beam's mass per sample, so that
+the products approximate :math:`\phi_a^T M \phi_b`),
+
+.. math::
+
+    \mathrm{MAC} = \frac{(s_a \cdot s_b)^2}{(s_a \cdot s_a)(s_b \cdot s_b)}.
+
+Meshes and mode counts have different coordinates, so a shape can only be compared through
+such common points.  The energy label alone can change identity between resolutions where
+the carbody bending and the bars' bounce veer, because the veering moves with the
+resolution (the one-mode model is over-stiff): with the longest bars (8.48 m, K = 2) the
+modal models of up to 9 modes label the lower of the two mixed modes, those of 13 and more
+the upper one, which is the reference's.  The MAC of the mode taken is in the rows
+(``mac``); the sampled products approximate the mass-weighted ones, for which at most one
+mode can have a MAC above one half, so a MAC above one half is no tie.
+
 Nothing here plots or writes files; :mod:`antibend.cli.convergence` does.
 """
 
@@ -51,6 +71,9 @@ __all__ = [
     "case_summary",
     "QUANTITIES",
     "REFERENCE_ELEMENTS",
+    "SAMPLES",
+    "carbody_bending_by_mac",
+    "carbody_bending_samples",
     "convergence_study",
     "mode_frequencies",
     "observed_order",
@@ -67,6 +90,9 @@ MODES = (1, 3, 5, 7, 9, 13, 17, 25, 33)
 MODES_ASYMMETRIC = (1, 2, 3, 4, 6, 8, 12, 16, 24, 32)
 #: Carbody elements of the reference mesh.
 REFERENCE_ELEMENTS = 128
+#: Points per beam at which shapes of different resolutions are compared (no mesh's element
+#: count divides 202, so no high mode of a mesh aliases onto the samples).
+SAMPLES = 203
 #: Modes followed: the carbody bending and the bars' two lowest labelled modes.
 QUANTITIES = ("carbody bending", "bars bounce", "bars bending")
 #: The groups of cases :func:`study_cases` knows (the article's Section 4).
@@ -188,6 +214,78 @@ def mode_frequencies(system, quantities=QUANTITIES) -> dict[str, float]:
     return out
 
 
+def _shape_samples(system, n: int = SAMPLES) -> np.ndarray:
+    """Rows (beams × ``n``, n_dof): vertical displacement at ``n`` points along each free beam.
+
+    Each row is weighted by the square root of the beam's mass per sample, so that the
+    samples' dot product approximates the translational kinetic-energy product ``φ_a^T M φ_b``.
+    """
+    rows = []
+    for body in system.free_bodies:
+        xs = np.linspace(0.0, body.length, n)
+        rows.append(system.output_rows([body.at(x) for x in xs]) * math.sqrt(body.mass / n))
+    return np.vstack(rows)
+
+
+def carbody_bending_samples(reference) -> np.ndarray:
+    """The carbody bending of ``reference`` (labelled by energy) sampled as :func:`carbody_bending_by_mac` compares it.
+
+    Parameters
+    ----------
+    reference : System
+        A case on the reference mesh.
+
+    Returns
+    -------
+    numpy.ndarray
+        Weighted vertical displacements at :data:`SAMPLES` points along each free beam.
+    """
+    modes = natural_modes(reference.with_damping(False))
+    return _shape_samples(reference) @ modes.shapes[:, modes.find("carbody bending")]
+
+
+def carbody_bending_by_mac(system, target, modes=None) -> tuple[int, float, float]:
+    """The mode of ``system`` whose shape matches the reference's carbody bending best.
+
+    Parameters
+    ----------
+    system : System
+        The model at one resolution (mesh or mode count).
+    target : numpy.ndarray
+        The reference's carbody bending, :func:`carbody_bending_samples`.
+    modes : Modes, optional
+        ``natural_modes`` of ``system`` without damping, if already computed.
+
+    Returns
+    -------
+    index : int
+        The matching mode (ascending in natural frequency).
+    mac : float
+        Its MAC with the reference's carbody bending at the common points [-].
+    second : float
+        The next largest MAC of a mode of ``system`` [-].
+    """
+    modes = modes if modes is not None else natural_modes(system.with_damping(False))
+    q = _shape_samples(system) @ modes.shapes
+    mac = (target @ q) ** 2 / ((target @ target) * np.einsum("ij,ij->j", q, q))
+    order = np.argsort(mac)[::-1]
+    return int(order[0]), float(mac[order[0]]), float(mac[order[1]]) if len(order) > 1 else 0.0
+
+
+def _frequencies(system, quantities, target) -> tuple[dict[str, float], float]:
+    """:func:`mode_frequencies`, with the carbody bending found by MAC against ``target``."""
+    modes = natural_modes(system.with_damping(False))
+    out = {}
+    for q in quantities:
+        try:
+            out[q] = float(modes.natural_frequency_hz[modes.find(q)])
+        except KeyError:
+            out[q] = math.nan
+    index, mac, _ = carbody_bending_by_mac(system, target, modes)
+    out["carbody bending"] = float(modes.natural_frequency_hz[index])
+    return out, mac
+
+
 def observed_order(resolution, error) -> float:
     r"""Observed order ``p`` of ``|error| ≈ C resolution^p``: least-squares slope in log–log.
 
@@ -218,7 +316,9 @@ class ConvergenceResult:
         One per case, model, resolution and mode: ``case``, ``study``,
         ``bars``, ``model`` (``"fe"`` or ``"modal"``), ``elements``, ``h_m``
         (largest carbody element [m]; NaN for modal), ``modes`` (NaN for fe),
-        ``mode``, ``frequency_hz``, ``reference_hz``, ``relative_error``.
+        ``mode``, ``frequency_hz``, ``reference_hz``, ``relative_error``, ``mac`` (the
+        carbody bending's MAC with the reference's at the common points, NaN for the
+        bars' modes; see the module docstring).
     orders : list of dict
         One per case, model and mode: ``case``, ``study``, ``model``, ``mode``,
         ``order`` (``p`` of ``e ∝ h^p``, or ``q`` of ``e ∝ N^-q``), ``points``.
@@ -304,18 +404,22 @@ def convergence_study(
         if progress:
             progress(case.name)
         quantities = QUANTITIES if case.bars == "beam" else QUANTITIES[:1]
-        ref = mode_frequencies(build_system(case.vehicle, case.bars, "fe", elements=reference_elements), quantities)
+        reference = build_system(case.vehicle, case.bars, "fe", elements=reference_elements, damped=False)
+        ref = mode_frequencies(reference, quantities)
+        target = carbody_bending_samples(reference)
         base = {"case": case.name, "study": case.study, "bars": case.bars}
         per_model: dict[tuple, list] = {}
         for n in mesh_list:
             system = build_system(case.vehicle, case.bars, "fe", elements=n, damped=False)
             h = float(np.diff(system.body("carbody").nodes).max())
-            for q, f in mode_frequencies(system, quantities).items():
+            freqs, mac = _frequencies(system, quantities, target)
+            for q, f in freqs.items():
                 err = f / ref[q] - 1
                 rows.append(
                     base
                     | {"model": "fe", "elements": n, "h_m": h, "modes": math.nan, "mode": q}
                     | {"frequency_hz": f, "reference_hz": ref[q], "relative_error": err}
+                    | {"mac": mac if q == "carbody bending" else math.nan}
                 )
                 if n in elements and 4 * n <= reference_elements:
                     per_model.setdefault(("fe", q), []).append((h, err))
@@ -323,12 +427,14 @@ def convergence_study(
         modes_run |= set(case_modes)
         for n in case_modes:
             system = build_system(case.vehicle, case.bars, "modal", modes=n, damped=False)
-            for q, f in mode_frequencies(system, quantities).items():
+            freqs, mac = _frequencies(system, quantities, target)
+            for q, f in freqs.items():
                 err = f / ref[q] - 1
                 rows.append(
                     base
                     | {"model": "modal", "elements": math.nan, "h_m": math.nan, "modes": n, "mode": q}
                     | {"frequency_hz": f, "reference_hz": ref[q], "relative_error": err}
+                    | {"mac": mac if q == "carbody bending" else math.nan}
                 )
                 per_model.setdefault(("modal", q), []).append((n, err))
         for (model, q), pts in per_model.items():
