@@ -6,7 +6,15 @@ Run (from the repository root, with ``pip install -e ".[bench]"``)::
 
 (the two variables, set on some machines for old OpenBLAS builds, slow a current
 numpy; they are unset for this command only).  Options: ``--quick`` runs every
-comparison on smaller sizes; ``--only a,b`` picks comparisons.
+comparison on smaller sizes; ``--only a,b`` picks comparisons; ``--results PATH`` is where
+the measured numbers go.
+
+Every comparison run is stored in ``benchmarks/results.json`` (``--results``): per entry its
+measured numbers, its peers and their ratios, its targets and whether they are met, the
+machine and the date.  ``--only a,b`` replaces just those entries and keeps the others; the
+file is replaced atomically.  A ``--quick`` run writes only to an explicit ``--results``
+path (its sizes are not the README's).  ``python docs/make_figures.py`` renders the README's
+benchmark table from that file.
 
 Comparisons
 -----------
@@ -57,14 +65,18 @@ separate run of the same size.
 from __future__ import annotations
 
 import argparse
+import datetime
 import gc
+import json
 import math
 import os
 import platform
 import sys
+import tempfile
 import time
 import tracemalloc
 from functools import partial
+from pathlib import Path
 
 import numpy as np
 
@@ -76,10 +88,27 @@ from antibend.model.arrangements import build_system
 from antibend.parameters.presets import reference_vehicle
 from antibend.studies.article import LONGITUDINAL_FACTORS, STIFF_FASTENINGS, with_fastening
 
+#: The comparisons, in the order of the README's table.
+ENTRIES = ("a", "b", "c", "d", "e", "f", "g", "u1", "u2")
+#: Where the measured numbers are stored (``--results``).
+RESULTS = Path(__file__).resolve().parent / "results.json"
+
+
+def _timing(n, t, mem, **extra):
+    """One measured method for the results file: items, time [s], peak traced memory [MB]."""
+    return {"n": int(n), "time_s": float(t), "peak_mb": None if mem is None else float(mem)} | extra
+
+
+def _target(text, met):
+    return {"text": text, "met": bool(met)}
+
 
 def measure(func, repeat=1):
-    """(best time [s], peak traced memory [MB], result) of ``func()``."""
-    times = []
+    """(best time [s], peak traced memory [MB], result) of ``func()``.
+
+    ``repeat = 0``: only the traced run (time NaN, result None), for a run timed elsewhere.
+    """
+    times, result = [], None
     for _ in range(repeat):
         gc.collect()
         t0 = time.perf_counter()
@@ -90,7 +119,7 @@ def measure(func, repeat=1):
     func()
     peak = tracemalloc.get_traced_memory()[1] / 2**20
     tracemalloc.stop()
-    return min(times), peak, result
+    return (min(times) if times else math.nan), peak, result
 
 
 def row(name, n, t, mem, t_ours_per, note=""):
@@ -170,21 +199,26 @@ def bench_frf(quick):
     ratios = {}
     row("ours: modal pole–residue", n_total, t_ours, mem_ours, per_ours, "(all points)")
     subsets = {
-        "numpy batched linalg.solve": (numpy_batched, 10**5 if quick else 10**6),
-        "numpy.linalg.solve loop": (numpy_loop, 10**4),
-        "scipy.signal.freqresp": (scipy_freqresp, 10**5),
-        "python-control frequency_response": (control_fr, 10**4 if quick else 10**5),
+        "numpy batched linalg.solve": ("numpy_batched", numpy_batched, 10**5 if quick else 10**6, 20),
+        "numpy.linalg.solve loop": ("numpy_loop", numpy_loop, 10**4, None),
+        "scipy.signal.freqresp": ("scipy_freqresp", scipy_freqresp, 10**5, None),
+        "python-control frequency_response": ("control", control_fr, 10**4 if quick else 10**5, 500),
     }
-    for name, (func, n) in subsets.items():
+    peers = []
+    for name, (key, func, n, want) in subsets.items():
         idx = np.linspace(0, n_total - 1, n).astype(int)
         t, mem, hp = measure(lambda func=func, idx=idx: func(f[idx]))
         err = float(np.max(np.abs(hp - h[idx]) / np.abs(h[idx])))
         ratios[name] = row(name, n, t, mem, per_ours, f"subset, scaled per point; max rel. diff. to ours {err:.1e}")
+        peer = _timing(n, t, mem, key=key, ratio=ratios[name], max_rel_diff=err)
+        if want is not None:
+            peer["target"] = _target(f"≥ {want}×", ratios[name] >= want)
+        peers.append(peer)
     print(
         f"  targets: ≥ 20× numpy batched (got {ratios['numpy batched linalg.solve']:.1f}×), "
         f"≥ 500× python-control (got {ratios['python-control frequency_response']:.0f}×)"
     )
-    return ratios
+    return {"ours": _timing(n_total, t_ours, mem_ours), "peers": peers, "targets": []}
 
 
 def table3_systems(vehicle):
@@ -247,6 +281,12 @@ def bench_peaks(quick):
         f"(certified for {sum(certified)}/20; scan differs by ≤ {np.abs(f_sc - f_sw).max() * 1e6:.1f} µHz, "
         f"its step being 10 µHz)"
     )
+    scan_diff = float(np.abs(f_sc - f_sw).max() * 1e6)
+    return {
+        "ours": _timing(20, t_sw, mem_sw, certified=int(sum(certified)), single_time_s=float(t_br)),
+        "peers": [_timing(20, t_sc, mem_sc, key="scan", ratio=t_sc / t_sw, points=int(n_scan), max_diff_uhz=scan_diff)],
+        "targets": [_target("≤ 50 ms, ≤ 1e-6 Hz", t_sw <= 0.05 and all(certified))],
+    }
 
 
 def _loop_designs(vehicle, values, model_args):
@@ -292,7 +332,7 @@ def bench_sweep(quick, fe):
     t_loop, mem_loop, _ = measure(lambda: _loop_designs(vehicle, values, model_args))
     header()
     row("ours: antibend sweep (batched)", n, t, mem, t / n, f"{res.natural_frequency_hz.shape[-1]} modes + peak")
-    row(
+    ratio = row(
         "loop natural_modes + peak" + (" (full FE)" if fe else ""),
         n_loop,
         t_loop,
@@ -300,7 +340,13 @@ def bench_sweep(quick, fe):
         t / n,
         "subset, scaled per design",
     )
-    print(f"  target: ≤ {60 if fe else 10} s (got {t:.1f} s for {n} designs, best of 2 runs)")
+    limit = 60 if fe else 10
+    print(f"  target: ≤ {limit} s (got {t:.1f} s for {n} designs, best of 2 runs)")
+    return {
+        "ours": _timing(n, t, mem, modes=int(res.natural_frequency_hz.shape[-1])),
+        "peers": [_timing(n_loop, t_loop, mem_loop, key="loop", ratio=ratio)],
+        "targets": [_target(f"≤ {limit} s", t <= limit)],
+    }
 
 
 def bench_reproduce(quick):
@@ -314,7 +360,11 @@ def bench_reproduce(quick):
     from antibend.studies.article import BAR_LENGTH_FACTORS, BAR_LENGTH_FASTENING, BAR_LENGTHS
 
     with tempfile.TemporaryDirectory() as tmp:
-        t_rep, mem_rep, code = measure(lambda: cli_main(["reproduce", "--out", os.path.join(tmp, "r")]))
+        gc.collect()
+        t0, c0 = time.perf_counter(), time.process_time()
+        code = cli_main(["reproduce", "--out", os.path.join(tmp, "r")])
+        t_rep, cpu_rep = time.perf_counter() - t0, time.process_time() - c0  # CPU: every thread of the process
+        _, mem_rep, _ = measure(lambda: cli_main(["reproduce", "--out", os.path.join(tmp, "m")]), repeat=0)
     vehicle = reference_vehicle()
     inf = with_fastening(vehicle, longitudinal_factor=math.inf)
     length_base = with_fastening(vehicle, vertical_stiffness=BAR_LENGTH_FASTENING)
@@ -349,6 +399,11 @@ def bench_reproduce(quick):
     print(
         f"  target: reproduce with tracking in both models under 60 s (reproduce {t_rep:.1f} s + tracking {total:.1f} s)"
     )
+    return {
+        "ours": _timing(1, t_rep, mem_rep, cpu_s=float(cpu_rep), exit=int(code), tracking_s=float(total)),
+        "peers": [],
+        "targets": [_target("≤ 60 s", t_rep <= 60)],
+    }
 
 
 def bench_comfort(quick):
@@ -401,6 +456,12 @@ def bench_comfort(quick):
     row("ours: batched_comfort", n, t, mem, t / n, "13 speeds × 3 positions per design")
     row("loop single-design comfort", n_loop, t_loop, mem_loop, t / n, f"subset, scaled; max rel. diff {diff:.1e}")
     print(f"  target: ≤ 30 s and ≥ 100× (got {t:.1f} s for {n} designs)")
+    ratio = (t_loop / n_loop) / (t / n)
+    return {
+        "ours": _timing(n, t, mem, speeds=len(speeds), positions=len(outputs)),
+        "peers": [_timing(n_loop, t_loop, mem_loop, key="loop", ratio=ratio, max_rel_diff=float(diff))],
+        "targets": [_target("≤ 30 s", t <= 30), _target("≥ 100×", ratio >= 100)],
+    }
 
 
 def bench_design(quick):
@@ -408,16 +469,25 @@ def bench_design(quick):
     import tempfile
 
     from antibend.cli import main as cli_main
+    from antibend.cli.design import design
 
     argv = ["design", "--vary", "bars.length=4:9", "--vary", "bars.diameter=0.08:0.25", "--track", "ore-low"]
     argv += ["--speeds", "80:200:7", "--quiet"]
+    sizes = {p.name: p.default for p in design.params if p.name in ("population", "generations")}
     if quick:
+        sizes = {"population": 12, "generations": 4}
         argv += ["--population", "12", "--generations", "4"]
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
         status = cli_main([*argv, "--out", os.path.join(tmp, "d")])
         t = time.perf_counter() - t0
     print(f"  exit {status}; {t:.1f} s (target ≤ 120 s at the defaults)")
+    ours = _timing(sizes["population"] * sizes["generations"], t, None, exit=int(status))
+    return {
+        "ours": ours | {k: int(v) for k, v in sizes.items()},
+        "peers": [],
+        "targets": [_target("≤ 2 min", t <= 120)],
+    }
 
 
 UNCERTAIN = (
@@ -457,7 +527,11 @@ def bench_uncertainty(quick, comfort):
         row("loop natural_modes + peak", len(picks), t_loop, mem_loop, t / n, "subset, scaled per sample")
         print(f"  Sobol' indices (SALib, 3 outputs × 4 inputs, 100 bootstrap resamples): {t_sobol:.2f} s")
         print(f"  target: ≤ 10 s (got {t:.1f} s for {n} samples, best of 2 runs)")
-        return
+        return {
+            "ours": _timing(n, t, mem, base_samples=int(n_base), inputs=len(dists), sobol_s=float(t_sobol)),
+            "peers": [_timing(len(picks), t_loop, mem_loop, key="loop", ratio=(t_loop / len(picks)) / (t / n))],
+            "targets": [_target("≤ 10 s", t <= 10)],
+        }
     print("\n(u2) 10^4 samples of comfort at 7 speeds, converged FE (Craig–Bampton), Monte Carlo")
     from antibend.analysis.sweep.plan import system_builder
     from antibend.ride.comfort import weighted_rms
@@ -482,61 +556,135 @@ def bench_uncertainty(quick, comfort):
     t_loop, mem_loop, _ = measure(loop)
     header()
     row("ours: propagate (batched comfort)", n, t, mem, t / n, "a_w at 7 speeds")
-    row("loop transfer + random response", 3, t_loop, mem_loop, t / n, "subset, scaled per sample")
+    ratio = row("loop transfer + random response", 3, t_loop, mem_loop, t / n, "subset, scaled per sample")
     print(f"  target: ≤ 60 s (got {t:.1f} s for {n} samples)")
+    return {
+        "ours": _timing(n, t, mem, speeds=len(speeds)),
+        "peers": [_timing(3, t_loop, mem_loop, key="loop", ratio=ratio)],
+        "targets": [_target("≤ 60 s", t <= 60)],
+    }
 
 
-def machine():
-    print("antibend benchmarks")
-    print(
-        f"  python {platform.python_version()}, numpy {np.__version__}, {platform.machine()}, "
-        f"{os.cpu_count()} cores, {platform.processor() or platform.platform()}"
-    )
+def machine_info() -> dict:
+    """Python, numpy, processor, BLAS threads and the variables that change them."""
+    info = {
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "machine": platform.machine(),
+        "cores": os.cpu_count(),
+        "processor": platform.processor() or platform.platform(),
+        "cpu": "",
+        "environment": {
+            var: os.environ.get(var, "(unset)")
+            for var in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE", "OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS")
+        },
+        "threadpools": [],
+    }
     try:
         with open("/proc/cpuinfo") as fh:
-            model = next((ln.split(":", 1)[1].strip() for ln in fh if ln.startswith("model name")), "")
-        print(f"  cpu: {model}")
+            info["cpu"] = next((ln.split(":", 1)[1].strip() for ln in fh if ln.startswith("model name")), "")
     except OSError:
         pass
-    for var in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE", "OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS"):
-        print(f"  {var}={os.environ.get(var, '(unset)')}")
     try:
         from threadpoolctl import threadpool_info
 
-        for info in threadpool_info():
-            print(
-                f"  threadpool: {info.get('internal_api')} {info.get('version')} "
-                f"core={info.get('architecture')} threads={info.get('num_threads')}"
-            )
+        info["threadpools"] = [
+            {k: t.get(k) for k in ("internal_api", "version", "architecture", "num_threads")} for t in threadpool_info()
+        ]
     except ImportError:
+        info["threadpools"] = None
+    return info
+
+
+def machine() -> dict:
+    """Print the machine (:func:`machine_info`) and return it."""
+    info = machine_info()
+    print("antibend benchmarks")
+    print(
+        f"  python {info['python']}, numpy {info['numpy']}, {info['machine']}, {info['cores']} cores, {info['processor']}"
+    )
+    if info["cpu"]:
+        print(f"  cpu: {info['cpu']}")
+    for var, value in info["environment"].items():
+        print(f"  {var}={value}")
+    if info["threadpools"] is None:
         print("  threadpoolctl not installed (pip install -e '.[bench]')")
+    for t in info["threadpools"] or []:
+        print(f"  threadpool: {t['internal_api']} {t['version']} core={t['architecture']} threads={t['num_threads']}")
+    return info
+
+
+def _load_average() -> float | None:
+    try:
+        return float(os.getloadavg()[0])
+    except OSError:
+        return None
+
+
+def write_results(path: Path, entries: dict) -> None:
+    """Replace ``entries`` in the results file at ``path`` (others kept), atomically."""
+    path = Path(path)
+    doc = {"entries": {}}
+    if path.exists():
+        doc = json.loads(path.read_text(encoding="utf-8"))
+    doc.setdefault("entries", {}).update(entries)
+    doc["entries"] = {k: doc["entries"][k] for k in sorted(doc["entries"], key=_order)}
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            json.dump(doc, fh, indent=2, allow_nan=False, ensure_ascii=False)
+            fh.write("\n")
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+
+
+def _order(key: str):
+    return (ENTRIES.index(key) if key in ENTRIES else len(ENTRIES), key)
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run)")
-    parser.add_argument("--only", default="a,b,c,d,e,f,g,u1,u2", help="comparisons to run, e.g. a,b")
+    parser.add_argument("--only", default=",".join(ENTRIES), help="comparisons to run, e.g. a,b")
+    parser.add_argument(
+        "--results",
+        type=Path,
+        default=None,
+        help=f"JSON file the numbers go to (default {RESULTS.relative_to(RESULTS.parents[1])}; "
+        "a --quick run writes only to a path given here)",
+    )
     args = parser.parse_args(argv)
-    which = set(args.only.split(","))
-    machine()
-    if "a" in which:
-        bench_frf(args.quick)
-    if "b" in which:
-        bench_peaks(args.quick)
-    if "c" in which:
-        bench_sweep(args.quick, fe=False)
-    if "d" in which:
-        bench_sweep(args.quick, fe=True)
-    if "e" in which:
-        bench_reproduce(args.quick)
-    if "f" in which:
-        bench_comfort(args.quick)
-    if "g" in which:
-        bench_design(args.quick)
-    if "u1" in which:
-        bench_uncertainty(args.quick, comfort=False)
-    if "u2" in which:
-        bench_uncertainty(args.quick, comfort=True)
+    which = args.only.split(",")
+    unknown = [w for w in which if w not in ENTRIES]
+    if unknown:
+        parser.error(f"--only: unknown comparison {', '.join(unknown)}; allowed: {', '.join(ENTRIES)}")
+    path = args.results if args.results is not None else (None if args.quick else RESULTS)
+    if path is not None and not Path(path).parent.is_dir():
+        parser.error(f"--results: folder {Path(path).parent} does not exist")
+    info = machine()
+    benches = {
+        "a": lambda: bench_frf(args.quick),
+        "b": lambda: bench_peaks(args.quick),
+        "c": lambda: bench_sweep(args.quick, fe=False),
+        "d": lambda: bench_sweep(args.quick, fe=True),
+        "e": lambda: bench_reproduce(args.quick),
+        "f": lambda: bench_comfort(args.quick),
+        "g": lambda: bench_design(args.quick),
+        "u1": lambda: bench_uncertainty(args.quick, comfort=False),
+        "u2": lambda: bench_uncertainty(args.quick, comfort=True),
+    }
+    entries = {}
+    for key in sorted(set(which), key=_order):
+        load = _load_average()
+        entry = benches[key]()
+        date = datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")
+        entries[key] = entry | {"quick": args.quick, "load_average": load, "date": date, "machine": info}
+    if path is not None:
+        write_results(path, entries)
+        print(f"\nwrote {', '.join(entries)} into {path}")
     return 0
 
 

@@ -6,13 +6,14 @@ Run from the repository root (about two minutes on a quiet 2-core machine)::
     python docs/make_figures.py --check    # only compare: exit 1 if the README differs
 
 It runs ``antibend reproduce`` (the reference vehicle, the article's model and the converged
-FE model) and the ``antibend comfort`` command the README shows, copies the reproduce figure the
-README shows into ``docs/``, and rewrites each README block between ``<!-- generated: NAME -->`` and
+FE model) and the ``antibend comfort`` command the README shows, copies the figures the README
+shows (``fig10.png`` of the reproduce run, ``comfort_speed.png`` of the comfort run) into
+``docs/``, and rewrites each README block between ``<!-- generated: NAME -->`` and
 ``<!-- end generated -->`` from their outputs (``reproduce.json``, ``table3*.csv``,
 ``comfort.csv``).  ``tests/test_readme.py`` runs the same commands and fails when a block
-differs.  The README's benchmark table is not produced here: it comes from a run of
-``benchmarks/run.py``, which takes minutes and needs a quiet machine; ``docs/comfort_speed.png``
-is drawn by the README's own Python example.
+differs.  The README's benchmark table (block ``benchmarks``) is rendered from
+``benchmarks/results.json``, which ``benchmarks/run.py`` writes (it takes minutes and needs a
+quiet machine, so it is not run here); without that file the block is left as it is.
 """
 
 from __future__ import annotations
@@ -20,16 +21,23 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import math
 import re
 import shutil
 import sys
 import tempfile
+import textwrap
+from functools import partial
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
+#: The stored benchmark results (``benchmarks/run.py`` writes them).
+BENCHMARKS = ROOT / "benchmarks" / "results.json"
 #: The figures of ``antibend reproduce`` copied into docs/ (the README shows them).
 FIGURES = ("fig10.png",)
+#: The figures of the README's ``antibend comfort`` run copied into docs/.
+COMFORT_FIGURES = ("comfort_speed.png",)
 #: The comfort command the README shows (its table is made from its comfort.csv).
 COMFORT_ARGS = [
     "comfort",
@@ -94,7 +102,152 @@ def reproduce_blocks(folder: Path) -> dict[str, str]:
         case = f"k_z = {kz:g} N/m, K = {k}"
         art = by[("Table 3", "carbody bending peak", case, models[0])]["article"]
         trows.append(f"| {kz:g} N/m | {k} | {art:.2f} | {t3[(kz, k, models[0])]:.4f} | {t3[(kz, k, models[-1])]:.4f} |")
-    return {"reproduce-numbers": "\n".join(rows), "verdicts": "\n".join(vrows), "table3-excerpt": "\n".join(trows)}
+    return {
+        "reproduce-numbers": "\n".join(rows),
+        "verdicts": "\n".join(vrows),
+        "table3-excerpt": "\n".join(trows),
+        "survival": survival_block(folder),
+    }
+
+
+_PHRASES = {
+    ("holds", "holds"): "{v} in both",
+    ("holds", "partly"): "{v} in the article's model, only partly in the converged one",
+    ("holds", "does not hold"): "{v} in the article's model only",
+    ("partly", "partly"): "{v} only partly in both",
+    ("partly", "holds"): "{v} only partly in the article's model, fully in the converged one",
+    ("partly", "does not hold"): "{v} only partly in the article's model and not at all in the converged one",
+    ("does not hold", "holds"): "{v} in the converged model only",
+    ("does not hold", "partly"): "{v} only partly in the converged model and not at all in the article's",
+    ("does not hold", "does not hold"): "{v} in neither model",
+}
+
+
+def _pct(x: float) -> str:
+    return f"{100 * x:.0f} %".replace("-", "−")
+
+
+def survival_block(folder: Path) -> str:
+    """The README's bullets on what survives the converged model, from ``reproduce.json``'s verdicts.
+
+    Each bullet states the verdicts of its statements in both models and the numbers behind
+    them; where a verdict's parts are not those its sentence explains, the bullet lists the
+    failing tests instead, so that no sentence outlives its verdict.
+    """
+    doc = json.loads((folder / "reproduce.json").read_text())
+    paper, fe = list(doc["models"])[:2]
+    verdicts = {(v["identifier"], v["model"]): v for v in doc["verdicts"]}
+
+    def pair(i):
+        return verdicts[(i, paper)]["verdict"], verdicts[(i, fe)]["verdict"]
+
+    def passed(i, model):
+        return tuple(p["passed"] for p in verdicts[(i, model)]["parts"])
+
+    def numbers(i, model, k):
+        return verdicts[(i, model)]["parts"][k]["numbers"]
+
+    def generic(i):
+        """The verdicts and the failing tests of ``i``, for a bullet whose sentence no longer applies."""
+        where = {paper: "the article's model", fe: "the converged model"}
+        fails = [
+            f"in {where[m]} “{p['test']}” fails"
+            for m in (paper, fe)
+            for p in verdicts[(i, m)]["parts"]
+            if p["passed"] is False
+        ]
+        return f"**{i}** " + _PHRASES[pair(i)].format(v="holds") + (": " + "; ".join(fails) if fails else "") + "."
+
+    out = []
+    # (d) and U1: the bars' resonances rise, the carbody's suspension resonances stay
+    if pair("(d)") == pair("U1") == ("holds", "holds"):
+        out.append(
+            "**(d)** and **U1** hold in both: the bars' resonances rise with the vertical fastening "
+            "stiffness and the carbody's suspension resonances stay within 5 %."
+        )
+    else:
+        out += [generic("(d)"), generic("U1")]
+    # (e): testable in the article's model, nothing to stop in the converged one
+    if pair("(e)") == ("holds", "holds") and passed("(e)", fe) == (True, None):
+        top = max(numbers("(e)", fe, 1)["peak at K = inf [Hz]"].values())
+        out.append(
+            "**(e)** holds in both as far as it can be tested: soft longitudinal fastening lowers the "
+            "bending peak in every row of Table 3; but in the converged model the bars never take it out "
+            f"of the 6–12 Hz band (at most {top:.2f} Hz at K = ∞), so there is nothing for the "
+            "elasticity to stop."
+        )
+    else:
+        out.append(generic("(e)"))
+    # (a) and (c): the bars' lowest mode still shows, a weak fastening already matches the peaks
+    weak = ("10 kN/m", "100 kN/m", "1 MN/m", "10 MN/m")
+    ratios = numbers("(c)", fe, 0)["bars' largest peak / carbody's largest peak (0.1–100 Hz)"]
+    matched = [k for k in weak if ratios[k] <= 1.1]
+    if (
+        pair("(a)")[0] == pair("(c)")[0] == "holds"
+        and "holds" not in (pair("(a)")[1], pair("(c)")[1])
+        and passed("(a)", fe)[1] is False
+        and matched
+    ):
+        lowest = numbers("(a)", fe, 1)["bars' bounce at 100 GN/m [Hz]"]
+        between = numbers("U2", fe, 0)["bars' bending between supports [Hz]"]["100 GN/m"]
+        what = ", their bending between supports" if abs(lowest / between - 1) < 0.01 else ""
+        degree = {"partly": "partly", "does not hold": "not at all"}
+        out.append(
+            f"**(a)** and **(c)** hold in the article's model only ((a) {degree[pair('(a)')[1]]} in the "
+            f"converged model, (c) {degree[pair('(c)')[1]]}). In the converged model the bars' lowest mode "
+            f"at 100 GN/m ({lowest:.1f} Hz{what}) still shows in the carbody FRF, and a {matched[0]} "
+            "fastening already brings the bars' largest peak within 10 % of the carbody's."
+        )
+    else:
+        out += [generic("(a)"), generic("(c)")]
+    # (b): at their bending resonance weakly held bars move less than the carbody
+    less = [k for k, r in numbers("(b)", paper, 1)["|H(l/2)|/|H_c| at the bars' bending"].items() if r < 1]
+    if pair("(b)") == ("partly", "does not hold") and passed("(b)", paper) == (True, False) and less:
+        out.append(
+            "**(b)** holds only partly in the article's model (at their bending resonance the bars held "
+            f"at {' and '.join(less)} move less than the carbody) and not at all in the converged one "
+            "by the same reading."
+        )
+    else:
+        out.append(generic("(b)"))
+    # (f): longer bars recover part of the loss, or none
+    share = numbers("(f)", paper, 1)["share of the loss made up"]
+    share_fe = numbers("(f)", fe, 1)["share of the loss made up"]
+    rows = numbers("U2", fe, 1)["(bars between supports, carbody bending, free–free bars) [Hz]"]
+    below = [(k, r) for k, r in rows.items() if k.startswith("K = 2,") and r[0] < r[1]]
+    if pair("(f)")[1] == "does not hold" and passed("(f)", paper) == (True, False) and below:
+        where, (bb, cb, _) = below[0]
+        length = where.split("l = ")[1]
+        out.append(
+            "**(f)** does not survive: in the article's model longer bars raise the peak but recover only "
+            f"{_pct(share['K = 2'])} (K = 2) and {_pct(share['K = 5'])} (K = 5) of the loss to the "
+            f"elasticity; in the converged model the bars' bending between supports has come down below "
+            f"the carbody bending by {length} ({bb:.1f} against {cb:.1f} Hz, K = 2), and the longest bars "
+            f"recover {_pct(share_fe['K = 2'])} (K = 2) and {_pct(share_fe['K = 5'])} (K = 5) of the loss."
+        )
+    else:
+        out.append(generic("(f)"))
+    # U2: the octave rule with stiff fastening
+    if pair("U2") == ("partly", "partly") and passed("U2", paper) == passed("U2", fe) == (True, False):
+
+        def shortest(model):
+            rows = numbers("U2", model, 1)["(bars between supports, carbody bending, free–free bars) [Hz]"]
+            bad = [
+                float(k.split("l = ")[1].split()[0]) for k, (bb, cb, ff) in rows.items() if ff < 2 * cb and bb < 2 * cb
+            ]
+            return f"{min(bad):g} m" if bad else None
+
+        lo, lo_fe = shortest(paper), shortest(fe)
+        out.append(
+            "**U2** (the octave rule is not needed with stiff fastening) holds only partly in both: the "
+            "bars' bending between supports rises with k_z, but at 10 GN/m it drops below an octave above "
+            f"the carbody bending for the bars of the length study from {lo} (article's model) and from "
+            f"{lo_fe} (converged model) on."
+        )
+    else:
+        out.append(generic("U2"))
+    wrap = partial(textwrap.fill, width=98, subsequent_indent="  ", break_long_words=False, break_on_hyphens=False)
+    return "\n".join(wrap(f"* {b}") for b in out)
 
 
 def comfort_block(folder: Path) -> str:
@@ -114,6 +267,173 @@ def comfort_block(folder: Path) -> str:
                 r = get[(s, b, pos)]
                 cells.append(f"{float(r['weighted_rms']):.3f} / {float(r['n_mvz']):.2f}")
         out.append(f"| {pos} | " + " | ".join(cells) + " |")
+    return "\n".join(out)
+
+
+def _sig(x: float, digits: int = 2) -> str:
+    """``x`` to ``digits`` significant digits, without an exponent (0.021, 8.7, 58, 1000)."""
+    if x == 0 or not math.isfinite(x):
+        return f"{x:g}"
+    v = float(f"{x:.{digits}g}")
+    decimals = max(0, digits - 1 - math.floor(math.log10(abs(v))))
+    return f"{v:.{decimals}f}"
+
+
+def _pow10(n: int) -> str:
+    """``n`` as the power of ten at or below it (10^7 for 10^7, 10^5 for 163 840)."""
+    return f"10^{math.floor(math.log10(n))}"
+
+
+def _e(x: float) -> str:
+    """``x`` as 1.6e-8 (one decimal, no zero-padded exponent)."""
+    return f"{x:.1e}".replace("e-0", "e-").replace("e+0", "e+")
+
+
+def _x(ratio: float) -> str:
+    return f"{_sig(ratio)}×"
+
+
+def _gb(mb) -> str:
+    return f"{mb / 1024:.2f} GB"
+
+
+def _met(targets) -> str:
+    if not targets:
+        return ""
+    return ", ".join(f"{t['text']} {'✓' if t['met'] else '✗'}" for t in targets)
+
+
+def _load(entry) -> str:
+    load = entry.get("load_average")
+    return "" if load is None else f"load average {load:.1f}"
+
+
+#: Peer names of the benchmark table, by entry and peer key.
+_PEERS = {
+    ("a", "numpy_batched"): "numpy batched `linalg.solve`",
+    ("a", "numpy_loop"): "`numpy.linalg.solve` loop",
+    ("a", "scipy_freqresp"): "`scipy.signal.freqresp`",
+    ("a", "control"): "python-control `frequency_response`",
+}
+
+
+def _benchmark_rows(key: str, e: dict) -> list[list[str]]:
+    """Rows (comparison, ours, peer, ours × faster, target) of one stored benchmark entry."""
+    ours, peers = e["ours"], e["peers"]
+    peer = peers[0] if peers else None
+    if key == "a":
+        per_us = ours["time_s"] / ours["n"] * 1e6
+        rows = []
+        for i, p in enumerate(peers):
+            name = f"{_PEERS[('a', p['key'])]} ({_pow10(p['n'])} pts)"
+            ratio = _x(p["ratio"])
+            if p["key"] == "scipy_freqresp" and p["max_rel_diff"] > 1e-10:
+                ratio += f", and it is off by {_e(p['max_rel_diff'])} (polynomial form)"
+            target = _met([p["target"]]) if "target" in p else ""
+            first = (
+                [
+                    f"(a) {_pow10(ours['n'])}-point FRF, carbody centre, 0.1–100 Hz",
+                    f"{_sig(ours['time_s'])} s ({_sig(per_us)} µs/point, {_gb(ours['peak_mb'])})",
+                ]
+                if i == 0
+                else ["", ""]
+            )
+            rows.append([*first, name, ratio, target])
+        return rows
+    if key == "b":
+        n = ours["n"]
+        cert = "each" if ours["certified"] == n else f"{ours['certified']} of {n}"
+        return [
+            [
+                f"(b) the {n} peaks of Table 3",
+                f"{_sig(ours['time_s'] * 1e3)} ms, {cert} certified within 1 µHz (the magnitude is lower at f ± 1 µHz)",
+                f"10 µHz scan of ±2 bandwidths per peak: {_sig(peer['time_s'])} s, within "
+                f"{_sig(peer['max_diff_uhz'])} µHz of ours",
+                _x(peer["ratio"]),
+                _met(e["targets"]),
+            ]
+        ]
+    if key in ("c", "d"):
+        what = "article's model" if key == "c" else "converged FE (via the ROM)"
+        loop = (
+            "loop of `natural_modes` + `carbody_bending_peak`" if key == "c" else "same loop on the full FE"
+        ) + f" ({peer['n']} designs)"
+        return [
+            [
+                f"({key}) {_pow10(ours['n'])}-design sweep, {what}",
+                f"{_sig(ours['time_s'])} s ({_gb(ours['peak_mb'])})",
+                loop,
+                _x(peer["ratio"]),
+                _met(e["targets"]),
+            ]
+        ]
+    if key == "e":
+        load = _load(e)
+        return [
+            [
+                "(e) `antibend reproduce`: both models, branch tracking, verdicts, figures",
+                f"{_sig(ours['time_s'])} s wall, {_sig(ours['cpu_s'])} s CPU" + (f" ({load})" if load else ""),
+                "–",
+                "–",
+                _met(e["targets"]) + " (on a machine not overloaded)",
+            ]
+        ]
+    if key == "f":
+        return [
+            [
+                f"(f) batched comfort, {_pow10(ours['n'])} designs × {ours['speeds']} speeds × "
+                f"{ours['positions']} positions, converged FE (via the ROM)",
+                f"{_sig(ours['time_s'], 3)} s ({_gb(ours['peak_mb'])})",
+                f"loop of `wheelset_transfer` + `random_response` + `weighted_rms` ({peer['n']} designs), "
+                f"same grid, agreeing to {_e(peer['max_rel_diff'])}",
+                _x(peer["ratio"]),
+                _met(e["targets"]),
+            ]
+        ]
+    if key == "g":
+        return [
+            [
+                f"(g) `antibend design` default problem (FE, {ours['population']} × {ours['generations']} = "
+                f"{ours['n']} designs)",
+                f"{_sig(ours['time_s'], 3)} s",
+                "–",
+                "–",
+                _met(e["targets"]),
+            ]
+        ]
+    if key == "u1":
+        load = _load(e)
+        return [
+            [
+                f"(u1) {_pow10(ours['n'])} uncertainty samples (Saltelli design, N = 2^{round(math.log2(ours['base_samples']))}, "
+                f"{ours['inputs']} inputs), bending frequency + peak, article's model",
+                f"{_sig(ours['time_s'])} s" + (f" at {load}" if load else "") + f" ({_gb(ours['peak_mb'])}; "
+                f"the Sobol' indices of 3 outputs another {_sig(ours['sobol_s'])} s)",
+                f"loop of `natural_modes` + `carbody_bending_peak` ({peer['n']} samples)",
+                _x(peer["ratio"]),
+                _met(e["targets"]),
+            ]
+        ]
+    if key == "u2":
+        load = _load(e)
+        return [
+            [
+                f"(u2) {_pow10(ours['n'])} Monte Carlo samples of a_w at {ours['speeds']} speeds, converged FE (via the ROM)",
+                f"{_sig(ours['time_s'])} s" + (f" at {load}" if load else "") + f", {_gb(ours['peak_mb'])}",
+                f"loop of `wheelset_transfer` + `random_response` + `weighted_rms` ({peer['n']} samples)",
+                _x(peer["ratio"]),
+                _met(e["targets"]),
+            ]
+        ]
+    raise KeyError(f"no README row for benchmark {key!r}")
+
+
+def benchmark_block(doc: dict) -> str:
+    """The README's benchmark table from ``benchmarks/results.json`` (as loaded)."""
+    out = ["| comparison | ours | peer | ours × faster | target |", "|---|---|---|---|---|"]
+    for key, entry in doc["entries"].items():
+        for cells in _benchmark_rows(key, entry):
+            out.append("|" + "|".join(f" {c} " if c else " " for c in cells) + "|")
     return "\n".join(out)
 
 
@@ -149,6 +469,10 @@ def main(argv=None) -> int:
         run(["reproduce", "--out", str(tmp / "reproduce")])
         run([*COMFORT_ARGS, "--out", str(tmp / "comfort")])
         blocks = reproduce_blocks(tmp / "reproduce") | {"comfort-table": comfort_block(tmp / "comfort")}
+        if BENCHMARKS.exists():
+            blocks["benchmarks"] = benchmark_block(json.loads(BENCHMARKS.read_text(encoding="utf-8")))
+        else:
+            print(f"{BENCHMARKS.relative_to(ROOT)} absent: the README's benchmark table is left as it is")
         text = README.read_text(encoding="utf-8")
         new = replace_blocks(text, blocks)
         if args.check:
@@ -157,8 +481,10 @@ def main(argv=None) -> int:
             return 1 if differ else 0
         for name in FIGURES:
             shutil.copyfile(tmp / "reproduce" / name, ROOT / "docs" / name)
+        for name in COMFORT_FIGURES:
+            shutil.copyfile(tmp / "comfort" / name, ROOT / "docs" / name)
         README.write_text(new, encoding="utf-8")
-        print(f"wrote {', '.join(FIGURES)} into docs/ and {len(blocks)} README blocks")
+        print(f"wrote {', '.join(FIGURES + COMFORT_FIGURES)} into docs/ and {len(blocks)} README blocks")
     return 0
 
 

@@ -108,6 +108,14 @@ def test_reproduce_writes_every_output(capsys, tmp_path):
     quoted = mf.readme_blocks((root / "README.md").read_text(encoding="utf-8"))
     for name, body in mf.reproduce_blocks(tmp_path).items():
         assert quoted[name] == body, f"README block {name!r} is stale: run python docs/make_figures.py"
+    # The README's bullets follow the verdicts: a changed verdict drops the sentence that explained it.
+    (e_fe,) = [v for v in doc["verdicts"] if (v["identifier"], v["model"]) == ("(e)", "fe")]
+    e_fe["verdict"], e_fe["parts"][1]["passed"] = "partly", False
+    (tmp_path / "reproduce.json").write_text(json.dumps(doc))
+    bullets = mf.survival_block(tmp_path).replace("\n  ", " ").splitlines()
+    (e,) = [b for b in bullets if b.startswith("* **(e)**")]
+    assert e.startswith("* **(e)** holds in the article's model, only partly in the converged one: in the converged")
+    assert f"“{e_fe['parts'][1]['test']}” fails" in e and "nothing for the elasticity to stop" not in e
 
 
 def test_a_modified_vehicle_is_named_in_every_output(capsys, tmp_path):

@@ -10,6 +10,7 @@ the run it makes anyway).
 from __future__ import annotations
 
 import importlib.util
+import json
 from pathlib import Path
 
 import pytest
@@ -36,7 +37,77 @@ def test_generated_blocks_round_trip():
 
 def test_readme_has_the_generated_blocks():
     blocks = _script().readme_blocks((ROOT / "README.md").read_text(encoding="utf-8"))
-    assert set(blocks) == {"reproduce-numbers", "verdicts", "table3-excerpt", "comfort-table"}
+    assert set(blocks) == {"reproduce-numbers", "verdicts", "table3-excerpt", "comfort-table", "survival", "benchmarks"}
+
+
+def test_readme_benchmark_table_is_the_stored_results():
+    mf = _script()
+    if not mf.BENCHMARKS.exists():
+        pytest.skip("benchmarks/results.json absent: it is written by benchmarks/run.py on a quiet machine")
+    quoted = mf.readme_blocks((ROOT / "README.md").read_text(encoding="utf-8"))
+    doc = json.loads(mf.BENCHMARKS.read_text(encoding="utf-8"))
+    assert quoted["benchmarks"] == mf.benchmark_block(doc), (
+        "README benchmark table differs from benchmarks/results.json: run python docs/make_figures.py"
+    )
+
+
+def _entry(ours, peers=(), targets=(), load=None):
+    return {"ours": ours, "peers": list(peers), "targets": list(targets), "load_average": load}
+
+
+def _t(text, met=True):
+    return {"text": text, "met": met}
+
+
+def test_benchmark_table_renders_each_stored_entry():
+    """Every entry benchmarks/run.py stores has its row(s), with the numbers of the file."""
+    mf = _script()
+    loop = {"key": "loop", "n": 200, "time_s": 2.0, "peak_mb": 1.0, "ratio": 1040.4}
+    frf_peers = [
+        {"key": k, "n": n, "time_s": 1.0, "peak_mb": 1.0, "ratio": r, "max_rel_diff": d}
+        for k, n, r, d in (("numpy_batched", 10**6, 58.2, 1e-15), ("numpy_loop", 10**4, 590.0, 1e-15))
+        + (("scipy_freqresp", 10**5, 5.9, 1.6e-8), ("control", 10**5, 660.0, 1e-15))
+    ]
+    frf_peers[0]["target"], frf_peers[3]["target"] = _t("≥ 20×"), _t("≥ 500×", False)
+    doc = {
+        "entries": {
+            "a": _entry({"n": 10**7, "time_s": 0.21, "peak_mb": 245.76}, frf_peers),
+            "b": _entry(
+                {"n": 20, "time_s": 0.0075, "peak_mb": 0.1, "certified": 19},
+                [{"key": "scan", "n": 20, "time_s": 2.0, "peak_mb": 90.0, "ratio": 266.7, "max_diff_uhz": 4.7}],
+                [_t("≤ 50 ms, ≤ 1e-6 Hz", False)],
+            ),
+            "c": _entry({"n": 10**6, "time_s": 8.7, "peak_mb": 276.5}, [loop], [_t("≤ 10 s")]),
+            "e": _entry({"n": 1, "time_s": 29.0, "peak_mb": 1.0, "cpu_s": 21.0}, targets=[_t("≤ 60 s")], load=2.6),
+            "g": _entry({"n": 1200, "time_s": 39.2, "peak_mb": None, "population": 40, "generations": 30}),
+            "u1": _entry(
+                {"n": 163840, "time_s": 4.1, "peak_mb": 143.4, "base_samples": 2**14, "inputs": 4, "sobol_s": 1.7},
+                [loop | {"ratio": 430.0}],
+                [_t("≤ 10 s")],
+                load=4.0,
+            ),
+        }
+    }
+    rows = mf.benchmark_block(doc).splitlines()
+    assert rows[0] == "| comparison | ours | peer | ours × faster | target |"
+    assert all(r.count("|") == 6 for r in rows)  # five cells on every row
+    assert len(rows) == 2 + 4 + 5  # (a): one row per peer
+    assert rows[2] == (
+        "| (a) 10^7-point FRF, carbody centre, 0.1–100 Hz | 0.21 s (0.021 µs/point, 0.24 GB) "
+        "| numpy batched `linalg.solve` (10^6 pts) | 58× | ≥ 20× ✓ |"
+    )
+    assert rows[3] == "| | | `numpy.linalg.solve` loop (10^4 pts) | 590× | |"
+    assert "5.9×, and it is off by 1.6e-8 (polynomial form)" in rows[4]
+    assert rows[5].endswith("| 660× | ≥ 500× ✗ |")  # a target missed shows
+    assert "19 of 20 certified" in rows[6] and rows[6].endswith("| 270× | ≤ 50 ms, ≤ 1e-6 Hz ✗ |")
+    assert rows[7] == (
+        "| (c) 10^6-design sweep, article's model | 8.7 s (0.27 GB) "
+        "| loop of `natural_modes` + `carbody_bending_peak` (200 designs) | 1000× | ≤ 10 s ✓ |"
+    )
+    assert "29 s wall, 21 s CPU (load average 2.6)" in rows[8]
+    assert rows[9].startswith("| (g) `antibend design` default problem (FE, 40 × 30 = 1200 designs) | 39.2 s |")
+    assert rows[10].startswith("| (u1) 10^5 uncertainty samples (Saltelli design, N = 2^14, 4 inputs)")
+    assert "4.1 s at load average 4.0 (0.14 GB; the Sobol' indices of 3 outputs another 1.7 s)" in rows[10]
 
 
 @pytest.mark.slow
@@ -52,3 +123,18 @@ def test_readme_comfort_table_matches_a_run(tmp_path, capsys):
     assert quoted["comfort-table"] == mf.comfort_block(tmp_path / "c"), (
         "README comfort table is stale: run python docs/make_figures.py"
     )
+
+
+def test_benchmark_results_file_is_updated_entry_by_entry(tmp_path):
+    """``benchmarks/run.py --only`` replaces its entries and keeps the others, in table order."""
+    spec = importlib.util.spec_from_file_location("bench_run", ROOT / "benchmarks" / "run.py")
+    run = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(run)
+    path = tmp_path / "results.json"
+    run.write_results(path, {"g": {"v": 1}})
+    run.write_results(path, {"u1": {"v": 2}, "a": {"v": 3}})
+    run.write_results(path, {"g": {"v": 4}})
+    doc = json.loads(path.read_text(encoding="utf-8"))
+    assert list(doc["entries"]) == ["a", "g", "u1"]
+    assert [e["v"] for e in doc["entries"].values()] == [3, 4, 2]
+    assert [p.name for p in tmp_path.iterdir()] == ["results.json"]  # no temporary file left
