@@ -89,7 +89,7 @@ from antibend.parameters.presets import reference_vehicle
 from antibend.studies.article import LONGITUDINAL_FACTORS, STIFF_FASTENINGS, with_fastening
 
 #: The comparisons, in the order of the README's table.
-ENTRIES = ("a", "b", "c", "d", "e", "f", "g", "u1", "u2")
+ENTRIES = ("a", "b", "c", "d", "e", "f", "g", "u1", "u2", "u3")
 #: Where the measured numbers are stored (``--results``).
 RESULTS = Path(__file__).resolve().parent / "results.json"
 
@@ -565,6 +565,35 @@ def bench_uncertainty(quick, comfort):
     }
 
 
+def bench_robust(quick):
+    """One generation of the robust design problem at the FE fidelity, beside the nominal one."""
+    from antibend.design import DesignProblem, parse_vary
+    from antibend.design.robust import RobustDesignProblem
+    from antibend.model.arrangements import ModelChoice
+    from antibend.uncertainty import parse_distribution
+
+    print("\n(u3) robust design at FE: one generation (population 40 × 32 common draws)")
+    population, samples = (8, 8) if quick else (40, 32)
+    variables = [parse_vary("bars.length=4:9"), parse_vary("bars.diameter=0.08:0.25")]
+    args = dict(track="ore-low", speeds_kmh=np.linspace(80, 200, 7), model=ModelChoice("fe"))
+    dists = tuple(parse_distribution(t) for t in UNCERTAIN[:2])
+    nominal = DesignProblem(reference_vehicle(), variables, **args)
+    robust = RobustDesignProblem(reference_vehicle(), variables, **args, distributions=dists, samples=samples, seed=0)
+    x = np.random.default_rng(0).uniform(nominal.lower, nominal.upper, (population, 2))
+    t_nom, mem_nom, _ = measure(lambda: nominal.evaluate(x))
+    t, mem, ev = measure(lambda: robust.evaluate(x))
+    generations = 30
+    print(f"  nominal generation {t_nom:.2f} s; robust generation {t:.1f} s ({population * (samples + 1)} designs)")
+    print(f"  default robust run (30 generations, after the nominal one): about {generations * t / 60:.1f} min")
+    ours = _timing(population * (samples + 1), t, mem, population=population, samples=samples)
+    ours["projected_run_s"] = generations * t
+    return {
+        "ours": ours,
+        "peers": [_timing(population, t_nom, mem_nom, key="nominal", ratio=t / t_nom)],
+        "targets": [],
+    }
+
+
 def machine_info() -> dict:
     """Python, numpy, processor, BLAS threads and the variables that change them."""
     info = {
@@ -675,6 +704,7 @@ def main(argv=None):
         "g": lambda: bench_design(args.quick),
         "u1": lambda: bench_uncertainty(args.quick, comfort=False),
         "u2": lambda: bench_uncertainty(args.quick, comfort=True),
+        "u3": lambda: bench_robust(args.quick),
     }
     entries = {}
     for key in sorted(set(which), key=_order):

@@ -616,6 +616,18 @@ def _benchmark_rows(key: str, e: dict) -> list[list[str]]:
                 _met(e["targets"]),
             ]
         ]
+    if key == "u3":
+        return [
+            [
+                f"(u3) `antibend design --robust`, one generation at FE: {ours['population']} designs × "
+                f"{ours['samples']} common draws of k_z and K (+ the nominal designs)",
+                f"{_sig(ours['time_s'])} s ({_gb(ours['peak_mb'])}); the default 30 generations about "
+                f"{_sig(ours['projected_run_s'] / 60)} min",
+                f"the nominal generation ({peer['n']} designs): {_sig(peer['time_s'])} s",
+                f"{_sig(peer['ratio'])}× its time for {ours['samples'] + 1}× the designs",
+                _met(e["targets"]),
+            ]
+        ]
     raise KeyError(f"no README row for benchmark {key!r}")
 
 
