@@ -275,6 +275,69 @@ def comfort_block(folder: Path) -> str:
     return "\n".join(out)
 
 
+def _comfort_rows(folder: Path) -> dict:
+    with open(folder / "comfort.csv") as fh:
+        rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
+    return {(float(r["speed_kmh"]), r["bars"], r["position"]): r for r in rows}
+
+
+def _pct(x: float) -> str:
+    return f"{x:+.0%}".replace("-", "−")
+
+
+def comfort_findings(fe: Path, paper: Path) -> str:
+    """The README's comfort findings from the comfort run at FE fidelity and the same run in the article's model."""
+    from antibend.ride.comfort import comfort_scale
+    from antibend.ride.track import get_track
+
+    a, b = _comfort_rows(fe), _comfort_rows(paper)
+    speeds = sorted({k[0] for k in a})
+    bogies = ("front", "rear")
+
+    def change(rows, pos, metric):
+        return [float(rows[(v, "beam", pos)][metric]) / float(rows[(v, "none", pos)][metric]) - 1 for v in speeds]
+
+    centre = change(a, "centre", "weighted_rms") + change(a, "centre", "n_mvz")
+    above = [c for pos in bogies for m in ("weighted_rms", "n_mvz") for c in change(a, pos, m)]
+
+    def model_gap(bars, positions):
+        return [
+            float(b[(v, bars, pos)]["weighted_rms"]) / float(a[(v, bars, pos)]["weighted_rms"]) - 1
+            for v in speeds
+            for pos in positions
+        ]
+
+    gap_centre, gap_bogies = model_gap("beam", ("centre",)), model_gap("beam", bogies)
+    gap_none = model_gap("none", ("centre", *bogies))
+    bend_fe = json.loads((fe / "comfort.json").read_text())["carbody_bending_hz"]
+    bend_paper = json.loads((paper / "comfort.json").read_text())["carbody_bending_hz"]
+    high, low = get_track("ore-high"), get_track("ore-low")
+    scale = math.sqrt(high.coefficient / low.coefficient)
+    worst = max(a, key=lambda k: float(a[k]["n_mvz"]))
+    n_worst = float(a[worst]["n_mvz"])
+    place = {"centre": "at the carbody centre", "front": "above the front bogie", "rear": "above the rear bogie"}
+    bars = {"none": "without bars", "spring": "with bars as springs", "beam": "with bars as beams"}
+    return "\n".join(
+        [
+            "* The bars help where the carbody's bending dominates: at the centre they change a_w and N_MVZ by "
+            f"{_pct(min(centre))} to {_pct(max(centre))} over {speeds[0]:g}–{speeds[-1]:g} km/h (most where the "
+            "track excites the 8 Hz bending), while above the bogies, where bogie bounce and carbody pitch "
+            f"dominate, they change comfort by {_pct(min(above))} to {_pct(max(above))}.",
+            "* The article's one-mode model overstates the bars' stiffening (full-vehicle carbody bending "
+            f"{bend_paper['beam']:.1f} Hz with bars as beams, against {bend_fe['beam']:.1f} Hz converged; "
+            f"{bend_paper['none']:.1f} and {bend_fe['none']:.1f} Hz without bars): with bars, its a_w differs from "
+            f"the converged one by {_pct(min(gap_centre))} to {_pct(max(gap_centre))} at the centre and "
+            f"{_pct(min(gap_bogies))} to {_pct(max(gap_bogies))} above the bogies over {speeds[0]:g}–"
+            f"{speeds[-1]:g} km/h; without bars the two agree within {max(abs(g) for g in gap_none):.1%}.",
+            f"* The two ORE levels have the same shape, so every a_w scales by √({high.coefficient * 1e6:.3f}/"
+            f"{low.coefficient * 1e6:.4f}) = {scale:.2f} between them (N_MVZ too, the profile being the same seeded "
+            f"random-phase one): the worst case, {place[worst[2]]} at {worst[0]:g} km/h {bars[worst[1]]}, is "
+            f"N_MVZ = {n_worst:.2f} ({comfort_scale(n_worst)}) on the high level and {n_worst:.2f}/{scale:.2f} = "
+            f"{n_worst / scale:.2f} ({comfort_scale(n_worst / scale)}) on the low one.",
+        ]
+    )
+
+
 #: The design command the README shows (its table and findings come from its summary.json).
 DESIGN_ARGS = [
     "design",
