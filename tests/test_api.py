@@ -23,19 +23,6 @@ from numpydoc.docscrape import ClassDoc, FunctionDoc
 
 import antibend
 
-#: Modules whose signatures change with the reproduce pipeline's result object: their object
-#: defaults (``model: ModelChoice = ModelChoice()``) are still to be replaced by None.
-OBJECT_DEFAULTS_PENDING = {"antibend.studies.article", "antibend.output.report"}
-
-
-#: Docstrings being rewritten with their code (the reproduce pipeline and the Modes result):
-#: still to document every parameter.
-DOCSTRINGS_PENDING = {"antibend.studies.article", "antibend.output.report", "antibend.analysis.results.Modes"}
-
-
-def _pending(name: str, modules) -> bool:
-    return any(name == m or name.startswith(m + ".") for m in modules)
-
 
 def _modules():
     names = ["antibend"] + [m.name for m in pkgutil.walk_packages(antibend.__path__, "antibend.")]
@@ -106,8 +93,6 @@ def test_the_api_is_found():
 
 @pytest.mark.parametrize("name, obj", CALLABLES, ids=IDS)
 def test_every_parameter_is_documented(name, obj):
-    if _pending(name, DOCSTRINGS_PENDING):
-        pytest.skip("docstring rewritten with its code")
     params = _parameters(obj)
     if not params:
         return
@@ -162,8 +147,6 @@ def _plain(value) -> bool:
 
 @pytest.mark.parametrize("name, obj", CALLABLES, ids=IDS)
 def test_no_mutable_or_object_defaults(name, obj):
-    if _pending(name, OBJECT_DEFAULTS_PENDING):
-        pytest.skip("signatures reshaped with the study result objects")
     try:
         sig = inspect.signature(obj)
     except (TypeError, ValueError):

@@ -92,7 +92,23 @@ class Modes:
         return f"{head} ({len(self)} modes)\n{self.table()}"
 
     def share(self, character: str) -> np.ndarray:
-        """Kinetic-energy share of ``character`` (e.g. ``"carbody bending"``) in every mode [-]."""
+        """Kinetic-energy share of ``character`` (e.g. ``"carbody bending"``) in every mode [-].
+
+        Parameters
+        ----------
+        character : str
+            One of ``character_names``.
+
+        Returns
+        -------
+        numpy.ndarray
+            The share in each mode, 0 to 1.
+
+        Raises
+        ------
+        ModeNotFound
+            The system has no such character.
+        """
         if character not in self.character_names:
             raise ModeNotFound(
                 f"no character {character!r} in this system; the characters are {', '.join(self.character_names)}"
@@ -106,6 +122,16 @@ class Modes:
 
     def find(self, label: str) -> int:
         """Index of the mode labelled ``label``, or else of the mixed mode named first by that character.
+
+        Parameters
+        ----------
+        label : str
+            A mode label (e.g. ``"carbody bending"``) or a character name.
+
+        Returns
+        -------
+        int
+            The mode's index (ascending frequency).
 
         Raises
         ------

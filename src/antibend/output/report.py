@@ -35,9 +35,9 @@ def _table_csv(rows, keys) -> str:
 def reproduce(
     vehicle: Vehicle,
     out_dir,
-    model: ModelChoice = ModelChoice(),
+    model: ModelChoice | None = None,
     progress: Callable[[str], None] | None = None,
-    converged: ModelChoice | None = CONVERGED,
+    converged: ModelChoice | str | None = "fe",
 ) -> ReproduceResult:
     """Run the article's studies, judge its numbers and statements, write every output into ``out_dir``.
 
@@ -47,13 +47,14 @@ def reproduce(
         Parameters.
     out_dir : path
         Output folder (created).
-    model : ModelChoice
-        The model of the main outputs (default: the article's).
+    model : ModelChoice, optional
+        The model of the main outputs (None: the article's, ``ModelChoice()``).
     progress : callable, optional
         Called with a short message per step.
-    converged : ModelChoice or None
-        The converged model run beside it (default: finite elements, default mesh);
-        None, or the same as ``model``, skips it.  Its tables go to ``*_fe.csv``, its
+    converged : ModelChoice or str or None
+        The converged model run beside it: a model, or a fidelity at its default size
+        (default ``"fe"``: :data:`CONVERGED`, finite elements, default mesh); None, or the
+        same as ``model``, skips it.  Its tables go to ``*_fe.csv``, its
         curves are drawn dashed in the figures, and every statement is judged in it too.
 
     Returns
@@ -65,7 +66,10 @@ def reproduce(
 
     from antibend.output.plots import plot_study_figure, save_png
 
-    out = ensure_writable_dir(out_dir)
+    out = ensure_writable_dir(out_dir, "out_dir")
+    model = ModelChoice() if model is None else model
+    if isinstance(converged, str):
+        converged = ModelChoice(converged)
     say = progress or (lambda msg: None)
     if converged == model:
         converged = None
@@ -146,7 +150,18 @@ def _json_number(x):
 
 
 def report_json(result: ReproduceResult) -> dict:
-    """The machine-readable record of a run: vehicle, models, comparisons and verdicts."""
+    """The machine-readable record of a run: vehicle, models, comparisons and verdicts.
+
+    Parameters
+    ----------
+    result : ReproduceResult
+        The run (:func:`reproduce`).
+
+    Returns
+    -------
+    dict
+        JSON-ready (non-finite numbers as text).
+    """
     return {
         "vehicle": vehicle_record(result.vehicle),
         "models": {m.fidelity: m.description for m in result.models},
@@ -311,7 +326,21 @@ def _pct(a: float, b: float) -> str:
 
 
 def report_markdown(result: ReproduceResult, modes: dict | None = None) -> str:
-    """The Markdown report of a :func:`reproduce` run."""
+    """The Markdown report of a :func:`reproduce` run.
+
+    Parameters
+    ----------
+    result : ReproduceResult
+        The run (:func:`reproduce`).
+    modes : dict, optional
+        ``(fidelity, bars)`` → :class:`~antibend.analysis.results.Modes` of the vehicle,
+        for the table of its modes (None: no such table).
+
+    Returns
+    -------
+    str
+        The report.
+    """
     models = result.models
     runs = result.runs
     main = runs[models[0].fidelity]

@@ -61,7 +61,17 @@ BAR_LENGTH_FASTENING = 10e9
 
 @dataclass(frozen=True)
 class Curve:
-    """One FRF curve of a figure, with the parameters that define it."""
+    """One FRF curve of a figure, with the parameters that define it.
+
+    Attributes
+    ----------
+    label : str
+        Legend text.
+    response : FrequencyResponse
+        The curve (one output).
+    parameters : dict
+        The parameter values that define it (e.g. ``{"vertical_stiffness": 1e6}``).
+    """
 
     label: str
     response: FrequencyResponse
@@ -88,12 +98,28 @@ class Figure:
 
 
 def with_fastening(vehicle: Vehicle, **changes) -> Vehicle:
-    """``vehicle`` with fields of its fastening replaced."""
+    """``vehicle`` with fields of its fastening replaced.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    **changes
+        Fastening fields and their new values (SI units).
+    """
     return replace(vehicle, fastening=replace(vehicle.fastening, **changes))
 
 
 def with_bar_length(vehicle: Vehicle, length: float) -> Vehicle:
-    """``vehicle`` with centred bars of ``length`` [m] (the article's study 5)."""
+    """``vehicle`` with centred bars of ``length`` [m] (the article's study 5).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    length : float
+        Bar length [m].
+    """
     return replace(vehicle, bars=replace(vehicle.bars, length=length, centre_position=None))
 
 
@@ -131,8 +157,17 @@ def reference_systems(vehicle: Vehicle, model: ModelChoice, damped: bool) -> dic
     }
 
 
-def reference_figure(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> Figure:
-    """Study 1 (the article's Fig. 6): the undamped reference cases, 0.1–100 Hz."""
+def reference_figure(vehicle: Vehicle, model: ModelChoice | None = None) -> Figure:
+    """Study 1 (the article's Fig. 6): the undamped reference cases, 0.1–100 Hz.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    model : ModelChoice, optional
+        Beam model (None: the article's, ``ModelChoice()``).
+    """
+    model = ModelChoice() if model is None else model
     systems = reference_systems(vehicle, model, damped=False)
     f = resonance_grid(systems.values(), 0.1, 100.0)
     return Figure(
@@ -143,13 +178,27 @@ def reference_figure(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> Fi
 
 
 def fastening_series(
-    vehicle: Vehicle, stiffnesses, *, damped: bool, name: str, model: ModelChoice = ModelChoice()
+    vehicle: Vehicle, stiffnesses, *, damped: bool, name: str, model: ModelChoice | None = None
 ) -> Figure:
     """Studies 2 and 3 (Figs. 7, 9, 10, 11): bars as beams, ``K = inf``, over ``k_z``.
 
     Laid out as the article's figures: one panel per ``k_z``, each with the carbody-centre
     and the bars-middle FRF (and, with damping, the reference cases' carbody-centre FRFs).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    stiffnesses : sequence of float
+        Vertical fastening stiffnesses ``k_z``, one panel each [N/m].
+    damped : bool
+        Keep the damping.
+    name : str
+        File stem of the figure, e.g. ``"fig07"``.
+    model : ModelChoice, optional
+        Beam model (None: the article's, ``ModelChoice()``).
     """
+    model = ModelChoice() if model is None else model
     base = with_fastening(vehicle, longitudinal_factor=math.inf)
     systems = {k: model.build(with_fastening(base, vertical_stiffness=k), "beam", damped) for k in stiffnesses}
     refs = reference_systems(vehicle, model, damped) if damped else {}
@@ -198,14 +247,22 @@ def antiresonance_near(system: System, f_pole: float, point: str = "carbody cent
     return min(found, key=lambda z: abs(z - f_pole)) if found else None
 
 
-def fourth_resonance_zoom(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> tuple[Figure, list[dict]]:
+def fourth_resonance_zoom(vehicle: Vehicle, model: ModelChoice | None = None) -> tuple[Figure, list[dict]]:
     """Study 2, Fig. 8: the fourth symmetric resonance for the two weakest fastenings.
 
     The carbody-centre FRF has a zero within a few µHz of this pole (the bars'
     bending barely moves the carbody), which is why the article needed a 0.1 µHz
     step.  Here the pole is the exact natural frequency and the zero is found by
     root-finding; each panel spans a few pole–zero distances around them.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    model : ModelChoice, optional
+        Beam model (None: the article's, ``ModelChoice()``).
     """
+    model = ModelChoice() if model is None else model
     panels, rows = {}, []
     for k in WEAK_FASTENINGS[:2]:
         system = model.build(with_fastening(vehicle, vertical_stiffness=k, longitudinal_factor=math.inf), "beam", False)
@@ -249,7 +306,7 @@ TABLE3_COLUMNS = ("vertical_stiffness", "K", "peak_frequency_hz", "carbody_bendi
 BAR_LENGTH_COLUMNS = ("K", "bar_length", "peak_frequency_hz", "carbody_bending_share", "other_peak_frequency_hz")
 
 
-def longitudinal_study(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> tuple[Figure, list[dict]]:
+def longitudinal_study(vehicle: Vehicle, model: ModelChoice | None = None) -> tuple[Figure, list[dict]]:
     """Study 4 (Fig. 12 and Table 3): ``k_z`` × ``K`` with damping, 0–30 Hz.
 
     The Table 3 peak of each cell is the peak of the **tracked** carbody-bending branch
@@ -258,7 +315,15 @@ def longitudinal_study(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> 
     K = inf, where the carbody bending and the bars' bounce veer, the branch is the lower
     of the two peaks.  Each row also has the branch's ``carbody_bending_share`` and, where
     it is mixed, ``other_peak_frequency_hz`` (the other mixed mode's peak).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    model : ModelChoice, optional
+        Beam model (None: the article's, ``ModelChoice()``).
     """
+    model = ModelChoice() if model is None else model
     f = np.linspace(0.05, 30.0, 3000)
     panels = {}
     for k in STIFF_FASTENINGS:
@@ -281,12 +346,20 @@ def longitudinal_study(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> 
     return Figure("fig12", "Fig. 12: longitudinal fastening elasticity, with damping: |H_c(l_c/2)|", panels), rows
 
 
-def bar_length_study(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> tuple[Figure, list[dict]]:
+def bar_length_study(vehicle: Vehicle, model: ModelChoice | None = None) -> tuple[Figure, list[dict]]:
     """Study 5 (Fig. 13): centred bars of five lengths, ``k_z`` = 10 GN/m, ``K`` ∈ {2, 5}.
 
     The peak of each length is the tracked carbody-bending branch's, continued along the
     length for each K (see :func:`longitudinal_study`).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    model : ModelChoice, optional
+        Beam model (None: the article's, ``ModelChoice()``).
     """
+    model = ModelChoice() if model is None else model
     f = np.linspace(0.05, 30.0, 3000)
     panels = {}
     base = with_fastening(vehicle, vertical_stiffness=BAR_LENGTH_FASTENING)
@@ -308,8 +381,17 @@ def bar_length_study(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> tu
     return Figure("fig13", "Fig. 13: bar length, k_z = 10 GN/m, with damping: |H_c(l_c/2)|", panels), rows
 
 
-def natural_frequency_checks(vehicle: Vehicle, model: ModelChoice = ModelChoice()) -> list[dict]:
-    """The undamped natural frequencies the article publishes, computed beside its values."""
+def natural_frequency_checks(vehicle: Vehicle, model: ModelChoice | None = None) -> list[dict]:
+    """The undamped natural frequencies the article publishes, computed beside its values.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    model : ModelChoice, optional
+        Beam model (None: the article's, ``ModelChoice()``).
+    """
+    model = ModelChoice() if model is None else model
     rows = []
     for pub in PUBLISHED_FREQUENCIES:
         v = (
@@ -330,8 +412,29 @@ def natural_frequency_checks(vehicle: Vehicle, model: ModelChoice = ModelChoice(
     return rows
 
 
-def run_studies(vehicle: Vehicle, model: ModelChoice, say=lambda message: None) -> dict:
-    """Every study of the article (its Figs. 6–13 and Table 3) for one model (no files)."""
+def run_studies(vehicle: Vehicle, model: ModelChoice, say=None) -> dict:
+    """Every study of the article (its Figs. 6–13 and Table 3) for one model (no files).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Parameters.
+    model : ModelChoice
+        Beam model.
+    say : callable, optional
+        Called with a short message before each study.
+
+    Returns
+    -------
+    dict
+        ``model``, ``checks``, ``fourth_resonance``, ``table3``, ``bar_length`` (rows) and
+        ``figures`` (sorted by name).
+    """
+    if say is None:
+
+        def say(message: str) -> None:
+            pass
+
     result: dict = {"model": model}
     say(f"natural frequencies ({model.fidelity})")
     result["checks"] = natural_frequency_checks(vehicle, model)
