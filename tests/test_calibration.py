@@ -11,6 +11,7 @@ from antibend.calibration import (
     identify_modes,
     read_csv,
     read_layout,
+    read_measured,
     read_uff,
     synthetic_test,
     write_uff,
@@ -282,3 +283,30 @@ def test_base_excitation_rig_with_bogie_inputs(vehicle, truth):
     result = calibrate(Setup(data.band(0.5, 30), layout, "beam", PAPER), vehicle, KEYS)
     assert result.converged, result.message
     np.testing.assert_allclose(result.estimate, _true(), rtol=1e-6)
+
+
+def test_reader_errors_name_their_arguments_and_the_command_its_options(tmp_path, capsys):
+    missing = tmp_path / "none.uff"
+    with pytest.raises(ParameterError) as measured:
+        read_measured(missing)
+    with pytest.raises(ParameterError) as layout:
+        read_layout(tmp_path / "none.toml")
+    assert measured.value.key == layout.value.key == "path"
+    data = read_uff(EXAMPLES / "data" / "synthetic_carbody.uff")
+    with pytest.raises(ParameterError) as band:
+        data.band(1e6, 2e6)
+    assert band.value.key == "f_min/f_max"
+    base = ["calibrate", "--fit", KEYS[0], "--out", str(tmp_path / "o")]
+    good = str(EXAMPLES / "data" / "synthetic_carbody.uff")
+    for argv, flag, library in (
+        (
+            ["--measured", str(missing), "--layout", str(EXAMPLES / "data" / "synthetic_carbody_layout.toml")],
+            "--measured",
+            measured,
+        ),
+        (["--measured", good, "--layout", str(tmp_path / "none.toml")], "--layout", layout),
+        (["--measured", good, "--f-min", "1e6", "--f-max", "2e6"], "--f-min/--f-max", band),
+    ):
+        assert main([*base, *argv]) == 2
+        expected = f"{flag} = {library.value.value!r}: {library.value.allowed}"
+        assert capsys.readouterr().err == f"antibend: error: {expected}\n"

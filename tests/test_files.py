@@ -59,5 +59,5 @@ def test_an_output_folder_that_is_not_a_folder_is_refused_before_anything_is_wri
     before = sorted(p.name for p in tmp_path.iterdir())
     with pytest.raises(ParameterError) as err:
         check_output_folder(target)
-    assert err.value.key == "--out"
+    assert err.value.key == "path"
     assert sorted(p.name for p in tmp_path.iterdir()) == before

@@ -139,3 +139,40 @@ def test_a_missing_extra_is_one_line_naming_the_extra(monkeypatch):
     with pytest.raises(MissingExtra) as err:
         require("distributed", "--scheduler", "sweep")
     assert str(err.value) == "--scheduler needs the optional package distributed: pip install 'antibend[sweep]'"
+
+
+def test_a_renamed_error_keeps_its_class_value_and_reason():
+    from antibend.parameters import CrossCheckError, MissingExtra, ResourceLimit, renamed
+
+    cases = [
+        ParameterError("text", "x", "must be SECTION.KEY=VALUE"),
+        ResourceLimit("axes", "3 × 4", "would need too much"),
+        CrossCheckError("bars.length", 30.0, "must be shorter", ("carbody.length",)),
+        MissingExtra("scheduler", "distributed", "sweep"),
+    ]
+    for err in cases:
+        new = renamed(err, "--opt")
+        assert type(new) is type(err) and new is not err
+        assert (new.key, new.value, new.allowed) == ("--opt", err.value, err.allowed)
+        assert str(new) == "--opt" + str(err)[len(err.key) :]
+        assert str(err).startswith(err.key)  # the original is unchanged
+        assert renamed(err, {"another": "--x"}) is err  # a mapping renames only its own keys
+        assert renamed(err, {err.key: "--y"}).key == "--y"
+    assert renamed(cases[2], "--opt").keys == ("--opt", "carbody.length")
+
+
+def test_overrides_name_their_argument_and_the_command_its_option(vehicle, capsys):
+    from antibend.cli import main
+    from antibend.parameters.config import parse_override
+
+    with pytest.raises(ParameterError) as parsed:
+        parse_override("carbody.mass")
+    assert parsed.value.key == "text"
+    with pytest.raises(ParameterError) as applied:
+        apply_overrides(vehicle, ["carbody.mass"])
+    assert applied.value.key == "overrides"
+    assert main(["modes", "--set", "carbody.mass"]) == 2
+    assert capsys.readouterr().err == f"antibend: error: --set = 'carbody.mass': {parsed.value.allowed}\n"
+    with pytest.raises(ParameterError) as keyed:  # an error about the key itself names the key
+        apply_overrides(vehicle, ["carbody.mass=heavy"])
+    assert keyed.value.key == "carbody.mass"

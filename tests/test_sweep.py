@@ -391,3 +391,28 @@ def test_heavily_damped_bending_peak_is_not_taken_from_another_mode(vehicle, mon
         assert res.peak_magnitude[i] == pytest.approx(ref.magnitude, rel=1e-12), kz
         found += 1
     assert 0 < found < res.axes[0].size  # both outcomes occur on this grid
+
+
+def test_library_errors_name_their_arguments_and_the_command_its_options(tmp_path, capsys):
+    """parse_grid names its ``text``, plan_sweep and sweep their ``axes``, run_sweep its ``plan``;
+    the command names --grid, with the same value and the same reason."""
+    vehicle = reference_vehicle()
+    text = "fastening.vertical_stiffness=1e6:1e7:0"
+    with pytest.raises(ParameterError) as parsed:
+        parse_grid(text)
+    assert parsed.value.key == "text"
+    with pytest.raises(ParameterError) as wrapped:
+        sweep(vehicle, [text])
+    assert (wrapped.value.key, wrapped.value.value, wrapped.value.allowed) == ("axes", text, parsed.value.allowed)
+    axis = parse_grid("bars.length=4:5:2")
+    with pytest.raises(ParameterError) as dup:
+        plan_sweep(vehicle, [axis, axis])
+    assert dup.value.key == "axes"
+    free = plan_sweep(vehicle, [parse_grid("fastening.vertical_stiffness=0:1e7:2")])
+    with pytest.raises(ParameterError) as held:
+        run_sweep(free)
+    assert held.value.key == "plan" and "free body" in held.value.value
+    for library, argv in ((parsed, ["--grid", text]), (dup, ["--grid", "bars.length=4:5:2"] * 2)):
+        assert main(["sweep", *argv, "--out", str(tmp_path / "s.nc"), "--quiet"]) == 2
+        expected = f"--grid = {library.value.value!r}: {library.value.allowed}"
+        assert capsys.readouterr().err == f"antibend: error: {expected}\n"

@@ -55,7 +55,7 @@ import scipy.stats
 from threadpoolctl import threadpool_limits
 
 from antibend.calibration.model import TestSetup
-from antibend.parameters import ParameterError, Vehicle, parameter_keys, unknown_key
+from antibend.parameters import ParameterError, Vehicle, parameter_keys, renamed, unknown_key
 from antibend.parameters.config import update_vehicle
 
 __all__ = [
@@ -107,11 +107,11 @@ class FitParameter:
         if self.low is not None:
             return self.low, self.high
         if start is None or not start > 0:
-            raise ParameterError("fit", self.key, f"starts at {start!r}: give bounds, KEY=LOW:HIGH")
+            raise ParameterError("parameters", self.key, f"starts at {start!r}: give bounds, KEY=LOW:HIGH")
         return start / _DEFAULT_SPAN, start * _DEFAULT_SPAN
 
 
-def parse_fit(text: str, key: str = "fit") -> FitParameter:
+def parse_fit(text: str, key: str = "text") -> FitParameter:
     """``KEY`` or ``KEY=LOW:HIGH`` as a :class:`FitParameter`.
 
     Parameters
@@ -119,7 +119,7 @@ def parse_fit(text: str, key: str = "fit") -> FitParameter:
     text : str
         The key, optionally with bounds in its unit.
     key : str
-        The argument named in an error (``"--fit"`` on the command line).
+        The argument named in an error (a command names its option).
     """
     name, sep, rng = text.partition("=")
     name = name.strip()
@@ -206,10 +206,10 @@ def identify_modes(setup: TestSetup, approximate_hz, order: int = 20) -> Identif
     meas = setup.measured
     f = meas.frequency_hz
     if not np.allclose(np.diff(f), f[1] - f[0], rtol=1e-6, atol=0.0):
-        raise ParameterError("--method", "modal", "needs measured frequencies evenly spaced (LSCF)")
+        raise ParameterError("setup", meas.source, "needs measured frequencies evenly spaced (LSCF)")
     forms = {"displacement": "receptance", "velocity": "mobility", "acceleration": "accelerance"}
     if len(set(meas.quantities)) != 1:
-        raise ParameterError("--method", "modal", "needs FRFs of one type (receptance, mobility or accelerance)")
+        raise ParameterError("setup", meas.source, "needs FRFs of one type (receptance, mobility or accelerance)")
     import contextlib
     import io
     import warnings
@@ -222,7 +222,7 @@ def identify_modes(setup: TestSetup, approximate_hz, order: int = 20) -> Identif
         df = (f[-1] - f[0]) / (len(f) - 1)
         n0 = int(round(f[0] / df))
         if abs(n0 * df - f[0]) > 1e-6 * df:
-            raise ParameterError("--method", "modal", "needs measured frequencies on a grid k·df (LSCF)")
+            raise ParameterError("setup", meas.source, "needs measured frequencies on a grid k·df (LSCF)")
         grid = df * np.arange(n0 + len(f))
         frf = np.zeros((meas.n_frf, len(grid)), complex)
         frf[:, n0:] = meas.values.T
@@ -243,14 +243,14 @@ def identify_modes(setup: TestSetup, approximate_hz, order: int = 20) -> Identif
     _, first = np.unique(np.round(freq[found], 9), return_index=True)
     keep = np.flatnonzero(found)[np.sort(first)]
     if keep.size == 0:
-        raise ParameterError("--method", "modal", "LSCF found no stable pole in the band")
+        raise ParameterError("setup", meas.source, "LSCF found no stable pole in the band")
     return IdentifiedModes(freq[keep], xi[keep], np.asarray(constants)[:, keep])
 
 
 def _import_ema():
     from antibend.parameters import require
 
-    require("sdypy.EMA", "--method modal", "calibration")
+    require("sdypy.EMA", "identify_modes", "calibration")
     from sdypy import EMA
 
     return EMA
@@ -365,7 +365,7 @@ def _frf_residuals(setup: TestSetup):
     meas = setup.measured
     scale = np.abs(meas.values)
     if np.any(scale == 0):
-        raise ParameterError("--measured", meas.source, "has FRF values of zero: relative residuals are undefined")
+        raise ParameterError("setup.measured", meas.source, "has FRF values of zero: relative residuals are undefined")
     weight = np.ones_like(scale)
     if meas.coherence is not None:
         coh = np.clip(np.nan_to_num(meas.coherence, nan=np.nanmean(meas.coherence)), 1e-12, _MAX_COHERENCE)
@@ -436,75 +436,90 @@ def calibrate(
     """
     if method not in FIT_METHODS:
         raise ParameterError("method", method, f"must be one of {', '.join(FIT_METHODS)}")
-    params = [parse_fit(p) if isinstance(p, str) else p for p in parameters]
+    if method == "modal":
+        from antibend.parameters import require
+
+        require("sdypy.EMA", "method 'modal'", "calibration")
+    params = [parse_fit(p, "parameters") if isinstance(p, str) else p for p in parameters]
     if not params:
-        raise ParameterError("fit", "()", "name at least one parameter to fit")
+        raise ParameterError("parameters", "()", "name at least one parameter to fit")
     keys = tuple(p.key for p in params)
     if len(set(keys)) != len(keys):
-        raise ParameterError("fit", keys, "each key may be fitted once")
+        raise ParameterError("parameters", keys, "each key may be fitted once")
     starts = _starts(vehicle, keys)
     coords = _Coordinates(params, starts)
     starts = [0.5 * (lo + hi) if s is None else s for s, lo, hi in zip(starts, coords.low, coords.high)]
     start_values = np.clip(np.asarray(starts, float), coords.low, coords.high)
     initial_vehicle = update_vehicle(vehicle, dict(zip(keys, map(float, start_values))))
 
-    identified = None
-    if method == "frf":
-        batch = _frf_residuals(setup)
-    else:
-        mm = setup.modes([initial_vehicle])
-        f = setup.measured.frequency_hz
-        in_band = (mm.frequency_hz[0] >= f[0]) & (mm.frequency_hz[0] <= f[-1]) & mm.excited[0]
-        if not np.any(in_band):
-            raise ParameterError("--f-min/--f-max", (f[0], f[-1]), "the band holds no mode of the starting model")
-        identified = identify_modes(setup, mm.frequency_hz[0][in_band])
-        batch = _modal_residuals(setup, identified)
+    try:
+        identified = None
+        if method == "frf":
+            batch = _frf_residuals(setup)
+        else:
+            mm = setup.modes([initial_vehicle])
+            f = setup.measured.frequency_hz
+            in_band = (mm.frequency_hz[0] >= f[0]) & (mm.frequency_hz[0] <= f[-1]) & mm.excited[0]
+            if not np.any(in_band):
+                raise ParameterError(
+                    "setup.measured.frequency_hz", (f[0], f[-1]), "the band holds no mode of the starting model"
+                )
+            try:
+                identified = identify_modes(setup, mm.frequency_hz[0][in_band])
+            except ParameterError as err:  # the data do not suit the method
+                if err.key != "setup":
+                    raise
+                raise ParameterError("method", method, err.allowed) from None
+            batch = _modal_residuals(setup, identified)
 
-    evaluations = [0]
+        evaluations = [0]
 
-    def vehicles_at(xs):
-        return [update_vehicle(initial_vehicle, dict(zip(keys, map(float, coords.to_values(x))))) for x in xs]
+        def vehicles_at(xs):
+            return [update_vehicle(initial_vehicle, dict(zip(keys, map(float, coords.to_values(x))))) for x in xs]
 
-    def fun(x):
-        evaluations[0] += 1
-        r = batch(vehicles_at([x]))[0]
-        if progress is not None:
-            progress(0.5 * float(r @ r))
-        return r
+        def fun(x):
+            evaluations[0] += 1
+            r = batch(vehicles_at([x]))[0]
+            if progress is not None:
+                progress(0.5 * float(r @ r))
+            return r
 
-    lo_x, hi_x = coords.x_bounds
-    steps = np.finfo(float).eps ** (1 / 3) * np.maximum(1.0, np.abs(coords.to_x(start_values)))
+        lo_x, hi_x = coords.x_bounds
+        steps = np.finfo(float).eps ** (1 / 3) * np.maximum(1.0, np.abs(coords.to_x(start_values)))
 
-    def jac(x):
-        designs = []
-        for j in range(len(x)):
-            h = steps[j]
-            up = min(x[j] + h, hi_x[j])
-            dn = max(x[j] - h, lo_x[j])
-            xu, xd = x.copy(), x.copy()
-            xu[j], xd[j] = up, dn
-            designs += [xu, xd]
-        evaluations[0] += 1
-        r = batch(vehicles_at(designs))
-        widths = np.array([designs[2 * j][j] - designs[2 * j + 1][j] for j in range(len(x))])
-        return ((r[0::2] - r[1::2]) / widths[:, None]).T
+        def jac(x):
+            designs = []
+            for j in range(len(x)):
+                h = steps[j]
+                up = min(x[j] + h, hi_x[j])
+                dn = max(x[j] - h, lo_x[j])
+                xu, xd = x.copy(), x.copy()
+                xu[j], xd[j] = up, dn
+                designs += [xu, xd]
+            evaluations[0] += 1
+            r = batch(vehicles_at(designs))
+            widths = np.array([designs[2 * j][j] - designs[2 * j + 1][j] for j in range(len(x))])
+            return ((r[0::2] - r[1::2]) / widths[:, None]).T
 
-    x0 = coords.to_x(start_values)
-    with threadpool_limits(limits=1, user_api="blas"):
-        return _solve(
-            fun,
-            jac,
-            x0,
-            coords,
-            keys,
-            vehicle,
-            initial_vehicle,
-            method,
-            max_evaluations,
-            evaluations,
-            identified,
-            start_values,
-        )
+        x0 = coords.to_x(start_values)
+        with threadpool_limits(limits=1, user_api="blas"):
+            return _solve(
+                fun,
+                jac,
+                x0,
+                coords,
+                keys,
+                vehicle,
+                initial_vehicle,
+                method,
+                max_evaluations,
+                evaluations,
+                identified,
+                start_values,
+            )
+
+    except ParameterError as err:  # a model built from the fitted values: they are this function's parameters
+        raise renamed(err, {"vehicles": "parameters"}) from None
 
 
 def _solve(

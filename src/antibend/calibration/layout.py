@@ -85,9 +85,9 @@ def read_layout(path) -> Layout:
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
-        raise ParameterError("--layout", str(path), "file not found") from None
+        raise ParameterError("path", str(path), "file not found") from None
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as err:
-        raise ParameterError("--layout", str(path), f"is not a readable TOML file ({err})") from None
+        raise ParameterError("path", str(path), f"is not a readable TOML file ({err})") from None
     unknown = set(data) - {"nodes", "excitation"}
     if unknown:
         raise ParameterError(f"{path.name}", sorted(unknown)[0], "unknown table; a layout has [nodes] and [excitation]")

@@ -144,7 +144,7 @@ class MeasuredFRF:
         keep = (self.frequency_hz >= lo) & (self.frequency_hz <= hi)
         if keep.sum() < 2:
             raise ParameterError(
-                "--f-min/--f-max",
+                "f_min/f_max",
                 (f_min, f_max),
                 f"must keep at least 2 measured frequencies (the data span {self.frequency_hz.min():g}–"
                 f"{self.frequency_hz.max():g} Hz)",
@@ -209,11 +209,11 @@ def _frf_from_uff_record(rec: dict, where: str):
 def _assemble(frfs, coherences, source: str, header) -> MeasuredFRF:
     """Join FRF columns ``(where, rsp, ref, quantity, kind, x, values)`` on one frequency axis."""
     if not frfs:
-        raise ParameterError("--measured", source, "holds no frequency response function (UFF 58 function type 4)")
+        raise ParameterError("path", source, "holds no frequency response function (UFF 58 function type 4)")
     x = frfs[0][5]
     kinds = {f[4] for f in frfs}
     if len(kinds) > 1:
-        raise ParameterError("--measured", source, "mixes force and displacement inputs; fit one kind at a time")
+        raise ParameterError("path", source, "mixes force and displacement inputs; fit one kind at a time")
     seen = set()
     for where, rsp, ref, _, _, xi, _ in frfs:
         if xi.shape != x.shape or not np.allclose(xi, x, rtol=1e-9, atol=0.0):
@@ -225,7 +225,7 @@ def _assemble(frfs, coherences, source: str, header) -> MeasuredFRF:
         raise ParameterError(frfs[0][0], "(frequencies)", "must be finite and increasing")
     values = np.column_stack([f[6] for f in frfs])
     if not np.all(np.isfinite(values)):
-        raise ParameterError("--measured", source, "has FRF values that are not finite")
+        raise ParameterError("path", source, "has FRF values that are not finite")
     coherence = None
     if coherences:
         coherence = np.full(values.shape, np.nan)
@@ -275,13 +275,11 @@ def read_uff(path) -> MeasuredFRF:
     pyuff = require("pyuff", "reading UFF files", "calibration")
     path = Path(path)
     if not path.is_file():
-        raise ParameterError("--measured", str(path), "file not found")
+        raise ParameterError("path", str(path), "file not found")
     try:
         sets = pyuff.UFF(str(path)).read_sets()
     except Exception as err:  # pyuff raises bare Exceptions and parsing errors of every kind
-        raise ParameterError(
-            "--measured", str(path), f"is not a readable UFF file ({type(err).__name__}: {err})"
-        ) from None
+        raise ParameterError("path", str(path), f"is not a readable UFF file ({type(err).__name__}: {err})") from None
     if isinstance(sets, dict):
         sets = [sets]
     frfs, coherences, header = [], [], []
@@ -321,7 +319,7 @@ def read_csv(path) -> MeasuredFRF:
 
     path = Path(path)
     if not path.is_file():
-        raise ParameterError("--measured", str(path), "file not found")
+        raise ParameterError("path", str(path), "file not found")
     quantity = "receptance"
     header = []
     with path.open(encoding="utf-8") as fh:
@@ -339,7 +337,7 @@ def read_csv(path) -> MeasuredFRF:
     try:
         df = pd.read_csv(path, comment="#")
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as err:
-        raise ParameterError("--measured", str(path), f"is not a readable CSV file ({err})") from None
+        raise ParameterError("path", str(path), f"is not a readable CSV file ({err})") from None
     if "frequency_hz" not in df.columns:
         raise ParameterError(f"{path.name} header", list(df.columns)[:3], "must start with frequency_hz")
     x = pd.to_numeric(df["frequency_hz"], errors="coerce").to_numpy(float)

@@ -81,7 +81,7 @@ class TestSetup:
         kind = "force" if lay.excitation == "force" else "displacement"
         if meas.input_kind != kind:
             raise ParameterError(
-                "--layout",
+                "layout",
                 lay.excitation,
                 f"excitation does not match the data, whose FRFs are per unit {meas.input_kind}",
             )
@@ -115,7 +115,7 @@ class TestSetup:
             A system built by :meth:`build`.
         """
         return [
-            resolve_point(system, self.layout.point_text(n, "--layout"), f"{self.layout.source} node {n}")
+            resolve_point(system, self.layout.point_text(n, "layout"), f"{self.layout.source} node {n}")
             for n in self.measured.response_nodes
         ]
 
@@ -130,10 +130,10 @@ class TestSetup:
         lay = self.layout
         if lay.excitation == "force":
             node = lay.excitation_node
-            point = resolve_point(system, lay.point_text(node, "--layout"), f"{lay.source} node {node}")
+            point = resolve_point(system, lay.point_text(node, "layout"), f"{lay.source} node {node}")
             return system.force_excitation([point], description=f"force at node {node} ({lay.nodes[node]})")
         if system.n_inputs != len(lay.amplitudes):
-            raise ParameterError("--layout", lay.amplitudes, f"needs {system.n_inputs} bogie amplitudes")
+            raise ParameterError("layout", lay.amplitudes, f"needs {system.n_inputs} bogie amplitudes")
         text = "bogies " + ", ".join(f"{a:g}" for a in lay.amplitudes)
         return system.displacement_excitation(np.asarray(lay.amplitudes), text)
 
@@ -142,7 +142,7 @@ class TestSetup:
         sizes = {s.n_dof for s in systems}
         if len(sizes) > 1:
             raise ParameterError(
-                "--fit", sorted(sizes), "the fitted parameters change the model's mesh; fit them at a fixed mesh"
+                "vehicles", sorted(sizes), "the fitted parameters change the model's mesh; fit them at a fixed mesh"
             )
         excitations = [self.excitation(s) for s in systems]
         return (

@@ -9,11 +9,20 @@ from pathlib import Path
 import click
 
 from antibend.output.files import check_output_folder, staged_folder
-from antibend.parameters import ParameterError
+from antibend.parameters import ParameterError, require
 
-from .common import bars_option, cli, fidelity_options, parameter_options
+from .common import as_option, bars_option, cli, fidelity_options, parameter_options
 
 __all__ = ["calibrate"]
+
+#: The options that gave the arguments of :func:`antibend.calibration.fit.calibrate` named in its errors.
+_FIT_OPTIONS = {
+    "parameters": "--fit",
+    "method": "--method",
+    "layout": "--layout",
+    "setup.measured": "--measured",
+    "setup.measured.frequency_hz": "--f-min/--f-max",
+}
 
 
 def _layout_path(measured: str, layout: str | None) -> Path:
@@ -73,11 +82,15 @@ def calibrate(vehicle, bars, model, measured, layout, fits, method, f_min, f_max
         raise ParameterError("--max-evaluations", max_evaluations, "must be a whole number >= 1")
     params = [parse_fit(text, "--fit") for text in fits]
     layout_path = _layout_path(measured, layout)
-    check_output_folder(out)
-    data = read_measured(measured).band(f_min, f_max)
-    lay = read_layout(layout_path)
-    setup = TestSetup(data, lay, bars, model)
-    setup.response_points(setup.build(vehicle))  # every node's point exists in this model
+    check_output_folder(out, "--out")
+    if method == "modal":
+        require("sdypy.EMA", "--method modal", "calibration")
+    data = as_option({"path": "--measured"}, read_measured, measured)
+    data = as_option({"f_min/f_max": "--f-min/--f-max"}, data.band, f_min, f_max)
+    lay = as_option({"path": "--layout"}, read_layout, layout_path)
+    setup = as_option({"layout": "--layout"}, TestSetup, data, lay, bars, model)
+    # every node's point exists in this model
+    as_option({"layout": "--layout"}, setup.response_points, setup.build(vehicle))
 
     start = time.perf_counter()
     with tqdm(desc=f"calibrate ({method})", unit=" evaluations", total=max_evaluations, leave=False) as bar:
@@ -86,9 +99,11 @@ def calibrate(vehicle, bars, model, measured, layout, fits, method, f_min, f_max
             bar.update(1)
             bar.set_postfix(cost=f"{cost:.4g}")
 
-        result = fit(setup, vehicle, params, method, max_evaluations=max_evaluations, progress=progress)
+        result = as_option(
+            _FIT_OPTIONS, fit, setup, vehicle, params, method, max_evaluations=max_evaluations, progress=progress
+        )
     context = {"vehicle": vehicle.name, "measured": measured, "layout": str(layout_path)}
-    with staged_folder(out) as stage:
+    with staged_folder(out, "--out") as stage:
         write_calibration(stage, setup, result, context)
     for k, e, lo, hi, u in zip(result.keys, result.estimate, result.ci_low, result.ci_high, result.units):
         click.echo(f"{k:<32} {e:12.6g}  95 % [{lo:.6g}, {hi:.6g}] {u}")

@@ -146,7 +146,7 @@ def comfort(vehicle, model, speeds, track, bars_variants, weighting, time_domain
     finally:
         if bar is not None:
             bar.close()
-    with staged_folder(out) as stage:
+    with staged_folder(out, "--out") as stage:
         _write(study, stage)
     out_dir = Path(out)
     click.echo(

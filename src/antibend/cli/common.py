@@ -13,7 +13,7 @@ import click
 
 from antibend.model.arrangements import BARS_VARIANTS, FIDELITIES, MAX_MODES, ModelChoice, check_model_size
 from antibend.output.files import check_distinct_outputs, check_output_file, check_output_folder
-from antibend.parameters import ParameterError, Vehicle, check_integer, check_number
+from antibend.parameters import ParameterError, Vehicle, check_integer, check_number, renamed
 from antibend.parameters.config import apply_overrides, load_vehicle
 from antibend.parameters.presets import PRESETS, get_preset
 
@@ -171,7 +171,7 @@ def _load(preset: str, config, overrides) -> Vehicle:
     vehicle = get_preset(preset)
     if config is not None:
         vehicle = load_vehicle(config, base=vehicle)
-    return apply_overrides(vehicle, overrides)
+    return as_option({"overrides": "--set"}, apply_overrides, vehicle, overrides)
 
 
 def parameter_options(func):
@@ -268,19 +268,22 @@ def fidelity_options(func=None, *, default: str = "paper"):
     return wrapper
 
 
-def as_option(flag: str, function, *args):
-    """``function(*args)``, its :class:`~antibend.parameters.ParameterError` naming the command-line ``flag``.
+def as_option(flag, function, *args, **kwargs):
+    """``function(*args, **kwargs)``, its :class:`~antibend.parameters.ParameterError` naming command-line options.
 
     Library functions name their own arguments (e.g. ``name`` of
     :func:`antibend.ride.track.get_track`); the command line names its options.  The
-    positional arguments after ``function`` are passed to it.
+    arguments after ``function`` are passed to it.
 
     Parameters
     ----------
-    flag : str
-        The option to name, e.g. ``"--track"``.
+    flag : str or dict of str to str
+        The option to name for any error, e.g. ``"--track"``; or argument → option
+        (``{"axes": "--grid"}``), an error naming another argument left as it is.
     function : callable
         The library function.
+    *args, **kwargs
+        Its arguments.
 
     Returns
     -------
@@ -288,6 +291,9 @@ def as_option(flag: str, function, *args):
         What ``function`` returns.
     """
     try:
-        return function(*args)
+        return function(*args, **kwargs)
     except ParameterError as err:
-        raise ParameterError(flag, err.value, err.allowed) from None
+        new = renamed(err, flag)
+        if new is err:
+            raise
+        raise new from None

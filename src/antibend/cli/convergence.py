@@ -204,7 +204,7 @@ def convergence(vehicle, out, studies):
     from antibend.output.tables import csv_text
     from antibend.studies.convergence import CONVERGENCE_STUDIES, case_summary, convergence_study, study_cases
 
-    check_output_folder(out)
+    check_output_folder(out, "--out")
     start = time.perf_counter()
     cases = study_cases(vehicle, [s.replace("-", " ") for s in studies] or CONVERGENCE_STUDIES)
     result = convergence_study(vehicle, cases, progress=lambda m: click.echo(f"  {m}", err=True))
@@ -212,7 +212,7 @@ def convergence(vehicle, out, studies):
     elapsed = time.perf_counter() - start
     rows, orders = result.to_pandas()
     header = list(summary[0]) if summary else []
-    with staged_folder(out) as stage:
+    with staged_folder(out, "--out") as stage:
         atomic_write(stage / "convergence.csv", rows.to_csv(index=False, float_format="%.12g"))
         atomic_write(stage / "orders.csv", orders.to_csv(index=False, float_format="%.6g"))
         atomic_write(stage / "summary.csv", csv_text(header, [[s[k] for k in header] for s in summary]))

@@ -187,7 +187,7 @@ def reproduce(vehicle, model, out):
 
     from antibend.output.report import reproduce as run
 
-    check_output_folder(out)
+    check_output_folder(out, "--out")
     start = time.perf_counter()
     steps = 5 * (2 if model.fidelity != "fe" else 1) + 3
     with tqdm(total=steps, desc="reproduce", unit="step", file=sys.stderr, disable=None, leave=False) as bar:
@@ -196,7 +196,7 @@ def reproduce(vehicle, model, out):
             bar.set_postfix_str(message, refresh=False)
             bar.update()
 
-        with staged_folder(out) as folder:
+        with staged_folder(out, "--out") as folder:
             result = run(vehicle, folder, model, progress=progress)
     held = {
         m.fidelity: sum(v.verdict == "holds" for v in result.verdicts if v.model == m.fidelity) for m in result.models

@@ -10,9 +10,9 @@ import click
 import numpy as np
 
 from antibend.output.files import atomic_write
-from antibend.parameters import ParameterError, ResourceLimit, require
+from antibend.parameters import ParameterError, require
 
-from .common import Whole, bars_option, check_outputs, cli, fidelity_options, parameter_options
+from .common import Whole, as_option, bars_option, check_outputs, cli, fidelity_options, parameter_options
 
 __all__ = ["sweep"]
 
@@ -71,14 +71,11 @@ def sweep(vehicle, bars, model, grids, out, undamped, n_modes, chunk, scheduler,
     check_outputs({"--out": out}, suffixes={"--out": _FORMATS})
     if scheduler is not None:
         require("distributed", "--scheduler", "sweep")
-    axes = [parse_grid(g) for g in grids]
+    axes = [as_option("--grid", parse_grid, g) for g in grids]
     if track is not None and track not in [a.key for a in axes]:
         raise ParameterError("--track", track, f"one of the --grid keys: {', '.join(a.key for a in axes)}")
     t0 = time.perf_counter()
-    try:
-        plan = plan_sweep(vehicle, axes, bars, model, damped=not undamped, n_modes=n_modes)
-    except ResourceLimit as err:  # name the options, not the library's argument
-        raise ResourceLimit("--grid", err.value, err.allowed) from None
+    plan = as_option({"axes": "--grid"}, plan_sweep, vehicle, axes, bars, model, damped=not undamped, n_modes=n_modes)
     bar = None
     if not quiet and sys.stderr.isatty():
         try:
@@ -88,7 +85,14 @@ def sweep(vehicle, bars, model, grids, out, undamped, n_modes, chunk, scheduler,
         except ImportError:  # the bar is a convenience
             bar = None
     try:
-        result = run_sweep(plan, chunk=chunk, scheduler=scheduler, progress=bar.update if bar else None)
+        result = as_option(
+            {"plan": "--grid", "scheduler": "--scheduler"},
+            run_sweep,
+            plan,
+            chunk=chunk,
+            scheduler=scheduler,
+            progress=bar.update if bar else None,
+        )
     finally:
         if bar is not None:
             bar.close()

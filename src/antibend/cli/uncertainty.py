@@ -139,7 +139,7 @@ def uncertainty(
     if scheduler is not None:
         require("distributed", "--scheduler", "sweep")
     require("SALib", "antibend uncertainty", "uncertainty")
-    check_output_folder(out)
+    check_output_folder(out, "--out")
 
     t0 = time.perf_counter()
     vm = VehicleModel(
@@ -181,7 +181,7 @@ def uncertainty(
 
     from antibend.output.uncertainty import write_uncertainty
 
-    with staged_folder(out) as stage:
+    with staged_folder(out, "--out") as stage:
         write_uncertainty(result, stage, sobol=sobol, convergence=convergence, messages=messages)
     for m in messages:
         click.echo(f"antibend uncertainty: warning: {m}", err=True)

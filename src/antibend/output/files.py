@@ -45,7 +45,7 @@ class OutputError(ParameterError):
     Parameters
     ----------
     key : str
-        The option or argument that names the output (e.g. ``"--out"``).
+        The option or argument that names the output (e.g. ``"path"``; a command names its option).
     value : str
         The output path.
     allowed : str
@@ -58,7 +58,7 @@ def _mode_read_only(path: Path) -> bool:
     return not (path.stat().st_mode & 0o222)
 
 
-def check_output_file(path, key: str = "--out", suffixes: tuple[str, ...] | None = None) -> Path:
+def check_output_file(path, key: str = "path", suffixes: tuple[str, ...] | None = None) -> Path:
     """Check, before any computation, that the file ``path`` may be written by :func:`atomic_write`.
 
     Allowed: a new name in an existing, writable folder, or an existing regular file
@@ -132,7 +132,7 @@ def check_distinct_outputs(outputs: dict) -> None:
         seen[real] = key
 
 
-def ensure_writable_dir(path, key: str = "--out", create: bool = True) -> Path:
+def ensure_writable_dir(path, key: str = "path", create: bool = True) -> Path:
     """Create folder ``path`` if needed (``create``); ParameterError if it cannot be written.
 
     Parameters
@@ -259,7 +259,7 @@ def _remove_stale(parent: Path, name: str) -> None:
             stale.unlink(missing_ok=True)
 
 
-def check_output_folder(path, key: str = "--out") -> Path:
+def check_output_folder(path, key: str = "path") -> Path:
     """Check, before any computation, that :func:`staged_folder` can write ``path``; create nothing.
 
     Parameters
@@ -287,7 +287,7 @@ def check_output_folder(path, key: str = "--out") -> Path:
 
 
 @contextlib.contextmanager
-def staged_folder(path, key: str = "--out"):
+def staged_folder(path, key: str = "path"):
     """Stage a folder of outputs: yield a temporary sibling, swap it in for ``path`` on success.
 
     Parameters

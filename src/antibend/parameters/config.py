@@ -19,6 +19,7 @@ from antibend.parameters.sections import (
     ParameterError,
     Vehicle,
     parameter_keys,
+    renamed,
     sections,
     unknown_key,
 )
@@ -72,7 +73,7 @@ def parse_override(text: str) -> tuple[str, Any]:
         ``SECTION.KEY=VALUE`` (SI units; ``inf`` allowed, ``none`` unsets an optional key).
     """
     if "=" not in text:
-        raise ParameterError("--set", text, "must be SECTION.KEY=VALUE, e.g. fastening.vertical_stiffness=1e6")
+        raise ParameterError("text", text, "must be SECTION.KEY=VALUE, e.g. fastening.vertical_stiffness=1e6")
     key, raw = (part.strip() for part in text.split("=", 1))
     keys = parameter_keys()
     if key not in keys:
@@ -86,7 +87,7 @@ def parse_override(text: str) -> tuple[str, Any]:
 
 
 def apply_overrides(vehicle: Vehicle, overrides) -> Vehicle:
-    """Apply ``--set`` strings ``SECTION.KEY=VALUE`` in order.
+    """Apply override strings ``SECTION.KEY=VALUE`` in order (the command line's ``--set``).
 
     Parameters
     ----------
@@ -95,7 +96,10 @@ def apply_overrides(vehicle: Vehicle, overrides) -> Vehicle:
     overrides : iterable of str
         ``SECTION.KEY=VALUE`` strings (SI units), applied in order.
     """
-    values = dict(parse_override(o) for o in overrides)
+    try:
+        values = dict(parse_override(o) for o in overrides)
+    except ParameterError as err:  # the parser's text is one of this function's overrides
+        raise renamed(err, {"text": "overrides"}) from None
     return update_vehicle(vehicle, values) if values else vehicle
 
 

@@ -41,6 +41,7 @@ __all__ = [
     "check_parameter",
     "check_positive",
     "check_seed",
+    "renamed",
     "unknown_key",
     "Suspension",
     "Vehicle",
@@ -107,6 +108,37 @@ class MissingExtra(ParameterError):
     def __init__(self, feature: str, module: str, extra: str):
         ValueError.__init__(self, f"{feature} needs the optional package {module}: pip install 'antibend[{extra}]'")
         self.key, self.value, self.allowed = feature, module, f"installed with the {extra} extra"
+
+
+def renamed(err: ParameterError, names) -> ParameterError:
+    """``err`` naming another key: what a caller calls the argument the error names.
+
+    A library function names its own arguments; a caller that passed them under other
+    names (a command's options, an enclosing function's arguments) renames its errors
+    with this.  The error keeps its class, value, allowed range and message text.
+
+    Parameters
+    ----------
+    err : ParameterError
+        The error (of any subclass).
+    names : str or mapping of str to str
+        The new key for any error, or old key → new key (an error with another key
+        is returned as it is).
+
+    Returns
+    -------
+    ParameterError
+        ``err`` itself if it is not renamed, else a copy naming the new key.
+    """
+    new = names if isinstance(names, str) else names.get(err.key)
+    if new is None or new == err.key:
+        return err
+    out = type(err).__new__(type(err))  # not copy.copy: subclasses' __init__ take other arguments
+    out.__dict__.update(err.__dict__)
+    text = str(err)
+    out.args = ((new + text[len(err.key) :]) if text.startswith(str(err.key)) else text, *err.args[1:])
+    out.key = new
+    return out
 
 
 def require(module: str, feature: str, extra: str):

@@ -318,7 +318,7 @@ def simulate(
         seed = check_seed("seed", seed)
     weighting = get_weighting(weighting) if isinstance(weighting, str) else weighting
     outputs = default_outputs(system) if outputs is None else tuple(outputs)
-    check_memory("--duration", duration_s, time_history_bytes(system, duration_s, sample_rate_hz), "the time history")
+    check_memory("duration_s", duration_s, time_history_bytes(system, duration_s, sample_rate_hz), "the time history")
     v = float(speed_m_per_s)
     dt = 1.0 / sample_rate_hz
     profile = random_profile(track, v * duration_s, v * dt, (v / f_hi, v / f_lo), seed, amplitudes)

@@ -283,7 +283,7 @@ def propagate(
     keys = [d.key for d in distributions]
     if len(set(keys)) != len(keys):
         dup = next(k for k in keys if keys.count(k) > 1)
-        raise ParameterError("--dist", dup, "each key may have one distribution only")
+        raise ParameterError("distributions", dup, "each key may have one distribution only")
     check_choice("method", method, ("sobol", "montecarlo"))
     unit = sample_unit(len(distributions), samples, method, seed)
     values = transform(list(distributions), unit)

@@ -32,7 +32,7 @@ class GridAxis:
         return len(self.values)
 
 
-def _check_key(key: str, option: str = "--grid") -> str:
+def _check_key(key: str, option: str = "text") -> str:
     keys = parameter_keys()
     if key not in keys:
         raise unknown_key(key, keys, option)
@@ -53,28 +53,28 @@ def parse_grid(text: str) -> GridAxis:
     """
     form = "must be KEY=START:STOP:N or KEY=START:STOP:N:log, e.g. fastening.vertical_stiffness=1e6:1e11:50:log"
     if "=" not in text:
-        raise ParameterError("--grid", text, form)
+        raise ParameterError("text", text, form)
     key, spec = (p.strip() for p in text.split("=", 1))
     _check_key(key)
     parts = [p.strip() for p in spec.split(":")]
     if len(parts) not in (3, 4) or (len(parts) == 4 and parts[3].lower() != "log"):
-        raise ParameterError("--grid", text, form)
+        raise ParameterError("text", text, form)
     try:
         start, stop = float(parts[0]), float(parts[1])
     except ValueError:
-        raise ParameterError("--grid", text, "START and STOP must be numbers") from None
+        raise ParameterError("text", text, "START and STOP must be numbers") from None
     if not (math.isfinite(start) and math.isfinite(stop)):
-        raise ParameterError("--grid", text, "START and STOP must be finite numbers")
+        raise ParameterError("text", text, "START and STOP must be finite numbers")
     try:
         n = int(parts[2])
     except ValueError:
-        raise ParameterError("--grid", text, "N must be a whole number >= 1") from None
+        raise ParameterError("text", text, "N must be a whole number >= 1") from None
     if n < 1:
-        raise ParameterError("--grid", text, "N must be a whole number >= 1")
-    check_memory("--grid", text, 8 * n, "the grid axis")
+        raise ParameterError("text", text, "N must be a whole number >= 1")
+    check_memory("text", text, 8 * n, "the grid axis")
     if len(parts) == 4:
         if start <= 0 or stop <= 0:
-            raise ParameterError("--grid", text, "a log grid needs START > 0 and STOP > 0")
+            raise ParameterError("text", text, "a log grid needs START > 0 and STOP > 0")
         values = np.geomspace(start, stop, n)
     else:
         values = np.linspace(start, stop, n)

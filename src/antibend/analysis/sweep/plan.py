@@ -366,16 +366,16 @@ def plan_sweep(
     axes = tuple(axes)
     keys = [a.key for a in axes]
     if not axes:
-        raise ParameterError("--grid", "(none)", "give at least one KEY=START:STOP:N")
+        raise ParameterError("axes", "(none)", "give at least one KEY=START:STOP:N")
     if len(set(keys)) != len(keys):
         dup = next(k for k in keys if keys.count(k) > 1)
-        raise ParameterError("--grid", dup, "each key may appear on one axis only")
+        raise ParameterError("axes", dup, "each key may appear on one axis only")
     if n_modes is not None:
         n_modes = check_integer("n_modes", n_modes, low=1)
     n_designs = math.prod(float(a.size) for a in axes)
     # Each design keeps ~3 floats and a label per mode, and two peak values: >= 40 bytes even
     # for one mode; the full estimate follows once the base model's size is known.
-    check_memory("grid", " × ".join(str(a.size) for a in axes), 40 * n_designs, "the sweep's result arrays")
+    check_memory("axes", " × ".join(str(a.size) for a in axes), 40 * n_designs, "the sweep's result arrays")
     build = _builder(vehicle, bars, model, damped)
     base = build({})
     reported = min(n_modes or base.n_dof, base.n_dof)
@@ -401,7 +401,7 @@ def plan_sweep(
     n_shape = int(np.prod([axes[i].size for i in shape], dtype=np.int64))
     if n_shape > MAX_SHAPE_COMBINATIONS:
         raise ParameterError(
-            "--grid",
+            "axes",
             " × ".join(axes[i].key for i in shape),
             f"these keys change the model's geometry: at most {MAX_SHAPE_COMBINATIONS} combinations of them",
         )
@@ -411,7 +411,7 @@ def plan_sweep(
     for s in systems:
         sig, parts = part_matrices(s)
         if sig[0] != sig0[0] or sig[2:] != sig0[2:]:
-            raise ParameterError("--grid", ", ".join(axes[i].key for i in shape), "changes the model's size")
+            raise ParameterError("axes", ", ".join(axes[i].key for i in shape), "changes the model's size")
         parts_list.append(parts)
         rows.append(s.output_rows([s.points["carbody centre"]])[0])
         labellings.append(_labelling(s))
@@ -487,7 +487,7 @@ def _check_products(plan: SweepPlan, build, n_checks: int) -> None:
             got, want = predicted[sel].sum(axis=0), actual[actual_kinds == k].sum(axis=0)
             if np.abs(got - want).max() > 1e-9 * max(np.abs(want).max(), 1e-300):
                 raise ParameterError(
-                    "--grid",
+                    "axes",
                     ", ".join(plan.axes[i].key for i in plan.scaling_axes),
                     "these keys do not combine as products of per-key factors; sweep them one at a time",
                 )
@@ -517,7 +517,7 @@ def plan_scattered(
     kinds = np.array([KINDS.index(k) for k in sig0[0]])
     lab = _labelling(system)
     if lab is None:
-        raise ParameterError("--fidelity", fidelity, "mode labels cannot be computed for this model")
+        raise ParameterError("fidelity", fidelity, "mode labels cannot be computed for this model")
     projector, bodies, labs = lab
     vocab = tuple(dict.fromkeys(labs))
     mass_part = {src: j for j, (kind, src) in enumerate(zip(sig0[0], sig0[1])) if kind == "mass"}

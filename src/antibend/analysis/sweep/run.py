@@ -12,7 +12,7 @@ from antibend.analysis.sweep.grid import GridAxis, parse_grid
 from antibend.analysis.sweep.plan import _STATE_ENTRIES, DEFAULT_CHUNK, SweepPlan, plan_sweep
 from antibend.analysis.sweep.solve import evaluate_chunk
 from antibend.model.arrangements import ModelChoice
-from antibend.parameters import ParameterError, Vehicle, check_integer, require
+from antibend.parameters import ParameterError, Vehicle, check_integer, renamed, require
 
 __all__ = ["SweepResult", "evaluate_plan", "label_codes", "run_sweep", "sweep"]
 
@@ -200,7 +200,7 @@ def evaluate_plan(
         try:
             client = Client(scheduler, timeout="4s")
         except (OSError, TimeoutError, ValueError) as err:
-            raise ParameterError("--scheduler", scheduler, f"no dask scheduler answers there ({err})") from None
+            raise ParameterError("scheduler", scheduler, f"no dask scheduler answers there ({err})") from None
         with client:
             shared = client.scatter(plan, broadcast=True)
             futures = {client.submit(evaluate_chunk, shared, t, detail, pure=False): t for t in tasks}
@@ -310,6 +310,9 @@ def sweep(
     SweepResult
     """
     chunk = check_integer("chunk", chunk, low=1)
-    axes = [parse_grid(a) if isinstance(a, str) else a for a in axes]
-    plan = plan_sweep(vehicle, axes, bars, model, damped=damped, n_modes=n_modes)
-    return run_sweep(plan, chunk=chunk, scheduler=scheduler, progress=progress, workers=workers)
+    try:
+        axes = [parse_grid(a) if isinstance(a, str) else a for a in axes]
+        plan = plan_sweep(vehicle, axes, bars, model, damped=damped, n_modes=n_modes)
+        return run_sweep(plan, chunk=chunk, scheduler=scheduler, progress=progress, workers=workers)
+    except ParameterError as err:  # the parser's text and the plan are this function's axes
+        raise renamed(err, {"text": "axes", "plan": "axes"}) from None

@@ -73,7 +73,7 @@ def _solve_block(block: Block, cu: np.ndarray, damped: bool) -> dict[str, np.nda
     if np.any(omega <= 1e-6 * omega.max(axis=1, keepdims=True)):
         # The balanced state form has no room for a rigid-body mode.
         raise ParameterError(
-            "--grid",
+            "plan",
             "a design with a free body",
             "a damped sweep needs every body held (a zero-frequency mode, e.g. fastening.vertical_stiffness = 0 "
             "with --bars beam); start the grid above zero or sweep --undamped",
