@@ -343,3 +343,40 @@ def test_crowded_grid_holds_the_band_and_every_crowd(f_min, span, modes, n):
         crowd = fdi * (1 + max(z, 1e-9) * t)
         inside = crowd[(crowd >= f_min) & (crowd <= f_max)]
         assert np.all(np.isin(inside, f))
+
+
+@pytest.mark.parametrize("bars, fidelity", [("none", "paper"), ("beam", "paper"), ("spring", "fe"), ("beam", "modal")])
+def test_every_point_the_parser_lists_round_trips(vehicle, bars, fidelity):
+    """parse_point: each form its error lists parses to that point; a near miss is named in the hint."""
+    from antibend.analysis.frf import parse_point, point_rows
+    from antibend.model.arrangements import ModelChoice
+    from antibend.parameters import ParameterError
+
+    system = ModelChoice(fidelity, modes=2 if fidelity == "modal" else 1, elements=6 if fidelity == "fe" else None)
+    system = system.build(vehicle, bars)
+    with pytest.raises(ParameterError) as err:
+        parse_point(system, "nowhere", "where")
+    assert err.value.key == "where" and "did you mean" not in err.value.allowed
+    listed = re.match(r"must be one of (.*) \(X in m", err.value.allowed).group(1).split(", ")
+    assert set(listed) == {*system.points, *(f"{b.name}:X" for b in system.free_bodies)}
+    for form in listed:
+        if form.endswith(":X"):
+            body = system.body(form[:-2])
+            for x in (0.0, body.length / 3, body.length):
+                p = parse_point(system, f"{body.name}:{x!r}")
+                assert (p.body, p.x) == (body, x)
+            for off in (-1e-9 * body.length - 1e-12, body.length * (1 + 1e-9)):
+                with pytest.raises(ParameterError, match="must lie on"):
+                    parse_point(system, f"{body.name}:{off!r}")
+            near = f"{body.name[:-1]}:1.5"  # last letter dropped
+            with pytest.raises(ParameterError, match=re.escape(f"did you mean '{body.name}:1.5'?")):
+                parse_point(system, near)
+        else:
+            assert parse_point(system, form) == system.points[form]
+            with pytest.raises(ParameterError, match=re.escape(f"did you mean {form!r}?")):
+                parse_point(system, form[:-1])
+    # point_rows takes the same texts
+    texts = [t if not t.endswith(":X") else t[:-1] + "1" for t in listed]
+    rows, names = point_rows(system, texts)
+    assert names == texts
+    np.testing.assert_array_equal(rows, system.output_rows([parse_point(system, t) for t in texts]))

@@ -30,6 +30,7 @@ __all__ = [
     "displacement_transfer",
     "excitation_vector",
     "frequency_response",
+    "parse_point",
     "point_rows",
     "response_and_slope",
     "response_unit",
@@ -148,6 +149,68 @@ def excitation_vector(system: System, excitation) -> tuple[np.ndarray, str]:
     return u, "inputs " + ", ".join(f"{a:g}" for a in u)
 
 
+def parse_point(system: System, text: str, argument: str = "point") -> Point:
+    """The point of ``system`` that ``text`` names: a named point or ``BODY:X``, ``X`` [m] from its left end.
+
+    The one parser of point texts: the ``frf`` command's ``--point``, a calibration
+    layout's nodes and the point names of :func:`point_rows` all go through it.
+
+    Parameters
+    ----------
+    system : System
+        The assembled model.
+    text : str
+        A name from ``system.points`` (``"carbody centre"``, ``"bars middle"``, …) or
+        ``BODY:X`` for a free body of ``system`` (``"carbody:2.0"``) [m].
+    argument : str
+        Name of the caller's argument, used in the error message.
+
+    Returns
+    -------
+    Point
+        The point.
+
+    Raises
+    ------
+    ParameterError
+        Naming ``argument``: an unknown name or body (listing the allowed ones, with the
+        closest as a hint) or a position that is not a number on the body.
+
+    Examples
+    --------
+    >>> from antibend import build_system, reference_vehicle
+    >>> system = build_system(reference_vehicle(), "beam")
+    >>> parse_point(system, "carbody:2.5").x
+    2.5
+    """
+    named = system.points
+    text = str(text)
+    if text in named:
+        return named[text]
+    body_name, sep, x = text.partition(":")
+    body_name = body_name.strip()
+    bodies = {b.name: b for b in system.free_bodies}
+    if not sep or body_name not in bodies:
+        allowed = [*named, *(f"{b}:X" for b in bodies)]
+        if sep:  # BODY:X with an unknown body: the closest body at the same X
+            close = difflib.get_close_matches(body_name, list(bodies), n=1, cutoff=0.5)
+            close = [f"{close[0]}:{x.strip()}"] if close else []
+        else:
+            close = difflib.get_close_matches(text, [*named, *bodies], n=1, cutoff=0.5)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise ParameterError(
+            argument, text, f"must be one of {', '.join(allowed)} (X in m from the body's left end){hint}"
+        )
+    body = bodies[body_name]
+    try:
+        xv = float(x)
+    except ValueError:
+        raise ParameterError(argument, text, f"position must be a number of metres, 0 to {body.length:g}") from None
+    if not 0 <= xv <= body.length:
+        raise ParameterError(argument, text, f"position must lie on the {body.name}, 0 to {body.length:g} m")
+    return body.at(xv)
+
+
 def point_rows(
     system: System, points: Sequence, kind: str = "displacement", argument: str = "points"
 ) -> tuple[np.ndarray, list[str]]:
@@ -158,8 +221,9 @@ def point_rows(
     system : System
         The assembled model.
     points : sequence of str or Point
-        Names from ``system.points`` (``"carbody centre"``, ``"bars middle"``, …)
-        or :class:`~antibend.model.bodies.Point` objects on free bodies.
+        Names from ``system.points`` (``"carbody centre"``, ``"bars middle"``, …),
+        ``BODY:X`` texts (:func:`parse_point`) or :class:`~antibend.model.bodies.Point`
+        objects on free bodies.
     kind : {"displacement", "rotation"}
         Rows of the vertical displacement [m per unit coordinate] or of the
         rotation [rad per unit coordinate] at each point.
@@ -176,7 +240,7 @@ def point_rows(
     Raises
     ------
     ParameterError
-        A name is not one of ``system.points``.
+        A text that :func:`parse_point` refuses, or neither a text nor a Point.
 
     Examples
     --------
@@ -187,16 +251,10 @@ def point_rows(
     """
     if isinstance(points, str | Point):
         points = [points]
-    named = system.points
     out, names = [], []
     for p in points:
         if isinstance(p, str):
-            if p not in named:
-                close = difflib.get_close_matches(p, list(named), n=1, cutoff=0.5)
-                hint = f"; did you mean {close[0]!r}?" if close else ""
-                allowed = ", ".join(named) or "(the system names no points)"
-                raise ParameterError(argument, p, f"must be one of {allowed} or a Point{hint}")
-            out.append(named[p])
+            out.append(parse_point(system, p, argument))
             names.append(p)
         elif isinstance(p, Point):
             out.append(p)

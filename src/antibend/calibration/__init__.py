@@ -19,7 +19,7 @@ from antibend.calibration.fit import (
     mac,
     parse_fit,
 )
-from antibend.calibration.layout import Layout, read_layout, resolve_point
+from antibend.calibration.layout import Layout, read_layout
 from antibend.calibration.measured import FRF_TYPES, MeasuredFRF, read_csv, read_measured, read_uff, write_uff
 from antibend.calibration.model import ModelModes, TestSetup
 from antibend.calibration.synthetic import synthetic_test
@@ -42,7 +42,6 @@ __all__ = [
     "read_layout",
     "read_measured",
     "read_uff",
-    "resolve_point",
     "synthetic_test",
     "write_uff",
 ]

@@ -23,11 +23,9 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from antibend.model.bodies import Point
-from antibend.model.system import System
 from antibend.parameters import ParameterError
 
-__all__ = ["EXCITATION_TYPES", "Layout", "read_layout", "resolve_point"]
+__all__ = ["EXCITATION_TYPES", "Layout", "read_layout"]
 
 #: Kinds of excitation a layout may name.
 EXCITATION_TYPES = ("force", "bogies")
@@ -40,7 +38,7 @@ class Layout:
     Attributes
     ----------
     nodes : dict of int to str
-        UFF node number → model point text (see :func:`resolve_point`).
+        UFF node number → model point text (see :func:`antibend.analysis.frf.parse_point`).
     excitation : str
         ``"force"`` or ``"bogies"``.
     excitation_node : int
@@ -122,38 +120,3 @@ def read_layout(path) -> Layout:
     ):
         raise ParameterError(f"{path.name} [excitation] amplitudes", amplitudes, "must be two numbers [A1, A2]")
     return Layout(nodes, kind, node, tuple(float(a) for a in amplitudes), str(path))
-
-
-def resolve_point(system: System, text: str, key: str = "--point") -> Point:
-    """The point of ``system`` that ``text`` names: a named point or ``BODY:X`` [m].
-
-    Parameters
-    ----------
-    system : System
-        The model.
-    text : str
-        ``"carbody centre"``, ``"bars middle"`` or ``BODY:X``.
-    key : str
-        The argument named in an error.
-
-    Raises
-    ------
-    ParameterError
-        Naming ``key``, for an unknown name or body or a position off the body.
-    """
-    named = system.points
-    if text in named:
-        return named[text]
-    body_name, sep, x = text.partition(":")
-    bodies = {b.name: b for b in system.free_bodies}
-    if not sep or body_name.strip() not in bodies:
-        allowed = ", ".join([*named, *(f"{b}:X" for b in bodies)])
-        raise ParameterError(key, text, f"must be one of {allowed} (X in m from the body's left end)")
-    body = bodies[body_name.strip()]
-    try:
-        xv = float(x)
-    except ValueError:
-        raise ParameterError(key, text, f"position must be a number of metres, 0 to {body.length:g}") from None
-    if not 0 <= xv <= body.length:
-        raise ParameterError(key, text, f"position must lie on the {body.name}, 0 to {body.length:g} m")
-    return body.at(xv)

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from antibend.analysis.frf import direct_transfer
-from antibend.calibration.layout import Layout, resolve_point
+from antibend.analysis.frf import direct_transfer, parse_point
+from antibend.calibration.layout import Layout
 from antibend.calibration.measured import MeasuredFRF
 from antibend.model.arrangements import ModelChoice
 from antibend.model.system import Excitation, System
@@ -115,7 +115,7 @@ class TestSetup:
             A system built by :meth:`build`.
         """
         return [
-            resolve_point(system, self.layout.point_text(n, "layout"), f"{self.layout.source} node {n}")
+            parse_point(system, self.layout.point_text(n, "layout"), f"{self.layout.source} node {n}")
             for n in self.measured.response_nodes
         ]
 
@@ -130,7 +130,7 @@ class TestSetup:
         lay = self.layout
         if lay.excitation == "force":
             node = lay.excitation_node
-            point = resolve_point(system, lay.point_text(node, "layout"), f"{lay.source} node {node}")
+            point = parse_point(system, lay.point_text(node, "layout"), f"{lay.source} node {node}")
             return system.force_excitation([point], description=f"force at node {node} ({lay.nodes[node]})")
         if system.n_inputs != len(lay.amplitudes):
             raise ParameterError("layout", lay.amplitudes, f"needs {system.n_inputs} bogie amplitudes")

@@ -13,9 +13,8 @@ import click
 import numpy as np
 
 from antibend.analysis.character import MIXED_THRESHOLD
-from antibend.analysis.frf import MAX_FREQUENCY_HZ, frequency_response
+from antibend.analysis.frf import MAX_FREQUENCY_HZ, frequency_response, parse_point
 from antibend.analysis.modes import natural_modes
-from antibend.model.bodies import Point
 from antibend.output.files import (
     atomic_write,
     check_output_file,
@@ -53,29 +52,6 @@ def modes(vehicle, bars, model, as_json, undamped):
     else:
         click.echo(f"{vehicle_summary(vehicle)}: bars={bars}, {model.description}")
         click.echo(result.table())
-
-
-def _parse_point(system, text: str) -> Point:
-    named = system.points
-    if text in named:
-        return named[text]
-    body_name, sep, x = text.partition(":")
-    bodies = {b.name: b for b in system.free_bodies}
-    if not sep or body_name.strip() not in bodies:
-        allowed = [*named, *(f"{b}:X" for b in bodies)]
-        close = difflib.get_close_matches(text, [*named, *bodies], n=1, cutoff=0.5)
-        hint = f"; did you mean {close[0]!r}?" if close else ""
-        raise ParameterError(
-            "--point", text, f"must be one of {', '.join(allowed)} (X in m from the body's left end){hint}"
-        )
-    body = bodies[body_name.strip()]
-    try:
-        xv = float(x)
-    except ValueError:
-        raise ParameterError("--point", text, f"position must be a number of metres, 0 to {body.length:g}") from None
-    if not 0 <= xv <= body.length:
-        raise ParameterError("--point", text, f"position must lie on the {body_name}, 0 to {body.length:g} m")
-    return body.at(xv)
 
 
 def _parse_excitation(text: str):
@@ -151,7 +127,7 @@ def frf(vehicle, bars, model, points, f_min, f_max, n_points, spacing, excitatio
     system = model.build(vehicle, bars, damped=not undamped)
     # The frequency vector, its responses and the CSV text (~150 bytes a row and output).
     check_memory("--n", n_points, n_points * (16 * 4 * system.n_dof + 200 * len(names)), "the frequency response")
-    pts = [_parse_point(system, p) for p in names]
+    pts = [parse_point(system, p, "--point") for p in names]
     f = np.geomspace(f_min, f_max, n_points) if spacing == "log" else np.linspace(f_min, f_max, n_points)
     result = frequency_response(system, f, pts, excitation, quantity)
     result = replace(result, outputs=tuple(names))  # as the user typed them
