@@ -14,6 +14,7 @@ from antibend.calibration.fit import FitResult, mac
 from antibend.calibration.model import TestSetup
 from antibend.output.files import atomic_write, save_vehicle
 from antibend.output.plots import save_png
+from antibend.output.tables import md_table
 from antibend.parameters import ParameterError
 
 __all__ = ["frf_overlay", "modes_table", "write_calibration"]
@@ -118,17 +119,23 @@ def _report(setup: TestSetup, result: FitResult, context: dict, table) -> str:
         "",
         "## Estimates (95 % confidence intervals)",
         "",
-        "| key | initial | estimate | 95 % interval | unit |",
-        "|---|---|---|---|---|",
+        md_table(
+            ("key", "initial", "estimate", "95 % interval", "unit"),
+            (
+                (k, f"{a:.6g}", f"{b:.6g}", f"{lo:.6g} – {hi:.6g}", u)
+                for k, a, b, lo, hi, u in zip(
+                    result.keys, result.initial, result.estimate, result.ci_low, result.ci_high, result.units
+                )
+            ),
+        ),
+        "",
+        "Correlation matrix of the fitted coordinates:",
+        "",
+        md_table(
+            ("", *result.keys),
+            ((k, *(f"{c:.3f}" for c in row)) for k, row in zip(result.keys, result.correlation)),
+        ),
     ]
-    for k, a, b, lo, hi, u in zip(
-        result.keys, result.initial, result.estimate, result.ci_low, result.ci_high, result.units
-    ):
-        lines.append(f"| {k} | {a:.6g} | {b:.6g} | {lo:.6g} – {hi:.6g} | {u} |")
-    lines += ["", "Correlation matrix of the fitted coordinates:", "", "| | " + " | ".join(result.keys) + " |"]
-    lines.append("|---" * (len(result.keys) + 1) + "|")
-    for k, row in zip(result.keys, result.correlation):
-        lines.append(f"| {k} | " + " | ".join(f"{c:.3f}" for c in row) + " |")
     if result.inseparable:
         lines += [
             "",
@@ -136,10 +143,7 @@ def _report(setup: TestSetup, result: FitResult, context: dict, table) -> str:
         ]
     if table is not None:
         lines += ["", "## Measured against model modes (LSCF identification, MAC pairing)", ""]
-        lines.append("| " + " | ".join(table.columns) + " |")
-        lines.append("|---" * len(table.columns) + "|")
-        for _, r in table.iterrows():
-            lines.append("| " + " | ".join(f"{v:.5g}" for v in r) + " |")
+        lines.append(md_table(table.columns, ([f"{v:.5g}" for v in r] for _, r in table.iterrows())))
     elif "modes_error" in context:
         lines += ["", f"No modes table: the identification failed ({context['modes_error']})."]
     lines += [

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from antibend.model.vehicle import POSITIONS
+from antibend.output.tables import md_table
 from antibend.ride.comfort import comfort_scale
 from antibend.studies.comfort import BARS_LABEL, ComfortStudy
 
@@ -129,24 +130,28 @@ def report_markdown(study: ComfortStudy) -> str:
         "",
         "## Comfort",
         "",
-        f"| speed [km/h] | bars | position | a_w {s['weighting']} [m/s²] | Sperling Wz | N_MVZ |",
-        "|---|---|---|---|---|---|",
+        md_table(
+            ("speed [km/h]", "bars", "position", f"a_w {s['weighting']} [m/s²]", "Sperling Wz", "N_MVZ"),
+            (
+                (
+                    f"{r['speed_kmh']:g}",
+                    r["bars"],
+                    r["position"],
+                    f"{r['weighted_rms']:.4f}",
+                    f"{r['sperling_wz']:.3f}",
+                    "" if r["n_mvz"] is None else f"{r['n_mvz']:.3f}",
+                )
+                for r in study.rows
+            ),
+        ),
     ]
-    for r in study.rows:
-        n = "" if r["n_mvz"] is None else f"{r['n_mvz']:.3f}"
-        lines.append(
-            f"| {r['speed_kmh']:g} | {r['bars']} | {r['position']} | {r['weighted_rms']:.4f} | {r['sperling_wz']:.3f} | {n} |"
-        )
     if study.bars_middle_rms:
+        middle = sorted(study.bars_middle_rms.items(), key=lambda kv: kv[0][1])
         lines += [
             "",
             "## The bars' middle (bars as beams)",
             "",
-            "| speed [km/h] | rms acceleration [m/s²] |",
-            "|---|---|",
-        ]
-        lines += [
-            f"| {v:g} | {a:.4f} |" for (_, v), a in sorted(study.bars_middle_rms.items(), key=lambda kv: kv[0][1])
+            md_table(("speed [km/h]", "rms acceleration [m/s²]"), ((f"{v:g}", f"{a:.4f}") for (_, v), a in middle)),
         ]
     lines += ["", "## Findings", ""] + [f"* {f}" for f in _findings(study)]
     lines += ["", "Figures: `comfort_speed.png` (indices against speed), `psd_centre.png` (PSD at the centre).", ""]
