@@ -5,6 +5,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+import scipy.linalg
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq
@@ -178,12 +179,16 @@ def test_state_space_matches_the_frequency_response(vehicle, bars, fidelity):
     a, b, c, d = acceleration_state_space(system, outputs)
     f = np.array([0.3, 1.2, 8.0, 25.0])
     direct = wheelset_transfer(system, f, outputs).values
+    omega = natural_modes(system).natural_frequency_hz
     for i, fi in enumerate(f):
         resolvent = 2j * np.pi * fi * np.eye(len(a)) - a
         h = c @ np.linalg.solve(resolvent, b) + d
-        # The first-order form of the stiff FE model loses digits with the condition number of
-        # (i w I - A) (1e8–1e10 here): allow 10 eps times it, of the largest response.
-        tol = max(1e-10, 10 * np.finfo(float).eps * np.linalg.cond(resolvent))
+        # The modal first-order form loses digits with the condition number of (i w I - A) and
+        # with its modes: eigenvectors of the mass-normalised stiffness carry eps w_max²/w²
+        # relative errors (w_max² its norm), ~eps (w_max/w_min)² for the lowest (3e-9 for the
+        # stiff FE model).  Allow 10 eps times the larger, of the largest response.
+        spread = max(np.linalg.cond(resolvent), (omega.max() / omega.min()) ** 2)
+        tol = max(1e-10, 10 * np.finfo(float).eps * spread)
         np.testing.assert_allclose(h, direct[i], rtol=tol, atol=tol * np.abs(direct[i]).max())
 
 
@@ -227,3 +232,39 @@ def test_bogie_table_in_toml(vehicle, tmp_path):
     assert (v.bogie.mass, v.bogie.axle_box_stiffness, v.bogie.wheelbase) == (3000.0, 1.0e6, 2.56)
     save_vehicle(v, tmp_path / "w.toml")
     assert load_vehicle(tmp_path / "w.toml") == v
+
+
+@pytest.mark.parametrize("zeta", [0.0, 0.05, 0.7])
+def test_state_space_of_a_single_dof_oscillator_is_its_analytic_solution(zeta):
+    """A mass on a spring k to one input and a damper c to the ground: m z'' + c z' + k z = k u.
+
+    Its step response from rest is z'' = U ω²/ω_d e^(-ζωt) (ω_d cos ω_d t - ζω sin ω_d t), and
+    its acceleration FRF -ω² k / (k - mω² + iωc); the time-domain state space gives both (the
+    step by the exact matrix exponential of the augmented system)."""
+    from antibend.model.bodies import PrescribedInputs, RigidBody
+    from antibend.model.connectors import KelvinVoigt, Spring
+    from antibend.model.system import System
+
+    m, k, length = 1200.0, 3.0e5, 4.0
+    omega = np.sqrt(k / m)
+    c = 2 * zeta * np.sqrt(k * m)
+    body = RigidBody("mass", length, m, m * length**2 / 12)
+    ground = PrescribedInputs("ground", ("u",))
+    # Symmetric halves: the pitch is neither excited nor seen at the centre.
+    connectors = [Spring(body.at(x), ground.at(0), k / 2) for x in (0.0, length)]
+    connectors += [KelvinVoigt(body.at(x), None, 0.0, c / 2) for x in (0.0, length)]
+    system = System((body, ground), tuple(connectors), points={"centre": body.at(length / 2)})
+    a, b, cc, d = acceleration_state_space(system, ["centre"])
+    n = a.shape[0]
+    f = np.array([0.1, 0.97 * omega / (2 * np.pi), 7.0])  # near the resonance, not on it (ζ = 0)
+    for fi in f:
+        w = 2 * np.pi * fi
+        h = cc @ np.linalg.solve(1j * w * np.eye(n) - a, b) + d
+        np.testing.assert_allclose(h[0, 0], -(w**2) * k / (k - m * w**2 + 1j * w * c), rtol=1e-10)
+    wd = omega * np.sqrt(1 - zeta**2)
+    for t in (0.0, 0.13, 0.5, 2.0):
+        aug = np.zeros((n + 1, n + 1))
+        aug[:n, :n], aug[:n, n] = a, b[:, 0]
+        x = scipy.linalg.expm(aug * t)[:n, n]  # from rest, u = 1 from t = 0
+        expected = omega**2 / wd * np.exp(-zeta * omega * t) * (wd * np.cos(wd * t) - zeta * omega * np.sin(wd * t))
+        np.testing.assert_allclose((cc @ x + d[:, 0])[0], expected, rtol=1e-9, atol=1e-12 * omega**2)

@@ -55,7 +55,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from antibend.analysis.modes import balanced_state_matrix, state_scale, undamped_modes
+from antibend.analysis.modes import modal_state, state_scale, undamped_modes
 from antibend.model.system import Excitation, System
 
 __all__ = ["PoleResidue", "modal_transfer", "pole_residue"]
@@ -291,12 +291,12 @@ def pole_residue(system: System, rows: np.ndarray, u: np.ndarray) -> PoleResidue
         with np.errstate(divide="ignore", invalid="ignore"):
             r = gain / (2j * omega_n[:, None])
         return PoleResidue(poles, np.concatenate([r, -r]), True, omega_n, gain)
-    omega_n, phi = undamped_modes(m[None], k[None])
-    omega_n, phi = omega_n[0], phi[0]
+    a, omega_n, phi = modal_state(m, c, k)
+    scale = state_scale(omega_n)
     n = len(omega_n)
-    lam, v = np.linalg.eig(balanced_state_matrix(omega_n[None], (phi.T @ c @ phi)[None])[0])
+    lam, v = np.linalg.eig(a)
     w = np.linalg.inv(v)
-    out = (rows @ phi / state_scale(omega_n)[None, :]) @ v[:n]  # (n_out, 2n)
+    out = (rows @ phi / scale[None, :]) @ v[:n]  # (n_out, 2n)
     force0 = w[:, n:] @ (phi.T @ b0)
     force1 = w[:, n:] @ (phi.T @ b1)
     residues = (out * (force0 + lam * force1)[None, :]).T

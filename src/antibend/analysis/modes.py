@@ -53,6 +53,7 @@ __all__ = [
     "damped_poles",
     "damping_ratios",
     "mass_normalisation",
+    "modal_state",
     "natural_modes",
     "pair_poles",
     "refined_modes",
@@ -172,6 +173,39 @@ def balanced_state_matrix(omega: np.ndarray, modal_damping: np.ndarray) -> np.nd
     a[..., n + idx, idx] = -(omega**2) / scale
     a[..., n:, n:] = -modal_damping
     return a
+
+
+def modal_state(m: np.ndarray, c: np.ndarray, k: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The first-order model of ``M q'' + C q' + K q``: :func:`balanced_state_matrix` of its modes.
+
+    The one state-space builder of the package: the pole–residue form
+    (:func:`antibend.analysis.modal.pole_residue`), the time-domain runs
+    (:func:`antibend.ride.timedomain.acceleration_state_space`) and the calibration's
+    batched modes (:meth:`antibend.calibration.model.TestSetup.modes`) take their state
+    matrix from here.  With ``q = Φ η`` (``Φᵀ M Φ = I``) the state is ``z = [S η; η̇]``.
+
+    Parameters
+    ----------
+    m : numpy.ndarray
+        Symmetric positive definite mass matrices (..., n, n) [kg].
+    c : numpy.ndarray
+        Damping matrices (..., n, n) [N s/m].
+    k : numpy.ndarray
+        Symmetric stiffness matrices (..., n, n) [N/m].
+
+    Returns
+    -------
+    a : numpy.ndarray
+        The state matrix (..., 2n, 2n) [1/s].
+    omega : numpy.ndarray
+        Undamped natural angular frequencies (..., n) [rad/s], ascending; ``η`` is
+        ``z[:n] / S`` with ``S = state_scale(omega)``.
+    phi : numpy.ndarray
+        Mass-normalised mode shapes (..., n, n) (:func:`undamped_modes`).
+    """
+    omega, phi = undamped_modes(m, k)
+    modal_damping = np.swapaxes(phi, -1, -2) @ c @ phi
+    return balanced_state_matrix(omega, modal_damping), omega, phi
 
 
 def damped_poles(omega: np.ndarray, modal_damping: np.ndarray) -> tuple[np.ndarray, np.ndarray, bool]:

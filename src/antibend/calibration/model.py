@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from antibend.analysis.frf import direct_transfer, parse_point
+from antibend.analysis.modes import modal_state, state_scale
 from antibend.calibration.layout import Layout
 from antibend.calibration.measured import MeasuredFRF
 from antibend.model.arrangements import ModelChoice
@@ -183,11 +184,10 @@ class TestSetup:
     def modes(self, vehicles) -> ModelModes:
         r"""Poles and complex shapes at the response points of each vehicle, by stacked eigensolves.
 
-        The undamped modes :math:`K\Phi = M\Phi\Omega^2` come from the symmetric
-        standard problem :math:`L^{-1}KL^{-T}` (:math:`M = LL^T`); the damped poles
-        and eigenvectors from the balanced modal state matrix of
-        :mod:`antibend.analysis.modal`, whose displacement part is
-        :math:`q = \Phi\,\Omega^{-1} v_{1:n}`.
+        The undamped modes :math:`K\Phi = M\Phi\Omega^2` and the balanced modal state
+        matrix come from :func:`antibend.analysis.modes.modal_state`; the damped poles
+        and eigenvectors are its eigen-decomposition, whose displacement part is
+        :math:`q = \Phi\,S^{-1} v_{1:n}` (:math:`S = \Omega` but at a free mode).
 
         Parameters
         ----------
@@ -199,19 +199,10 @@ class TestSetup:
         ModelModes
         """
         _, m, c, k, f0, _, rows = self._stack(vehicles)
-        lower = np.linalg.cholesky(m)
-        inv_l = np.linalg.inv(lower)
-        w2, psi = np.linalg.eigh(inv_l @ k @ np.swapaxes(inv_l, 1, 2))
-        phi = np.swapaxes(inv_l, 1, 2) @ psi
-        omega = np.sqrt(np.clip(w2, 1e-300, None))
-        d, n = omega.shape
-        a = np.zeros((d, 2 * n, 2 * n))
-        idx = np.arange(n)
-        a[:, idx, n + idx] = omega
-        a[:, n + idx, idx] = -omega
-        a[:, n:, n:] = -np.swapaxes(phi, 1, 2) @ c @ phi
+        a, omega, phi = modal_state(m, c, k)
+        n = omega.shape[1]
         lam, v = np.linalg.eig(a)
-        q = phi @ (v[:, :n] / omega[:, :, None])  # (d, n_dof, 2n)
+        q = phi @ (v[:, :n] / state_scale(omega)[:, :, None])  # (d, n_dof, 2n)
         shapes = rows @ q
         drive = np.abs(np.einsum("dn,dnk->dk", f0, q))
         seen = np.abs(shapes).max(axis=1)

@@ -6,17 +6,19 @@ EN 12299 (N_MVZ); docs/vehicle.md.  The same linear system as the frequency doma
 
 (``K_u``, ``C_u`` = :attr:`~antibend.model.system.System.input_stiffness`,
 :attr:`~antibend.model.system.System.input_damping``) is written in first order
-without input derivatives through the state :math:`x = [q,\ v]`,
-:math:`v = \dot q - M^{-1}C_u u`:
+in its modes, with the state matrix of every first-order model of the package
+(:func:`antibend.analysis.modes.modal_state`): with :math:`q = \Phi\eta`
+(:math:`\Phi^T M\Phi = I`, :math:`\tilde C = \Phi^T C\Phi`) and the state
+:math:`z = [S\eta;\ w]`, :math:`w = \dot\eta - \Phi^T C_u u` (no input derivatives),
 
 .. math::
 
-    \dot q = v + M^{-1}C_u u, \qquad
-    \dot v = M^{-1}\big(-Kq - Cv + (K_u - C M^{-1} C_u)\,u\big),
+    \dot z = A z + \begin{bmatrix} S\,\Phi^T C_u \\ \Phi^T K_u - \tilde C\,\Phi^T C_u \end{bmatrix} u,
+    \qquad A = \begin{bmatrix} 0 & S \\ -\Omega^2 S^{-1} & -\tilde C \end{bmatrix},
 
-and the acceleration of an output row ``r`` is :math:`r\dot v + r M^{-1}C_u\dot u`;
-the last term vanishes for points on bodies not damped directly to an input
-(the carbody and the bars), which is checked.  The comfort weighting (and EN
+and the acceleration of an output row ``r`` is :math:`r\Phi\dot w + r M^{-1}C_u\dot u`
+(:math:`\Phi\Phi^T = M^{-1}`); the last term vanishes for points on bodies not damped
+directly to an input (the carbody and the bars), which is checked.  The comfort weighting (and EN
 12299's ``Wb`` for ``N_MVZ``, if another is chosen) is put in series with each
 output (its state space from
 :meth:`antibend.ride.comfort.Weighting.state_space`) and the whole is discretised
@@ -42,6 +44,7 @@ import scipy.linalg
 from scipy import signal
 
 from antibend.analysis.frf import point_rows
+from antibend.analysis.modes import modal_state, state_scale
 from antibend.model.system import System
 from antibend.model.vehicle import VehicleSystem
 from antibend.parameters import ParameterError, check_memory, check_positive, check_seed
@@ -76,19 +79,18 @@ def acceleration_state_space(system: System, outputs) -> tuple[np.ndarray, ...]:
         Output points (names from ``system.points``, or Points).
     """
     rows, _ = point_rows(system, outputs, argument="outputs")
-    m, c, k = system.mass, system.damping, system.stiffness
     ku, cu = system.input_stiffness, system.input_damping
     n = system.n_dof
-    minv = np.linalg.inv(m)
-    minv_cu = minv @ cu
+    a, omega, phi = modal_state(system.mass, system.damping, system.stiffness)
+    modal_cu = phi.T @ cu
+    minv_cu = phi @ modal_cu  # M⁻¹ C_u
     feed = rows @ minv_cu
     if np.any(np.abs(feed) > 1e-12 * max(1.0, np.abs(minv_cu).max())):
-        raise ParameterError("output", list(outputs), "must lie on bodies not damped directly to an input")
-    a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ k, -minv @ c]])
-    b = np.vstack([minv_cu, minv @ (ku - c @ minv_cu)])
-    c_out = rows @ a[n:]
-    d_out = rows @ b[n:]
-    return a, b, c_out, d_out
+        raise ParameterError("outputs", list(outputs), "must lie on bodies not damped directly to an input")
+    modal_c = -a[n:, n:]
+    b = np.vstack([state_scale(omega)[:, None] * modal_cu, phi.T @ ku - modal_c @ modal_cu])
+    rows_modal = rows @ phi
+    return a, b, rows_modal @ a[n:], rows_modal @ b[n:]
 
 
 def weighted_state_space(system: System, outputs, weighting) -> tuple[np.ndarray, ...]:
@@ -149,13 +151,15 @@ def _recursion(ad, bd, cd, dd, u, x0, progress=None) -> tuple[np.ndarray, np.nda
     return y, x
 
 
-def _final_state(ad, bd, u) -> np.ndarray:
-    """The state after ``len(u)`` steps of ``x[n+1] = Ad x[n] + Bd u[n]`` from rest."""
+def _final_state(ad, bd, u) -> tuple[np.ndarray, np.ndarray]:
+    """The state after ``len(u)`` steps of ``x[n+1] = Ad x[n] + Bd u[n]`` from rest, and each state's peak |x|."""
     x = np.zeros(ad.shape[0])
+    peak = np.zeros(ad.shape[0])
     for start in range(0, u.shape[0], _CHUNK_STEPS):
         for f in u[start : start + _CHUNK_STEPS] @ bd.T:
             x = ad @ x + f
-    return x
+            np.maximum(peak, np.abs(x), out=peak)
+    return x, peak
 
 
 @dataclass(frozen=True)
@@ -331,14 +335,16 @@ def simulate(
     # Periodic steady state: x0 = Ad^N x0 + x_N, with x_N the state after one period from rest.
     # lstsq: a body decoupled from the inputs (e.g. bars on zero-stiffness fastenings) has free
     # rigid modes (eigenvalue 1 of Ad) that stay at rest; the minimum-norm solution keeps them there.
-    # The states span many scales (displacements, velocities, filter states): the system is
-    # equilibrated first (its condition number falls from ~1e8), which makes the run periodic to
-    # ~1e-10 of the accelerations instead of ~1e-7.
-    x_end = _final_state(ad, bd, u)
+    # The states span many scales (modal states, weighting-filter states ~1e-8 of them): each
+    # unknown is taken relative to its state's peak over the first pass (a state never excited
+    # stays at rest) and each row equilibrated, so every state is solved to its own rounding,
+    # not to that of the largest (which left the filters' start ~1e-7 off periodic).
+    x_end, peak = _final_state(ad, bd, u)
     p = np.eye(ad.shape[0]) - np.linalg.matrix_power(ad, n_steps)
-    rows = 1.0 / np.sqrt(np.maximum(np.abs(p).max(axis=1), np.finfo(float).tiny))
-    cols = 1.0 / np.sqrt(np.maximum(np.abs(p).max(axis=0), np.finfo(float).tiny))
-    x0 = cols * scipy.linalg.lstsq(rows[:, None] * p * cols[None, :], rows * x_end)[0]
+    cols = np.maximum(peak, np.finfo(float).tiny)
+    scaled = p * cols[None, :]
+    rows = 1.0 / np.maximum(np.abs(scaled).max(axis=1), np.finfo(float).tiny)
+    x0 = cols * scipy.linalg.lstsq(rows[:, None] * scaled, rows * x_end)[0]
     y, _ = _recursion(ad, bd, cd, dd, u, x0, progress)
     m = len(outputs)
     return TimeDomainResult(
