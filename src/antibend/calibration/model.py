@@ -18,8 +18,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from antibend.analysis.frf import direct_transfer
-from antibend.calibration.layout import Layout, resolve_point
+from antibend.analysis.frf import direct_transfer, parse_point
+from antibend.analysis.modes import modal_state, state_scale
+from antibend.calibration.layout import Layout
 from antibend.calibration.measured import MeasuredFRF
 from antibend.model.arrangements import ModelChoice
 from antibend.model.system import Excitation, System
@@ -81,7 +82,7 @@ class TestSetup:
         kind = "force" if lay.excitation == "force" else "displacement"
         if meas.input_kind != kind:
             raise ParameterError(
-                "--layout",
+                "layout",
                 lay.excitation,
                 f"excitation does not match the data, whose FRFs are per unit {meas.input_kind}",
             )
@@ -115,7 +116,7 @@ class TestSetup:
             A system built by :meth:`build`.
         """
         return [
-            resolve_point(system, self.layout.point_text(n, "--layout"), f"{self.layout.source} node {n}")
+            parse_point(system, self.layout.point_text(n, "layout"), f"{self.layout.source} node {n}")
             for n in self.measured.response_nodes
         ]
 
@@ -130,10 +131,10 @@ class TestSetup:
         lay = self.layout
         if lay.excitation == "force":
             node = lay.excitation_node
-            point = resolve_point(system, lay.point_text(node, "--layout"), f"{lay.source} node {node}")
+            point = parse_point(system, lay.point_text(node, "layout"), f"{lay.source} node {node}")
             return system.force_excitation([point], description=f"force at node {node} ({lay.nodes[node]})")
         if system.n_inputs != len(lay.amplitudes):
-            raise ParameterError("--layout", lay.amplitudes, f"needs {system.n_inputs} bogie amplitudes")
+            raise ParameterError("layout", lay.amplitudes, f"needs {system.n_inputs} bogie amplitudes")
         text = "bogies " + ", ".join(f"{a:g}" for a in lay.amplitudes)
         return system.displacement_excitation(np.asarray(lay.amplitudes), text)
 
@@ -142,7 +143,7 @@ class TestSetup:
         sizes = {s.n_dof for s in systems}
         if len(sizes) > 1:
             raise ParameterError(
-                "--fit", sorted(sizes), "the fitted parameters change the model's mesh; fit them at a fixed mesh"
+                "vehicles", sorted(sizes), "the fitted parameters change the model's mesh; fit them at a fixed mesh"
             )
         excitations = [self.excitation(s) for s in systems]
         return (
@@ -183,11 +184,10 @@ class TestSetup:
     def modes(self, vehicles) -> ModelModes:
         r"""Poles and complex shapes at the response points of each vehicle, by stacked eigensolves.
 
-        The undamped modes :math:`K\Phi = M\Phi\Omega^2` come from the symmetric
-        standard problem :math:`L^{-1}KL^{-T}` (:math:`M = LL^T`); the damped poles
-        and eigenvectors from the balanced modal state matrix of
-        :mod:`antibend.analysis.modal`, whose displacement part is
-        :math:`q = \Phi\,\Omega^{-1} v_{1:n}`.
+        The undamped modes :math:`K\Phi = M\Phi\Omega^2` and the balanced modal state
+        matrix come from :func:`antibend.analysis.modes.modal_state`; the damped poles
+        and eigenvectors are its eigen-decomposition, whose displacement part is
+        :math:`q = \Phi\,S^{-1} v_{1:n}` (:math:`S = \Omega` but at a free mode).
 
         Parameters
         ----------
@@ -199,19 +199,10 @@ class TestSetup:
         ModelModes
         """
         _, m, c, k, f0, _, rows = self._stack(vehicles)
-        lower = np.linalg.cholesky(m)
-        inv_l = np.linalg.inv(lower)
-        w2, psi = np.linalg.eigh(inv_l @ k @ np.swapaxes(inv_l, 1, 2))
-        phi = np.swapaxes(inv_l, 1, 2) @ psi
-        omega = np.sqrt(np.clip(w2, 1e-300, None))
-        d, n = omega.shape
-        a = np.zeros((d, 2 * n, 2 * n))
-        idx = np.arange(n)
-        a[:, idx, n + idx] = omega
-        a[:, n + idx, idx] = -omega
-        a[:, n:, n:] = -np.swapaxes(phi, 1, 2) @ c @ phi
+        a, omega, phi = modal_state(m, c, k)
+        n = omega.shape[1]
         lam, v = np.linalg.eig(a)
-        q = phi @ (v[:, :n] / omega[:, :, None])  # (d, n_dof, 2n)
+        q = phi @ (v[:, :n] / state_scale(omega)[:, :, None])  # (d, n_dof, 2n)
         shapes = rows @ q
         drive = np.abs(np.einsum("dn,dnk->dk", f0, q))
         seen = np.abs(shapes).max(axis=1)

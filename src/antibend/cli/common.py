@@ -13,12 +13,11 @@ import click
 
 from antibend.model.arrangements import BARS_VARIANTS, FIDELITIES, MAX_MODES, ModelChoice, check_model_size
 from antibend.output.files import check_distinct_outputs, check_output_file, check_output_folder
-from antibend.parameters import ParameterError, Vehicle, check_integer, check_number
+from antibend.parameters import ParameterError, Vehicle, check_integer, check_number, renamed
 from antibend.parameters.config import apply_overrides, load_vehicle
 from antibend.parameters.presets import PRESETS, get_preset
 
 __all__ = [
-    "with_options",
     "Number",
     "Whole",
     "as_option",
@@ -172,7 +171,7 @@ def _load(preset: str, config, overrides) -> Vehicle:
     vehicle = get_preset(preset)
     if config is not None:
         vehicle = load_vehicle(config, base=vehicle)
-    return apply_overrides(vehicle, overrides)
+    return as_option({"overrides": "--set"}, apply_overrides, vehicle, overrides)
 
 
 def parameter_options(func):
@@ -269,44 +268,22 @@ def fidelity_options(func=None, *, default: str = "paper"):
     return wrapper
 
 
-def as_option(flag: str, function, *args):
-    """``function(*args)``, its :class:`~antibend.parameters.ParameterError` naming the command-line ``flag``.
+def as_option(flag, function, *args, **kwargs):
+    """``function(*args, **kwargs)``, its :class:`~antibend.parameters.ParameterError` naming command-line options.
 
     Library functions name their own arguments (e.g. ``name`` of
     :func:`antibend.ride.track.get_track`); the command line names its options.  The
-    positional arguments after ``function`` are passed to it.
+    arguments after ``function`` are passed to it.
 
     Parameters
     ----------
-    flag : str
-        The option to name, e.g. ``"--track"``.
+    flag : str or dict of str to str
+        The option to name for any error, e.g. ``"--track"``; or argument → option
+        (``{"axes": "--grid"}``), an error naming another argument left as it is.
     function : callable
         The library function.
-
-    Returns
-    -------
-    object
-        What ``function`` returns.
-    """
-    try:
-        return function(*args)
-    except ParameterError as err:
-        raise ParameterError(flag, err.value, err.allowed) from None
-
-
-def with_options(options: dict, function, *args, **kwargs):
-    """``function(*args, **kwargs)``, its :class:`~antibend.parameters.ParameterError` naming the option.
-
-    As :func:`as_option` for a function of several arguments: an error naming one of the
-    keys of ``options`` (the library's argument names) is raised again naming its value
-    (the command-line option); other errors pass unchanged.
-
-    Parameters
-    ----------
-    options : dict of str to str
-        Command-line option of each argument name, e.g. ``{"population": "--population"}``.
-    function : callable
-        The library function or class.
+    *args, **kwargs
+        Its arguments.
 
     Returns
     -------
@@ -316,6 +293,7 @@ def with_options(options: dict, function, *args, **kwargs):
     try:
         return function(*args, **kwargs)
     except ParameterError as err:
-        if err.key in options:
-            raise ParameterError(options[err.key], err.value, err.allowed) from None
-        raise
+        new = renamed(err, flag)
+        if new is err:
+            raise
+        raise new from None

@@ -228,7 +228,7 @@ def convergence(vehicle, out, studies):
     from antibend.parameters import vehicle_summary
     from antibend.studies.convergence import CONVERGENCE_STUDIES, case_summary, convergence_study, study_cases
 
-    check_output_folder(out)
+    check_output_folder(out, "--out")
     start = time.perf_counter()
     cases = study_cases(vehicle, [s.replace("-", " ") for s in studies] or CONVERGENCE_STUDIES)
     result = convergence_study(vehicle, cases, progress=lambda m: click.echo(f"  {m}", err=True))
@@ -237,7 +237,7 @@ def convergence(vehicle, out, studies):
     rows, orders = result.to_pandas()
     header = list(summary[0]) if summary else []
     named = f"# vehicle: {vehicle_summary(vehicle)}\n"
-    with staged_folder(out) as stage:
+    with staged_folder(out, "--out") as stage:
         atomic_write(stage / "convergence.csv", named + rows.to_csv(index=False, float_format="%.12g"))
         atomic_write(stage / "orders.csv", named + orders.to_csv(index=False, float_format="%.6g"))
         atomic_write(stage / "summary.csv", named + csv_text(header, [[s[k] for k in header] for s in summary]))

@@ -8,7 +8,7 @@ import click
 
 from antibend.parameters import ParameterError, require
 
-from .common import bars_option, cli, fidelity_options, parameter_options, with_options
+from .common import as_option, bars_option, cli, fidelity_options, parameter_options
 
 __all__ = ["design"]
 
@@ -115,7 +115,7 @@ def design(
     from antibend.output.design import write_design_outputs
     from antibend.output.files import check_output_folder, staged_folder
 
-    check_output_folder(out)
+    check_output_folder(out, "--out")
     if bars == "none":
         raise ParameterError("--bars", bars, "designing bars needs --bars spring or --bars beam")
     variables = [parse_vary(v, "--vary") for v in varies]
@@ -124,7 +124,7 @@ def design(
         require("distributed", "--scheduler", "sweep")
     require("pymoo", "antibend design", "design")
     distributions = _robust_distributions(robust, dists)
-    problem = with_options(
+    problem = as_option(
         OPTIONS,
         DesignProblem,
         vehicle,
@@ -140,7 +140,7 @@ def design(
         model=model,
     )
     settings = dict(population=population, generations=generations, seed=seed, scheduler=scheduler, quiet=quiet)
-    with_options(OPTIONS, _check_settings, population, generations)
+    as_option(OPTIONS, _check_settings, population, generations)
     robust_problem = None
     if robust:
         robust_problem = _robust_problem(problem, distributions, robust_samples, robust_percentile, seed)
@@ -150,7 +150,7 @@ def design(
     if robust_problem is not None:
         robust_run = _optimise(robust_problem, "robust design", **settings)
         comparison = _fronts(run, robust_run)
-    with staged_folder(out) as stage:
+    with staged_folder(out, "--out") as stage:
         write_design_outputs(run, reference, no_bars, stage)
         if robust_run is not None:
             from antibend.output.uncertainty import write_robust_fronts
@@ -208,7 +208,7 @@ def _optimise(problem, desc, *, population, generations, seed, scheduler, quiet)
 
         bar = tqdm(total=generations, desc=desc, unit="generation", file=sys.stderr, leave=False)
     try:
-        return with_options(
+        return as_option(
             OPTIONS,
             optimise,
             problem,
@@ -244,7 +244,7 @@ def _robust_problem(problem, distributions, samples, percentile, seed):
     from antibend.design.robust import RobustDesignProblem
 
     fields = {f.name: getattr(problem, f.name) for f in dataclasses.fields(problem) if f.init}
-    return with_options(
+    return as_option(
         OPTIONS,
         RobustDesignProblem,
         **fields,
