@@ -128,6 +128,14 @@ _PHRASES = {
 }
 
 
+#: Speeds of the README's comfort table and findings [km/h].
+COMFORT_SPEEDS = (80.0, 160.0, 200.0)
+
+
+def _speeds_text(speeds) -> str:
+    return ", ".join(f"{v:g}" for v in speeds[:-1]) + f" and {speeds[-1]:g}"
+
+
 def _pct(x: float) -> str:
     return f"{100 * x:.0f} %".replace("-", "−")
 
@@ -260,7 +268,7 @@ def comfort_block(folder: Path) -> str:
     with open(folder / "comfort.csv") as fh:
         rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
     get = {(float(r["speed_kmh"]), r["bars"], r["position"]): r for r in rows}
-    speeds = (80.0, 160.0, 200.0)
+    speeds = COMFORT_SPEEDS
     bars = [b for b in dict.fromkeys(r["bars"] for r in rows)]
     none, fitted = bars[0], bars[-1]
     head = ["position"] + [f"{s:g} km/h, {'no bars' if b == none else 'bars'}" for s in speeds for b in (none, fitted)]
@@ -285,13 +293,20 @@ def _pct(x: float) -> str:
     return f"{x:+.0%}".replace("-", "−")
 
 
+def paper_comfort_args(args: list[str]) -> list[str]:
+    """The comfort command ``args`` in the article's model (``--fidelity paper``)."""
+    out = list(args)
+    out[out.index("--fidelity") + 1] = "paper"
+    return out
+
+
 def comfort_findings(fe: Path, paper: Path) -> str:
     """The README's comfort findings from the comfort run at FE fidelity and the same run in the article's model."""
     from antibend.ride.comfort import comfort_scale
     from antibend.ride.track import get_track
 
     a, b = _comfort_rows(fe), _comfort_rows(paper)
-    speeds = sorted({k[0] for k in a})
+    speeds = COMFORT_SPEEDS  # the table's speeds: the same numbers whether 3 or 13 speeds were run
     bogies = ("front", "rear")
 
     def change(rows, pos, metric):
@@ -313,22 +328,27 @@ def comfort_findings(fe: Path, paper: Path) -> str:
     bend_paper = json.loads((paper / "comfort.json").read_text())["carbody_bending_hz"]
     high, low = get_track("ore-high"), get_track("ore-low")
     scale = math.sqrt(high.coefficient / low.coefficient)
-    worst = max(a, key=lambda k: float(a[k]["n_mvz"]))
+    worst = max((k for k in a if k[0] in speeds), key=lambda k: float(a[k]["n_mvz"]))
     n_worst = float(a[worst]["n_mvz"])
     place = {"centre": "at the carbody centre", "front": "above the front bogie", "rear": "above the rear bogie"}
     bars = {"none": "without bars", "spring": "with bars as springs", "beam": "with bars as beams"}
     return "\n".join(
         [
             "* The bars help where the carbody's bending dominates: at the centre they change a_w and N_MVZ by "
-            f"{_pct(min(centre))} to {_pct(max(centre))} over {speeds[0]:g}–{speeds[-1]:g} km/h (most where the "
+            f"{_pct(min(centre))} to {_pct(max(centre))} at {_speeds_text(speeds)} km/h (most where the "
             "track excites the 8 Hz bending), while above the bogies, where bogie bounce and carbody pitch "
             f"dominate, they change comfort by {_pct(min(above))} to {_pct(max(above))}.",
             "* The article's one-mode model overstates the bars' stiffening (full-vehicle carbody bending "
             f"{bend_paper['beam']:.1f} Hz with bars as beams, against {bend_fe['beam']:.1f} Hz converged; "
-            f"{bend_paper['none']:.1f} and {bend_fe['none']:.1f} Hz without bars): with bars, its a_w differs from "
+            + (
+                f"{bend_fe['none']:.1f} Hz without bars in both"
+                if f"{bend_paper['none']:.1f}" == f"{bend_fe['none']:.1f}"
+                else f"{bend_paper['none']:.1f} and {bend_fe['none']:.1f} Hz without bars"
+            )
+            + "): with bars, its a_w differs from "
             f"the converged one by {_pct(min(gap_centre))} to {_pct(max(gap_centre))} at the centre and "
-            f"{_pct(min(gap_bogies))} to {_pct(max(gap_bogies))} above the bogies over {speeds[0]:g}–"
-            f"{speeds[-1]:g} km/h; without bars the two agree within {max(abs(g) for g in gap_none):.1%}.",
+            f"{_pct(min(gap_bogies))} to {_pct(max(gap_bogies))} above the bogies at {_speeds_text(speeds)} km/h; "
+            f"without bars the two agree within {max(abs(g) for g in gap_none):.1%}.",
             f"* The two ORE levels have the same shape, so every a_w scales by √({high.coefficient * 1e6:.3f}/"
             f"{low.coefficient * 1e6:.4f}) = {scale:.2f} between them (N_MVZ too, the profile being the same seeded "
             f"random-phase one): the worst case, {place[worst[2]]} at {worst[0]:g} km/h {bars[worst[1]]}, is "
@@ -734,9 +754,11 @@ def main(argv=None) -> int:
         tmp = Path(tmp)
         run(["reproduce", "--out", str(tmp / "reproduce")])
         run([*COMFORT_ARGS, "--out", str(tmp / "comfort")])
+        run([*paper_comfort_args(COMFORT_ARGS), "--out", str(tmp / "comfort-paper")])
         run([*DESIGN_ARGS, "--quiet", "--out", str(tmp / "design")])
         run([*UNCERTAINTY_ARGS, "--out", str(tmp / "uncertainty")])
         blocks = reproduce_blocks(tmp / "reproduce") | {"comfort-table": comfort_block(tmp / "comfort")}
+        blocks["comfort-findings"] = comfort_findings(tmp / "comfort", tmp / "comfort-paper")
         blocks |= design_blocks(tmp / "design") | uncertainty_blocks(tmp / "uncertainty")
         if BENCHMARKS.exists():
             blocks["benchmarks"] = benchmark_block(json.loads(BENCHMARKS.read_text(encoding="utf-8")))

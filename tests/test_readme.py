@@ -43,6 +43,7 @@ def test_readme_has_the_generated_blocks():
         "verdicts",
         "table3-excerpt",
         "comfort-table",
+        "comfort-findings",
         "design-table",
         "design-findings",
         "uncertainty-table",
@@ -168,6 +169,12 @@ def test_readme_comfort_table_matches_a_run(tmp_path, capsys):
     quoted = mf.readme_blocks((ROOT / "README.md").read_text(encoding="utf-8"))
     assert quoted["comfort-table"] == mf.comfort_block(tmp_path / "c"), (
         "README comfort table is stale: run python docs/make_figures.py"
+    )
+    # The findings under it: the same speeds in the article's model beside the converged one.
+    assert main([*mf.paper_comfort_args(args), "--out", str(tmp_path / "p")]) == 0
+    capsys.readouterr()
+    assert quoted["comfort-findings"] == mf.comfort_findings(tmp_path / "c", tmp_path / "p"), (
+        "README comfort findings are stale: run python docs/make_figures.py"
     )
 
 

@@ -110,7 +110,8 @@ def comfort(vehicle, model, speeds, track, bars_variants, weighting, time_domain
     ``comfort.csv`` starts with two ``#`` comment lines naming the vehicle (and what it changes
     against its preset), the model, track and weighting; read it with
     ``pandas.read_csv(path, comment="#")``.  ``comfort.json`` holds the settings, its
-    ``vehicle_record`` the changes as data.
+    ``vehicle_record`` the changes as data and ``carbody_bending_hz`` the full vehicle's damped
+    carbody bending frequency per bars variant [Hz].
     """
     from antibend.ride.comfort import get_weighting
     from antibend.ride.track import get_track
@@ -171,7 +172,8 @@ def _write(study, out_dir: Path) -> None:
         f"track: {s['track']}; weighting: {s['weighting']}\n"
     )
     atomic_write(out_dir / "comfort.csv", header + csv_text(COLUMNS, [[row[c] for c in COLUMNS] for row in study.rows]))
-    atomic_write(out_dir / "comfort.json", json.dumps(study.settings, indent=2) + "\n")
+    settings = study.settings | {"carbody_bending_hz": {b: float(f) for b, f in study.bending_hz.items()}}
+    atomic_write(out_dir / "comfort.json", json.dumps(settings, indent=2) + "\n")
     save_png(study.psd_figure(), out_dir / "psd_centre.png")
     save_png(study.speed_figure(), out_dir / "comfort_speed.png")
     atomic_write(out_dir / "report.md", report_markdown(study))
