@@ -107,7 +107,45 @@ def reproduce_blocks(folder: Path) -> dict[str, str]:
         case = f"k_z = {kz:g} N/m, K = {k}"
         art = by[("Table 3", "carbody bending peak", case, models[0])]["article"]
         trows.append(f"| {kz:g} N/m | {k} | {art:.2f} | {t3[(kz, k, models[0])]:.4f} | {t3[(kz, k, models[-1])]:.4f} |")
+    t3c = {c["case"]: c for c in main if c["source"] == "Table 3"}
+    swap, mixed = t3c["k_z = 1e+08 N/m, K = 2"], t3c["k_z = 1e+08 N/m, K = inf"]
+    other = [c for c in t3c.values() if not c["within_precision"] and c["note"].startswith("not explained")]
+    gaps = [abs(c["difference"]) for c in other]
+    f7 = next(v for v in doc["verdicts"] if v["identifier"] == "F7" and v["model"] == models[0])
+    gap = next(p["numbers"]["pole–zero gap [Hz]"] for p in f7["parts"] if "pole–zero gap [Hz]" in p["numbers"])
+    words = {1: "One other cell differs", 2: "Two other cells differ", 3: "Three other cells differ"}
+    words |= {4: "Four other cells differ", 5: "Five other cells differ"}
+    summary = (
+        f"The Table 3 cell (100 MN/m, K = 2) is printed {swap['article']:.2f} Hz where the article's model gives "
+        f"{swap['computed']:.2f} Hz (digits probably swapped); at (100 MN/m, K = ∞) the carbody bending and the "
+        f"bars' bounce veer and the article's {mixed['article']:.2f} Hz is the peak of the carbody-bending branch "
+        f"followed along K ({mixed['computed']:.4f} Hz here), which the table follows too (MAC continuation, "
+        "`antibend.analysis.tracking`); the energy label alone would take the other peak."
+    )
+    if other:
+        summary += (
+            f" {words.get(len(other), f'{len(other)} other cells differ')} from their printed values by "
+            f"{min(gaps):.3f}–{max(gaps):.3f} Hz, more than the printed ±0.005 Hz, unexplained: no read-out "
+            "tried on all 20 cells (grids, other quantities, the poles, other damping) reproduces them all "
+            "([docs/article.md](docs/article.md))."
+        )
+    summary += (
+        " The \"fourth resonance\" the article could only see with a 0.1 µHz frequency step (its Fig. 8) is a pole "
+        f"with a zero {gap['10 kN/m'] * 1e6:.2f} µHz away (10 kN/m); here both are found exactly (eigenvalue and "
+        "root-finding)."
+    )
+    ref = "k_z = 1e+10 N/m, K = inf"
+    fe_ref = by[("Table 3", "carbody bending peak", ref, models[-1])]
+    one_mode = (
+        "Reproducing the article is not endorsing its model: with the bars fitted, its one bending mode per beam "
+        f"overstates the carbody bending frequency by {100 * (t3c[ref]['computed'] / fe_ref['computed'] - 1):.0f} % "
+        f"({t3c[ref]['computed']:.2f} Hz against {fe_ref['computed']:.2f} Hz converged, damped peak, for bars as "
+        "beams on the reference fastening), which changes several of its conclusions; see "
+        "[Is one bending mode enough?](#is-one-bending-mode-enough)."
+    )
     return {
+        "reproduce-summary": summary,
+        "one-mode": one_mode,
         "reproduce-numbers": "\n".join(rows),
         "verdicts": "\n".join(vrows),
         "table3-excerpt": "\n".join(trows),
@@ -289,8 +327,8 @@ def _comfort_rows(folder: Path) -> dict:
     return {(float(r["speed_kmh"]), r["bars"], r["position"]): r for r in rows}
 
 
-def _pct(x: float) -> str:
-    return f"{x:+.0%}".replace("-", "−")
+def _signed_pct(x: float) -> str:
+    return f"{100 * x:+.0f} %".replace("-", "−")
 
 
 def paper_comfort_args(args: list[str]) -> list[str]:
@@ -335,9 +373,9 @@ def comfort_findings(fe: Path, paper: Path) -> str:
     return "\n".join(
         [
             "* The bars help where the carbody's bending dominates: at the centre they change a_w and N_MVZ by "
-            f"{_pct(min(centre))} to {_pct(max(centre))} at {_speeds_text(speeds)} km/h (most where the "
+            f"{_signed_pct(min(centre))} to {_signed_pct(max(centre))} at {_speeds_text(speeds)} km/h (most where the "
             "track excites the 8 Hz bending), while above the bogies, where bogie bounce and carbody pitch "
-            f"dominate, they change comfort by {_pct(min(above))} to {_pct(max(above))}.",
+            f"dominate, they change comfort by {_signed_pct(min(above))} to {_signed_pct(max(above))}.",
             "* The article's one-mode model overstates the bars' stiffening (full-vehicle carbody bending "
             f"{bend_paper['beam']:.1f} Hz with bars as beams, against {bend_fe['beam']:.1f} Hz converged; "
             + (
@@ -346,9 +384,9 @@ def comfort_findings(fe: Path, paper: Path) -> str:
                 else f"{bend_paper['none']:.1f} and {bend_fe['none']:.1f} Hz without bars"
             )
             + "): with bars, its a_w differs from "
-            f"the converged one by {_pct(min(gap_centre))} to {_pct(max(gap_centre))} at the centre and "
-            f"{_pct(min(gap_bogies))} to {_pct(max(gap_bogies))} above the bogies at {_speeds_text(speeds)} km/h; "
-            f"without bars the two agree within {max(abs(g) for g in gap_none):.1%}.",
+            f"the converged one by {_signed_pct(min(gap_centre))} to {_signed_pct(max(gap_centre))} at the centre and "
+            f"{_signed_pct(min(gap_bogies))} to {_signed_pct(max(gap_bogies))} above the bogies at {_speeds_text(speeds)} km/h; "
+            f"without bars the two agree within {100 * max(abs(g) for g in gap_none):.1f} %.",
             f"* The two ORE levels have the same shape, so every a_w scales by √({high.coefficient * 1e6:.3f}/"
             f"{low.coefficient * 1e6:.4f}) = {scale:.2f} between them (N_MVZ too, the profile being the same seeded "
             f"random-phase one): the worst case, {place[worst[2]]} at {worst[0]:g} km/h {bars[worst[1]]}, is "

@@ -39,6 +39,8 @@ def test_generated_blocks_round_trip():
 def test_readme_has_the_generated_blocks():
     blocks = _script().readme_blocks((ROOT / "README.md").read_text(encoding="utf-8"))
     assert set(blocks) == {
+        "reproduce-summary",
+        "one-mode",
         "reproduce-numbers",
         "verdicts",
         "table3-excerpt",
