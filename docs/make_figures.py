@@ -143,7 +143,22 @@ def reproduce_blocks(folder: Path) -> dict[str, str]:
         "beams on the reference fastening), which changes several of its conclusions; see "
         "[Is one bending mode enough?](#is-one-bending-mode-enough)."
     )
+    def undamped(case, model):
+        return by[("text with Figs. 6, 7", "carbody bending (undamped)", case, model)]["computed"]
+
+    none_p, none_f = undamped("no bars", models[0]), undamped("no bars", models[-1])
+    spring_p, spring_f = undamped("spring model", models[0]), undamped("spring model", models[-1])
+    beam_p, beam_f = t3c[ref]["computed"], fe_ref["computed"]
+    enough = (
+        "Not once the bars are fitted: the converged finite-element model puts the carbody bending peak with "
+        f"bars as beams on the reference fastening at {beam_f:.2f} Hz against the one-mode model's {beam_p:.2f} Hz, "
+        f"and the spring model's undamped bending at {spring_f:.2f} Hz against {spring_p:.2f} Hz, so the bars as "
+        f"springs raise it from {none_f:.2f} Hz by {100 * (spring_f / none_f - 1):.0f} % rather than "
+        f"{100 * (spring_p / none_p - 1):.0f} %, while without bars the two models agree to "
+        f"{abs(none_p / none_f - 1):.0e} ({none_p:.4f} against {none_f:.4f} Hz)."
+    )
     return {
+        "one-mode-enough": enough,
         "reproduce-summary": summary,
         "one-mode": one_mode,
         "reproduce-numbers": "\n".join(rows),

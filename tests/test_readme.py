@@ -41,6 +41,7 @@ def test_readme_has_the_generated_blocks():
     assert set(blocks) == {
         "reproduce-summary",
         "one-mode",
+        "one-mode-enough",
         "reproduce-numbers",
         "verdicts",
         "table3-excerpt",
