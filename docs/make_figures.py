@@ -767,9 +767,29 @@ def _benchmark_rows(key: str, e: dict) -> list[list[str]]:
     raise KeyError(f"no README row for benchmark {key!r}")
 
 
+def _machine_line(doc: dict) -> str:
+    """Where and when the stored entries were measured (the machine of the first entry, the dates of all)."""
+    entries = list(doc["entries"].values())
+    m = entries[0].get("machine") or {}
+    blas = [t for t in (m.get("threadpools") or []) if t.get("internal_api") in ("openblas", "mkl", "blis")]
+    lib = ""
+    if blas:
+        t = blas[0]
+        lib = f" with {t['internal_api'].replace('openblas', 'OpenBLAS')} {t['version']}"
+        lib += f" ({t['num_threads']} threads, {t['architecture']} kernels)"
+    dates = sorted(e["date"][:10] for e in entries if e.get("date"))
+    when = "an unrecorded date" if not dates else dates[0] if dates[0] == dates[-1] else f"{dates[0]} to {dates[-1]}"
+    loads = [e["load_average"] for e in entries if e.get("load_average") is not None]
+    load = f"; load average at the start of each entry {min(loads):.1f}–{max(loads):.1f}" if loads else ""
+    return (
+        f"Measured on {when}: {m.get('cores', '?')} cores ({m.get('cpu') or m.get('processor', '?')}), "
+        f"Python {m.get('python', '?')}, numpy {m.get('numpy', '?')}{lib}{load}."
+    )
+
+
 def benchmark_block(doc: dict) -> str:
-    """The README's benchmark table from ``benchmarks/results.json`` (as loaded)."""
-    out = ["| comparison | ours | peer | ours × faster | target |", "|---|---|---|---|---|"]
+    """The README's benchmark table from ``benchmarks/results.json`` (as loaded), after its machine line."""
+    out = [_machine_line(doc), "", "| comparison | ours | peer | ours × faster | target |", "|---|---|---|---|---|"]
     for key, entry in doc["entries"].items():
         for cells in _benchmark_rows(key, entry):
             out.append("|" + "|".join(f" {c} " if c else " " for c in cells) + "|")

@@ -138,7 +138,7 @@ def test_benchmark_table_renders_each_stored_entry():
             ),
         }
     }
-    rows = mf.benchmark_block(doc).splitlines()
+    rows = mf.benchmark_block(doc).splitlines()[2:]  # after the machine line and a blank line
     assert rows[0] == "| comparison | ours | peer | ours × faster | target |"
     assert all(r.count("|") == 6 for r in rows)  # five cells on every row
     assert len(rows) == 2 + 4 + 5  # (a): one row per peer
