@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from antibend.output.files import save_vehicle
-from antibend.parameters import ParameterError, Vehicle, parameter_keys, sections
+from antibend.parameters import CrossCheckError, ParameterError, Vehicle, parameter_keys, reference_vehicle, sections
 from antibend.parameters.config import apply_overrides, dump_vehicle, load_vehicle, update_vehicle
 
 
@@ -139,3 +139,54 @@ def test_a_missing_extra_is_one_line_naming_the_extra(monkeypatch):
     with pytest.raises(MissingExtra) as err:
         require("distributed", "--scheduler", "sweep")
     assert str(err.value) == "--scheduler needs the optional package distributed: pip install 'antibend[sweep]'"
+
+
+@pytest.mark.parametrize(
+    ("sections_", "blamed", "involved"),
+    [
+        # a shorter carbody leaves the default suspension off it: the carbody's length was changed
+        ({"carbody": {"length": 10.0}}, "carbody.length", "suspension.position_1"),
+        ({"carbody": {"length": 5.0}}, "carbody.length", "suspension.position_1"),
+        # bars at their default length on a carbody shorter than them
+        (
+            {"carbody": {"length": 5.0}, "suspension": {"position_1": 4.0, "position_2": 1.0}},
+            "carbody.length",
+            "bars.length",
+        ),
+        # the key the check names by default was the one changed: named as before
+        ({"suspension": {"position_1": 30.0}}, "suspension.position_1", "carbody.length"),
+        ({"bars": {"length": 26.4}}, "bars.length", "carbody.length"),
+    ],
+)
+def test_a_vehicle_built_directly_names_the_key_changed_from_the_default(sections_, blamed, involved):
+    parts = {name: sections()[name](**values) for name, values in sections_.items()}
+    with pytest.raises(CrossCheckError) as err:
+        Vehicle(**parts)
+    assert err.value.key == blamed, str(err.value)
+    assert str(err.value).startswith(f"{blamed} = ")
+    assert involved in err.value.keys and involved in str(err.value)
+    assert len(set(err.value.keys)) == len(err.value.keys)
+
+
+def test_a_vehicle_built_directly_with_two_keys_changed_lists_both():
+    # position_2 moved onto position_1 on a longer carbody: the gap check names position_1 by
+    # default, which is unchanged; both changed keys are in the message.
+    from antibend.parameters.sections import Carbody, Suspension
+
+    with pytest.raises(CrossCheckError) as err:
+        Vehicle(carbody=Carbody(length=30.0), suspension=Suspension(position_2=22.0))
+    message = str(err.value)
+    assert err.value.key == "suspension.position_2"
+    assert "carbody.length" in message and "suspension.position_1" in message
+    assert set(err.value.keys) == {"suspension.position_1", "suspension.position_2", "carbody.length"}
+
+
+def test_update_vehicle_still_names_the_key_it_changed_on_a_changed_base():
+    # The base's carbody differs from the default; the update changes a suspension position.
+    base = update_vehicle(reference_vehicle(), {"carbody.length": 30.0})
+    with pytest.raises(CrossCheckError) as err:
+        update_vehicle(base, {"suspension.position_2": 22.5})
+    assert err.value.key == "suspension.position_2"
+    # judged against the update (one "leaves"), not also against the default vehicle
+    assert str(err.value).count("leaves") == 1 and "changed with" not in str(err.value)
+    assert str(err.value).startswith("suspension.position_2 = 22.5: leaves suspension.position_1 = 22.7 wrong")

@@ -24,7 +24,7 @@ import time
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from antibend.analysis.frf import frequency_response
@@ -697,3 +697,579 @@ def test_every_sweep_option_gives_finite_frequencies_or_one_line(capsys, tmp_pat
     elif code != 0:
         assert not out.exists()
     assert _temporaries(folder) == []
+
+
+# 6. Property-based run over the options of every other command ------------------------------
+#
+# Each run is small (--fidelity paper, one speed, a population of 4 and one generation, two
+# samples, three optimiser evaluations); the expensive studies (reproduce, convergence) are
+# replaced by a recorder: their option checking is what is drawn here, the studies themselves
+# are run by test_cli.py and test_convergence.py.
+
+_HUGE = "9" * 400
+_BAD_INTS = st.sampled_from(["0", "-1", "-4", "2.5", "1e3", _HUGE, "-" + _HUGE])
+_OUT_STATES = st.sampled_from(["new", "existing", "a file", "below a file", "empty"])
+
+
+def _prepare_out(folder, state):
+    """The output path of a run in ``state``: what is there before, to compare with after."""
+    out = folder / "out"
+    if state == "existing":
+        out.mkdir()
+        _good(out / "previous.txt")
+    elif state == "a file":
+        _good(out)
+    elif state == "below a file":
+        _good(folder / "blocker")
+        out = folder / "blocker" / "out"
+    elif state == "empty":
+        return "", None
+    return str(out), _snapshot(folder)
+
+
+def _snapshot(folder):
+    return {str(p.relative_to(folder)): p.read_bytes() if p.is_file() else None for p in sorted(folder.rglob("*"))}
+
+
+def _names_an_option(err, argv):
+    """The one-line error names one of the options given, a key they set, or an option left out."""
+    words = {a for a in argv if a.startswith("--")} | {"--out", "--track", "--speeds", "--vary", "--dist", "--layout"}
+    words |= {a.split("=", 1)[0].strip() for a in argv if "=" in a and not a.startswith("--")}
+    words |= {a for a in argv if "." in a and a.split(".")[0] in sections()}
+    return any(w and w in err for w in words)
+
+
+class _Started(Exception):
+    """Raised by a stand-in for an expensive study: every option was valid and the study began."""
+
+
+def _run_property(capsys, argv, folder=None, before=None):
+    """Exit 0, or exit 2 in one line naming an option with nothing left behind; the code and stdout.
+
+    The code is None if a stand-in study raised :class:`_Started`: then, too, nothing may be
+    left behind (the staged output is removed, a previous one kept).
+    """
+    try:
+        code = main(argv)
+    except _Started:
+        code = None
+    except BaseException as err:  # noqa: BLE001 (what escapes is the failure being looked for)
+        pytest.fail(f"{argv}: {type(err).__name__}: {err}")
+    out, err = capsys.readouterr()
+    assert code in (0, 2, None), (argv, code, err)
+    event(f"{argv[0]}: {'study started' if code is None else f'exit {code}'}")
+    if code == 2:
+        assert err.count("\n") == 1 and err.startswith("antibend") and "Traceback" not in err, (argv, err)
+        assert _names_an_option(err, argv), (argv, err)
+    if code != 0 and before is not None:
+        assert _snapshot(folder) == before, argv  # nothing written, nothing changed
+    if folder is not None:
+        assert _temporaries(folder) == [], argv
+    return code, out
+
+
+def _finite_csv(path):
+    """Every number of a CSV file (``#`` comment lines skipped) is finite; the count of numbers."""
+    n = 0
+    with open(path, newline="") as fh:
+        for row in csv.reader(line for line in fh if not line.startswith("#")):
+            for cell in row:
+                try:
+                    x = float(cell)
+                except ValueError:
+                    continue
+                assert math.isfinite(x), (path, row)
+                n += 1
+    return n
+
+
+_SPEEDS = st.one_of(st.sampled_from(["120", "80,160", "100:140:2", "0", "5:1:2", "1e300", "80:90:0"]), _NASTY)
+_DISTS = st.sampled_from(
+    [
+        "carbody.mass=normal:34000:1500",
+        "fastening.vertical_stiffness=loguniform:1e8:1e11",
+        "bars.length=uniform:4:6",
+        "bars.length=triangular:4:5:6",
+        "carbody.material_damping=lognormal:6e-4:0.1",
+        "carbody.mass=normal:34000:-1",
+        "carbody.mass=uniform:-1:1",
+        "carbody.mass=normal:1e300:1",
+        "bars.length=uniform:4:30",
+        "carbody.mass=gauss:1:2",
+        "carbody.mas=normal:1:2",
+        "carbody.mass",
+        "carbody.mass=normal:nan:1",
+        "carbody.mass=uniform:2:1",
+    ]
+)
+
+_DESIGN_OPTIONS = {
+    "--vary": st.one_of(
+        st.sampled_from(
+            [
+                "bars.length=4:9",
+                "bars.diameter=0.08:0.25",
+                "fastening.vertical_stiffness=1e8:1e11",
+                "bars.length=9:4",
+                "bars.length=4:4",
+                "bars.length=4:60",
+                "bars.length=nan:9",
+                "carbody.mas=1:2",
+                "bars.length",
+                "bars.length=4:9:2",
+            ]
+        ),
+        _NASTY,
+    ),
+    "--objective": st.sampled_from(["comfort", "mass", "bending", "speed", ""]),
+    "--track": st.sampled_from(["ore-low", "fra6", "ore", ""]),
+    "--speeds": _SPEEDS,
+    "--position": st.sampled_from(["centre", "front", "rear", "worst", "middle", ""]),
+    "--weighting": st.sampled_from(["wb-en12299", "wb-iso", "wd", "wb"]),
+    "--min-bending-frequency": st.one_of(st.floats(0, 20).map(repr), _NASTY),
+    "--population": st.one_of(st.integers(4, 6).map(str), _BAD_INTS, _NASTY),
+    "--generations": st.one_of(st.just("1"), st.sampled_from(["0", "-1", "2.5", _HUGE]), _NASTY),
+    "--seed": st.one_of(st.integers(0, 2**62).map(str), _BAD_INTS, _NASTY),
+    "--bars": st.sampled_from(["none", "spring", "beam"]),
+    "--octave-rule": st.none(),
+    "--robust": st.none(),
+    "--dist": _DISTS,
+    "--robust-samples": st.one_of(st.integers(2, 3).map(str), _BAD_INTS, _NASTY),
+    "--set": _override(),
+}
+
+
+@pytest.mark.slow
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    options=st.dictionaries(st.sampled_from(list(_DESIGN_OPTIONS)), st.none(), max_size=3),
+    state=_OUT_STATES,
+    data=st.data(),
+)
+def test_every_design_option_gives_a_finite_front_or_one_line(capsys, tmp_path_factory, options, state, data):
+    folder = tmp_path_factory.mktemp("design")
+    out, before = _prepare_out(folder, state)
+    values = {"--vary": "bars.length=4:9", "--track": "ore-low", "--speeds": "120", "--population": "4"}
+    values["--generations"] = "1"
+    values.update({f: data.draw(_DESIGN_OPTIONS[f], label=f) for f in options})
+    if "--robust" in options and "--dist" not in options:
+        values["--dist"] = "carbody.mass=normal:34000:1500"
+    argv = ["design", "--fidelity", "paper", "--quiet", "--out", out]
+    for flag, value in values.items():
+        argv += [flag] if value is None else [flag, value]
+    code, _ = _run_property(capsys, argv, folder, before)
+    if code == 0:
+        assert _finite_csv(folder / "out" / "pareto.csv") > 0, argv
+        assert _finite_csv(folder / "out" / "history.csv") > 0, argv
+        assert not (folder / "out" / "previous.txt").exists()  # the folder was replaced whole
+
+
+_UNCERTAINTY_OPTIONS = {
+    "--dist": _DISTS,
+    "--output": st.sampled_from(["bending", "peak", "comfort", "mass"]),
+    "--track": st.sampled_from(["ore-low", "fra6", "ore", ""]),
+    "--speeds": _SPEEDS,
+    "--position": st.sampled_from(["centre", "front", "rear", "worst"]),
+    "--weighting": st.sampled_from(["wb-en12299", "wb-iso", "wd", "wb"]),
+    "--samples": st.one_of(st.sampled_from(["2", "4", "3", "1"]), _BAD_INTS, _NASTY),
+    "--method": st.sampled_from(["sobol", "montecarlo", "lhs"]),
+    "--seed": st.one_of(st.integers(0, 2**62).map(str), _BAD_INTS, _NASTY),
+    "--bars": st.sampled_from(["none", "spring", "beam"]),
+    "--set": _override(),
+}
+
+
+@pytest.mark.slow
+@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    options=st.dictionaries(st.sampled_from(list(_UNCERTAINTY_OPTIONS)), st.none(), max_size=3),
+    twice=st.booleans(),
+    state=_OUT_STATES,
+    data=st.data(),
+)
+def test_every_uncertainty_option_gives_finite_summaries_or_one_line(
+    capsys, tmp_path_factory, options, twice, state, data
+):
+    folder = tmp_path_factory.mktemp("uncertainty")
+    out, before = _prepare_out(folder, state)
+    values = {"--dist": "carbody.mass=normal:34000:1500", "--samples": "2"}
+    values.update({f: data.draw(_UNCERTAINTY_OPTIONS[f], label=f) for f in options})
+    argv = ["uncertainty", "--quiet", "--out", out]
+    for flag, value in values.items():
+        argv += [flag, value]
+    if twice:  # a second distribution: of the same key (refused) or of another
+        argv += ["--dist", data.draw(_DISTS, label="second --dist")]
+    code, _ = _run_property(capsys, argv, folder, before)
+    if code == 0:
+        assert _finite_csv(folder / "out" / "summary.csv") > 0, argv
+        for name in ("sobol.csv", "convergence.csv"):
+            if (folder / "out" / name).exists():
+                _finite_csv(folder / "out" / name)
+
+
+_MEASURED = os.path.join(os.path.dirname(__file__), os.pardir, "examples", "data", "synthetic_carbody.uff")
+_CALIBRATE_OPTIONS = {
+    "--fit": st.one_of(
+        st.sampled_from(
+            [
+                "fastening.vertical_stiffness",
+                "carbody.material_damping",
+                "suspension.vertical_damping=1e4:1e5",
+                "carbody.mass=1:1e9",
+                "bars.length=1:26",
+                "fastening.vertical_stiffness=0:1",
+                "bars.centre_position",
+                "fastening.rotational_stiffness",
+                "carbody.mass=5:1",
+                "carbody.mass=a:b",
+                "carbody.mas",
+                "carbody.mass=nan:1",
+            ]
+        ),
+        _NASTY,
+    ),
+    "--method": st.sampled_from(["frf", "modal", "lscf"]),
+    "--f-min": st.one_of(st.floats(0, 5).map(repr), _NASTY),
+    "--f-max": st.one_of(st.floats(10, 40).map(repr), _NASTY),
+    "--max-evaluations": st.one_of(st.integers(1, 4).map(str), _BAD_INTS, _NASTY),
+    "--layout": st.sampled_from(["default", "missing", "the measured file", "a folder"]),
+    "--measured": st.sampled_from(["a TOML file", "missing", "empty", "a folder"]),
+    "--bars": st.sampled_from(["none", "spring", "beam"]),
+    "--set": _override(),
+}
+
+
+@pytest.mark.slow
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    options=st.dictionaries(st.sampled_from(list(_CALIBRATE_OPTIONS)), st.none(), max_size=3),
+    twice=st.booleans(),
+    state=_OUT_STATES,
+    data=st.data(),
+)
+def test_every_calibrate_option_gives_finite_estimates_or_one_line(
+    capsys, tmp_path_factory, options, twice, state, data
+):
+    folder = tmp_path_factory.mktemp("calibrate")
+    measured = os.path.abspath(_MEASURED)
+    values = {"--measured": "the example", "--fit": "fastening.vertical_stiffness", "--max-evaluations": "3"}
+    values.update({f: data.draw(_CALIBRATE_OPTIONS[f], label=f) for f in options})
+    files_ = {
+        "default": measured.replace(".uff", "_layout.toml"),
+        "missing": str(folder / "missing.toml"),
+        "the measured file": measured,
+        "a folder": str(folder),
+        "a TOML file": str(_good(folder / "vehicle.toml", "[carbody]\nmass = 1\n")),
+        "empty": str(_good(folder / "empty.uff", "")),
+        "the example": measured,
+    }
+    for flag in ("--layout", "--measured"):
+        if flag in values:
+            values[flag] = files_[values[flag]]
+    out, before = _prepare_out(folder, state)
+    argv = ["calibrate", "--out", out]
+    for flag, value in values.items():
+        argv += [flag, value]
+    if twice:
+        argv += ["--fit", data.draw(_CALIBRATE_OPTIONS["--fit"], label="second --fit")]
+    code, _ = _run_property(capsys, argv, folder, before)
+    if code == 0:
+        assert _finite_csv(folder / "out" / "estimates.csv") > 0, argv
+        _finite_csv(folder / "out" / "modes.csv")
+        assert load_vehicle(folder / "out" / "calibrated.toml") is not None
+
+
+_MODEL_OPTIONS = {
+    "--fidelity": st.sampled_from(["paper", "modal", "fe", "exact"]),
+    "--modes": st.one_of(st.integers(1, 4).map(str), _BAD_INTS, _NASTY),
+    "--elements": st.one_of(st.integers(2, 12).map(str), _BAD_INTS, _NASTY),
+    "--bars": st.sampled_from(["none", "spring", "beam", "rods"]),
+    "--preset": st.sampled_from(["apostol-mazilu-dumitriu", "apostol", ""]),
+    "--set": _override(),
+}
+
+
+class _Recorder:
+    """Stands for an expensive study: records that it was started, and with what vehicle."""
+
+    def __init__(self):
+        self.calls = []
+
+    def started(self, vehicle):
+        record = dataclasses.asdict(vehicle)
+        values = [v for section in record.values() if isinstance(section, dict) for v in section.values()]
+        assert all(v is None or not math.isnan(v) for v in values), vehicle
+        self.calls.append(vehicle)
+
+
+@pytest.mark.slow
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    options=st.dictionaries(st.sampled_from(list(_MODEL_OPTIONS)), st.none(), max_size=3),
+    port=st.one_of(st.integers(1, 65535).map(str), st.sampled_from(["0", "65536", "-1", "http", _HUGE]), _NASTY),
+    data=st.data(),
+)
+def test_explore_checks_every_option_before_it_serves(capsys, monkeypatch, options, port, data):
+    pytest.importorskip("panel")
+    import antibend.app.server as server
+
+    recorder = _Recorder()
+
+    class Server:  # serves nothing: the io loop returns at once
+        def __init__(self, design):
+            self.io_loop = self
+            recorder.started(design.vehicle)
+
+        def start(self):
+            pass
+
+        def stop(self):
+            pass
+
+    monkeypatch.setattr(server, "make_server", lambda design, port, show: Server(design))
+    argv = ["explore", "--no-browser", "--port", port]
+    for flag in options:
+        value = data.draw(_MODEL_OPTIONS[flag], label=flag)
+        argv += [flag, value]
+    code, _ = _run_property(capsys, argv)
+    assert len(recorder.calls) == (1 if code == 0 else 0), argv
+
+
+@pytest.mark.slow
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    options=st.dictionaries(st.sampled_from(list(_MODEL_OPTIONS)), st.none(), max_size=3),
+    state=_OUT_STATES,
+    data=st.data(),
+)
+def test_reproduce_checks_every_option_before_the_studies(capsys, tmp_path_factory, monkeypatch, options, state, data):
+    import antibend.output.report as report
+
+    recorder = _Recorder()
+
+    def studies(vehicle, folder, model, progress=None):
+        recorder.started(vehicle)
+        raise _Started  # stopped at once: the staged folder must go, a previous one stay
+
+    monkeypatch.setattr(report, "reproduce", studies)
+    folder = tmp_path_factory.mktemp("reproduce")
+    out, before = _prepare_out(folder, state)
+    argv = ["reproduce", "--out", out]
+    for flag in options:
+        if flag != "--bars":  # reproduce runs every bars variant
+            argv += [flag, data.draw(_MODEL_OPTIONS[flag], label=flag)]
+    code, _ = _run_property(capsys, argv, folder, before)
+    assert (code is None) == bool(recorder.calls) and code != 0, argv
+
+
+_CONVERGENCE_STUDIES = st.sampled_from(["reference", "fastening", "longitudinal", "bar-length", "bars", ""])
+
+
+@pytest.mark.slow
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    studies=st.lists(_CONVERGENCE_STUDIES, max_size=2),
+    overrides=st.lists(_override(), max_size=2),
+    state=_OUT_STATES,
+)
+def test_convergence_checks_every_option_before_the_study(
+    capsys, tmp_path_factory, monkeypatch, studies, overrides, state
+):
+    import antibend.studies.convergence as study
+
+    recorder = _Recorder()
+
+    def run_study(vehicle, cases, progress=None, **kwargs):
+        recorder.started(vehicle)
+        assert cases, studies
+        raise _Started
+
+    monkeypatch.setattr(study, "convergence_study", run_study)
+    folder = tmp_path_factory.mktemp("convergence")
+    out, before = _prepare_out(folder, state)
+    argv = ["convergence", "--out", out, *[a for s in studies for a in ("--study", s)]]
+    argv += [a for o in overrides for a in ("--set", o)]
+    code, _ = _run_property(capsys, argv, folder, before)
+    assert (code is None) == bool(recorder.calls) and code != 0, argv
+
+
+@pytest.mark.slow
+def test_convergence_of_a_changed_vehicle_has_finite_tables(capsys, tmp_path):
+    # The one convergence run here: one group of cases on a vehicle with two keys changed.
+    out = tmp_path / "c"
+    argv = ["convergence", "--study", "reference", "--out", str(out)]
+    argv += ["--set", "bars.length=8", "--set", "fastening.vertical_stiffness=1e8"]
+    assert main(argv) == 0
+    capsys.readouterr()
+    for name in ("convergence.csv", "orders.csv", "summary.csv"):
+        assert _finite_csv(out / name) > 0, name
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    overrides=st.lists(_override(), max_size=3),
+    preset=st.sampled_from([None, "apostol-mazilu-dumitriu", "apostol", ""]),
+    config=st.sampled_from([None, "saved", "missing", "a folder", "bad TOML", "the save file", "nan"]),
+    save=st.sampled_from([None, "new", "existing", "a folder", "empty", "below a file", "the config file"]),
+)
+def test_every_params_option_lists_or_saves_finite_values_or_one_line(
+    capsys, tmp_path_factory, overrides, preset, config, save
+):
+    folder = tmp_path_factory.mktemp("params")
+    saved = _good(folder / "saved.toml", "[carbody]\nmass = 30000.0\n")
+    paths = {
+        "saved": str(saved),
+        "missing": str(folder / "missing.toml"),
+        "a folder": str(folder),
+        "bad TOML": str(_good(folder / "bad.toml", "[carbody\n")),
+        "nan": str(_good(folder / "nan.toml", "[carbody]\nmass = nan\n")),
+        "new": str(folder / "new.toml"),
+        "existing": str(_good(folder / "existing.toml")),
+        "empty": "",
+        "below a file": str(folder / "existing.toml" / "x.toml"),
+    }
+    paths["the save file"] = paths["the config file"] = str(saved)
+    argv = ["params", *[a for o in overrides for a in ("--set", o)]]
+    if preset is not None:
+        argv += ["--preset", preset]
+    if config is not None:
+        argv += ["--config", paths[config]]
+    if save is not None:
+        argv += ["--save", paths[save]]
+    before = _snapshot(folder)
+    code, out = _run_property(capsys, argv, folder, before)
+    if code == 0 and save is None:
+        values = [line[32:46].strip() for line in out.splitlines()]  # blank: an optional key unset
+        assert len(values) == len(_KEYS) and all(math.isfinite(float(v)) or v == "inf" for v in values if v), out
+    elif code == 0:
+        saved_vehicle = load_vehicle(paths[save])  # what was saved reads back
+        assert saved_vehicle is not None
+
+
+# 7. Random combinations of keys ----------------------------------------------------------------
+
+
+def _near_range(key):
+    """Values within the key's documented range, on its ends, and just outside them."""
+    meta = _meta(key)
+    low, high = meta["low"], meta["high"]
+    edges = [low, low - max(1e-9 * abs(low), 1e-12)]
+    if high is not None:
+        edges += [high, high * (1 + 1e-9)]
+    if meta["inf"]:
+        edges.append(math.inf)
+    return st.one_of(_in_range(key), st.sampled_from(edges))
+
+
+@st.composite
+def _combination(draw):
+    keys = draw(st.lists(st.sampled_from(_KEYS), min_size=2, max_size=4, unique=True))
+    return {k: draw(_near_range(k), label=k) for k in keys}
+
+
+def _outside(key, value):
+    meta = _meta(key)
+    if math.isinf(value):
+        return not meta["inf"]
+    below = value <= meta["low"] if meta["low_open"] else value < meta["low"]
+    return below or (meta["high"] is not None and value > meta["high"])
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(changes=_combination(), fidelity=st.sampled_from(["paper", "modal"]), bars=st.sampled_from(["none", "beam"]))
+def test_combinations_of_keys_give_finite_modes_or_name_a_key_involved(capsys, changes, fidelity, bars):
+    argv = ["modes", "--json", "--fidelity", fidelity, "--modes", "2", "--bars", bars]
+    argv += [a for k, v in changes.items() for a in ("--set", f"{k}={v!r}")]
+    try:
+        vehicle = update_vehicle(reference_vehicle(), changes)
+    except ParameterError as err:
+        involved = set(err.keys) if isinstance(err, CrossCheckError) else {err.key}
+        assert err.key in changes, (changes, str(err))
+        assert involved & set(changes), (changes, str(err))
+        if not isinstance(err, CrossCheckError):
+            assert _outside(err.key, changes[err.key]), (changes, str(err))
+        code, out = _outcome(capsys, argv)
+        assert code == 2
+        event(f"refused: {type(err).__name__}")
+        return
+    assert not any(_outside(k, v) for k, v in changes.items()), changes
+    code, out = _outcome(capsys, argv)
+    event(f"built: exit {code}")
+    if code == 2:  # refused by the model (e.g. no stiffness against a rigid-body motion): one line
+        return
+    doc = json.loads(out)
+    assert _finite_json(doc), (changes, out)
+    for m in doc["modes"]:
+        assert m["natural_frequency_hz"] >= 0 and (m["damping_ratio"] is None or m["damping_ratio"] >= 0), m
+    assert vehicle is not None
+
+
+# 8. What the property runs found ---------------------------------------------------------------
+
+_DESIGN = ["design", "--fidelity", "paper", "--vary", "bars.length=4:9", "--track", "ore-low", "--speeds", "120"]
+_UNCERTAINTY = ["uncertainty", "--dist", "carbody.mass=normal:34000:1500", "--samples", "2", "--quiet"]
+_CALIBRATE = ["calibrate", "--measured", os.path.abspath(_MEASURED), "--max-evaluations", "2"]
+
+
+@pytest.mark.parametrize(
+    ("argv", "words"),
+    [
+        # negative seeds reached numpy's SeedSequence: a traceback
+        ([*_DESIGN, "--population", "4", "--generations", "1", "--seed", "-1"], ["--seed", "from 0"]),
+        ([*_UNCERTAINTY, "--seed", "-1"], ["--seed"]),
+        # a seed past 64 bits could not be written to samples.nc: a traceback after the run
+        ([*_UNCERTAINTY, "--seed", str(10**26)], ["--seed"]),
+        # sizes that cannot be held: "out of memory", naming no option
+        ([*_DESIGN, "--population", str(10**12), "--generations", "1"], ["--population", "more than the limit"]),
+        ([*_DESIGN, "--population", "4", "--generations", _HUGE], ["--generations", "more than the limit"]),
+        ([*_UNCERTAINTY[:-3], "--samples", str(2**40)], ["--samples", "more than the limit"]),
+        # a key fitted twice was named "fit", after the progress bar had started
+        ([*_CALIBRATE, "--fit", "carbody.mass", "--fit", "carbody.mass"], ["--fit", "carbody.mass", "once"]),
+        # the preset and the parameter file were named without their dashes
+        (["params", "--preset", "apostol"], ["--preset", "'apostol'"]),
+        (["params", "--config", "/nonexistent/v.toml"], ["--config", "file not found"]),
+    ],
+)
+def test_options_found_wanting_by_the_property_runs_are_one_line(capsys, tmp_path, argv, words):
+    needs_out = argv[0] in ("design", "uncertainty", "calibrate")
+    code, _, err = run(capsys, *argv, *(["--out", str(tmp_path / "o")] if needs_out else []))
+    one_line_error(code, err, *words)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_bad_value_in_a_parameter_file_names_the_file_and_the_key(capsys, tmp_path):
+    bad = _good(tmp_path / "v.toml", "[carbody]\nmass = nan\n")
+    code, _, err = run(capsys, "params", "--config", str(bad))
+    one_line_error(code, err, f"--config {bad}", "carbody.mass = nan", "from 100 to 1e+07")
+
+
+def test_saving_parameters_to_an_empty_path_is_refused(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = run(capsys, "params", "--save", "")  # it listed the parameters and exited 0
+    one_line_error(code, err, "--save")
+    assert out == "" and list(tmp_path.iterdir()) == []
+
+
+def test_an_unresolvable_damping_ratio_is_zero_not_negative():
+    # Tiny light bars on stiff fastenings: a 4 MHz mode with (almost) no damping came out at
+    # zeta = -3e-18, rounding of its pole's real part, read as an unstable mode.
+    v = update_vehicle(reference_vehicle(), {"bars.length": 0.1, "bars.density": 0.1})
+    modes = natural_modes(build_system(v, "beam", "paper"))
+    assert np.all(modes.damping_ratio >= 0), modes.damping_ratio
+    # the reference vehicle's damping ratios are resolved and kept (positive, none set to zero)
+    reference = natural_modes(build_system(reference_vehicle(), "beam", "paper"))
+    assert np.all(reference.damping_ratio > 0)
+
+
+@pytest.mark.slow
+def test_a_failed_mode_identification_prints_nothing_of_lapack(capfd, tmp_path):
+    # A band ending at 10.5 Hz: the modes table's LSCF meets NaN and LAPACK printed
+    # "** On entry to DLASCL ..." on the process's stdout; the report says why there is no table.
+    out = tmp_path / "cal"
+    argv = [*_CALIBRATE, "--fit", "fastening.vertical_stiffness", "--f-max", "10.5", "--out", str(out)]
+    assert main(argv) == 0
+    printed, _ = capfd.readouterr()
+    assert "DLASCL" not in printed and "wrote" in printed
+    assert _finite_csv(out / "estimates.csv") > 0
+    report = (out / "report.md").read_text()
+    assert "modes.csv" in report and ((out / "modes.csv").exists() or "the identification failed" in report)

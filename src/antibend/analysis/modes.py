@@ -285,6 +285,10 @@ def damping_ratios(s: np.ndarray, partner: np.ndarray, omega: np.ndarray) -> tup
         zeta = np.where(~rigid, -s.real / mag, np.nan)
         over = np.isfinite(partner) & (s.real * partner > 0)
         zeta = np.where(over, -(s.real + partner) / (2 * np.sqrt(np.abs(s.real * partner))), zeta)
+        # A pole's real part is resolved to about eps·max|s| (the eigensolver's backward error): a
+        # damping ratio that close to zero is zero, not negative (which would claim an unstable mode).
+        resolution = 64 * np.finfo(float).eps * mag.max(axis=1, keepdims=True) / mag
+        zeta = np.where((zeta < 0) & (-zeta <= resolution), 0.0, zeta)
     return np.abs(s.imag), zeta
 
 

@@ -46,7 +46,10 @@ singular vectors of the column-scaled Jacobian whose singular value is below
 
 from __future__ import annotations
 
+import contextlib
 import math
+import os
+import sys
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -183,6 +186,26 @@ def mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return num / den
 
 
+@contextlib.contextmanager
+def _quiet_fd(fd: int):
+    """Send what compiled code writes to ``fd`` to /dev/null (LAPACK's XERBLA prints on stdout itself)."""
+    try:
+        saved = os.dup(fd)
+    except OSError:  # no such descriptor: nothing to quiet
+        yield
+        return
+    for stream in (sys.stdout, sys.stderr):  # what Python buffered goes out first
+        with contextlib.suppress(Exception):
+            stream.flush()
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), fd)
+        yield
+    finally:
+        os.dup2(saved, fd)
+        os.close(saved)
+
+
 def identify_modes(setup: TestSetup, approximate_hz, order: int = 20) -> IdentifiedModes:
     """Identify the modes near ``approximate_hz`` [Hz] from the measured FRFs with sdypy-EMA (LSCF, LSFD).
 
@@ -214,7 +237,9 @@ def identify_modes(setup: TestSetup, approximate_hz, order: int = 20) -> Identif
     import io
     import warnings
 
-    with warnings.catch_warnings(), contextlib.redirect_stderr(io.StringIO()):
+    # sdypy-EMA's least squares may meet NaN at low orders: LAPACK then prints on the process's
+    # stdout (not Python's); the failure itself is raised and reported by the caller.
+    with warnings.catch_warnings(), contextlib.redirect_stderr(io.StringIO()), _quiet_fd(1), _quiet_fd(2):
         # sdypy-EMA's LSCF takes logs and ratios of poles that may be zero at low orders
         warnings.simplefilter("ignore", RuntimeWarning)
         # LSCF needs the grid from 0 Hz: pad it here, on the exact grid (sdypy-EMA's own padding,

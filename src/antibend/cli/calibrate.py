@@ -72,6 +72,10 @@ def calibrate(vehicle, bars, model, measured, layout, fits, method, f_min, f_max
     if max_evaluations < 1:
         raise ParameterError("--max-evaluations", max_evaluations, "must be a whole number >= 1")
     params = [parse_fit(text, "--fit") for text in fits]
+    keys = [p.key for p in params]
+    for k in keys:
+        if keys.count(k) > 1:
+            raise ParameterError("--fit", k, "each key may be fitted once")
     layout_path = _layout_path(measured, layout)
     check_output_folder(out)
     data = read_measured(measured).band(f_min, f_max)

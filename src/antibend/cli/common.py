@@ -168,9 +168,14 @@ def cli():
 
 
 def _load(preset: str, config, overrides) -> Vehicle:
-    vehicle = get_preset(preset)
+    vehicle = as_option("--preset", get_preset, preset)
     if config is not None:
-        vehicle = load_vehicle(config, base=vehicle)
+        try:
+            vehicle = load_vehicle(config, base=vehicle)
+        except ParameterError as err:
+            if err.key == "config":  # the file itself
+                raise ParameterError("--config", err.value, err.allowed) from None
+            raise ParameterError(f"--config {config}: {err.key}", err.value, err.allowed) from None
     return apply_overrides(vehicle, overrides)
 
 

@@ -213,7 +213,7 @@ def reproduce(vehicle, model, out):
 @click.option("--save", type=click.Path(dir_okay=False), help="Write the parameters as a TOML file.")
 def params(vehicle, save):
     """List every parameter key with its unit and value (or save them as TOML)."""
-    if save:
+    if save is not None:
         from antibend.output.files import save_vehicle
 
         check_output_file(save, "--save")

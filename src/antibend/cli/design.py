@@ -6,9 +6,9 @@ import sys
 
 import click
 
-from antibend.parameters import ParameterError, require
+from antibend.parameters import ParameterError, check_memory, require
 
-from .common import bars_option, cli, fidelity_options, parameter_options
+from .common import Whole, bars_option, cli, fidelity_options, parameter_options
 
 __all__ = ["design"]
 
@@ -52,7 +52,7 @@ __all__ = ["design"]
 )
 @click.option("--population", type=int, default=40, show_default=True, help="Designs per generation (>= 4).")
 @click.option("--generations", type=int, default=30, show_default=True, help="Generations (>= 1).")
-@click.option("--seed", type=int, default=1, show_default=True, help="Seed of the optimiser.")
+@click.option("--seed", type=Whole(0, 2**63 - 1), default=1, show_default=True, help="Seed of the optimiser (>= 0).")
 @click.option(
     "--scheduler", default=None, metavar="ADDRESS", help="Evaluate the batches on this dask.distributed scheduler."
 )
@@ -116,6 +116,10 @@ def design(
         raise ParameterError("--population", population, "must be a whole number >= 4 (NSGA-II pairs its members)")
     if generations < 1:
         raise ParameterError("--generations", generations, "must be a whole number >= 1")
+    # At least a design's variables and objectives are kept for every design evaluated.
+    row = 8 * (len(variables) + max(2, len(objectives)) + 2)
+    check_memory("--population", population, population * row, "one generation's designs")
+    check_memory("--generations", generations, population * generations * row, "the history of the designs")
     if scheduler is not None:
         require("distributed", "--scheduler", "sweep")
     require("pymoo", "antibend design", "design")

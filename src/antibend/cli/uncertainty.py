@@ -9,10 +9,10 @@ from pathlib import Path
 import click
 
 from antibend.output.files import check_output_folder, staged_folder
-from antibend.parameters import ParameterError, require
+from antibend.parameters import ParameterError, check_memory, require
 
 from .comfort import parse_speeds
-from .common import as_option, bars_option, cli, fidelity_options, parameter_options
+from .common import Whole, as_option, bars_option, cli, fidelity_options, parameter_options
 
 __all__ = ["uncertainty"]
 
@@ -79,7 +79,13 @@ def _progress(total: int, quiet: bool):
     show_default=True,
     help="Saltelli's Sobol' design (Sobol' indices) or plain seeded Monte Carlo (distributions only).",
 )
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the sampling and of the bootstrap.")
+@click.option(
+    "--seed",
+    type=Whole(0, 2**63 - 1),
+    default=0,
+    show_default=True,
+    help="Seed of the sampling and of the bootstrap (>= 0).",
+)
 @click.option(
     "--scheduler", default=None, metavar="ADDRESS", help="Send the modal chunks to this dask.distributed scheduler."
 )
@@ -133,6 +139,11 @@ def uncertainty(
         speeds_kmh = parse_speeds(speeds)
     elif track is not None or speeds is not None:
         raise ParameterError("--track", track, "--track and --speeds set comfort, which is not among --output")
+    positions = tuple(dict.fromkeys(positions)) or ("centre",)
+    rows = samples * (len(distributions) + 2) if method == "sobol" else samples
+    # At least every sample's inputs and outputs are held (and written to samples.nc).
+    n_outputs = len(outputs) + ("comfort" in outputs) * (len(speeds_kmh) * len(positions) - 1) + 1
+    check_memory("--samples", samples, 8 * rows * (len(distributions) + n_outputs), "the samples")
     weight = as_option("--weighting", get_weighting, weighting)
     if weight.name == "wd":
         raise ParameterError("--weighting", weighting, "must be a vertical weighting: wb-en12299 or wb-iso")
@@ -150,11 +161,10 @@ def uncertainty(
         model=model,
         track=track,
         speeds_kmh=speeds_kmh,
-        positions=tuple(dict.fromkeys(positions)) or ("centre",),
+        positions=positions,
         weighting=weight.name,
         scheduler=scheduler,
     )
-    rows = samples * (len(distributions) + 2) if method == "sobol" else samples
     bar = _progress(rows, quiet)
     try:
         result = propagate(

@@ -51,9 +51,11 @@ def update_vehicle(vehicle: Vehicle, values: dict[str, Any]) -> Vehicle:
     changes = {s: replace(getattr(vehicle, s), **v) for s, v in grouped.items()}
     try:
         return replace(vehicle, **changes)
-    except CrossCheckError as err:
+    except CrossCheckError as blamed:
+        # Judged against the values changed here, not against the default vehicle.
+        err = blamed.original or blamed
         if err.key in values:
-            raise
+            raise err from None
         changed = next((k for k in err.others if k in values), None)
         if changed is None:
             raise

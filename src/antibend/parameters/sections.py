@@ -79,16 +79,23 @@ class CrossCheckError(ParameterError):
     others : tuple of str
         The other keys involved; :func:`antibend.parameters.config.update_vehicle`
         names whichever of them the user changed.
+
+    Attributes
+    ----------
+    original : CrossCheckError or None
+        The error as the check raised it, when a :class:`Vehicle` built directly named
+        instead a key changed from the default vehicle (None otherwise).
     """
 
     def __init__(self, key: str, value: Any, allowed: str, others: tuple[str, ...] = ()):
         super().__init__(key, value, allowed)
         self.others = tuple(others)
+        self.original: CrossCheckError | None = None
 
     @property
     def keys(self) -> tuple[str, ...]:
         """Every key involved, the reported one first."""
-        return (self.key, *self.others)
+        return tuple(dict.fromkeys((self.key, *self.others)))
 
 
 class MissingExtra(ParameterError):
@@ -674,7 +681,9 @@ class Vehicle:
     ``bogie`` is used only by the full-vehicle model; its default is the
     Manchester Benchmark bogie (Iwnicki 1998), a cited default, not the article's.
     Cross-section checks (supports and suspension on the carbody, bars shorter
-    than the carbody) run here, after each section has checked its own fields.
+    than the carbody) run here, after each section has checked its own fields; their
+    error names a key involved that differs from the default (reference) vehicle, where
+    one does, and lists the others changed with it.
 
     Parameters
     ----------
@@ -700,6 +709,13 @@ class Vehicle:
     name: str = "custom"
 
     def __post_init__(self):
+        try:
+            self._check_fit()
+        except CrossCheckError as err:
+            raise _blame_changed(self, err) from None
+
+    def _check_fit(self):
+        """The cross-section checks, each naming the key a default vehicle would hold responsible."""
         lc = self.carbody.length
         for key in ("position_1", "position_2"):
             value = getattr(self.suspension, key)
@@ -763,6 +779,34 @@ class Vehicle:
         k = self.bars.axial_stiffness
         factor = self.fastening.longitudinal_factor
         return k if math.isinf(factor) else k * factor / (factor + 2)
+
+
+def _key_value(vehicle: Vehicle, key: str) -> Any:
+    section, name = key.split(".")
+    return getattr(getattr(vehicle, section), name)
+
+
+def _blame_changed(vehicle: Vehicle, err: CrossCheckError) -> CrossCheckError:
+    """``err`` naming a key of ``err.keys`` that differs from the default vehicle's, where one does.
+
+    A check names one key by default (e.g. a suspension position off a shorter carbody); a
+    vehicle built directly is judged against the default (reference) values of its sections:
+    the key changed is named, the others changed with it listed.  If the reported key itself
+    was changed, or none of the keys involved was, ``err`` is returned unchanged.
+    """
+    changed = [k for k in err.keys if _key_value(vehicle, k) != _parameter_keys()[k]["default"]]
+    if not changed or err.key in changed:
+        return err
+    key = changed[0]
+    also = f" (changed with {', '.join(changed[1:])})" if len(changed) > 1 else ""
+    blamed = CrossCheckError(
+        key,
+        _key_value(vehicle, key),
+        f"leaves {err.key} = {err.value!r} wrong{also}: {err.allowed}",
+        tuple(k for k in err.keys if k != key),
+    )
+    blamed.original = err
+    return blamed
 
 
 def sections() -> dict[str, type]:
