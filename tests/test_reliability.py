@@ -916,6 +916,8 @@ _CALIBRATE_OPTIONS = {
                 "carbody.material_damping",
                 "suspension.vertical_damping=1e4:1e5",
                 "carbody.mass=1:1e9",
+                "carbody.mass=100:1e9",
+                "carbody.length=10:30",
                 "bars.length=1:26",
                 "fastening.vertical_stiffness=0:1",
                 "bars.centre_position",
@@ -975,7 +977,10 @@ def test_every_calibrate_option_gives_finite_estimates_or_one_line(
     code, _ = _run_property(capsys, argv, folder, before)
     if code == 0:
         assert _finite_csv(folder / "out" / "estimates.csv") > 0, argv
-        _finite_csv(folder / "out" / "modes.csv")
+        if (folder / "out" / "modes.csv").exists():
+            _finite_csv(folder / "out" / "modes.csv")
+        else:  # LSCF found no modes in a narrow band: the report says so
+            assert "the identification failed" in (folder / "out" / "report.md").read_text(), argv
         assert load_vehicle(folder / "out" / "calibrated.toml") is not None
 
 
@@ -1225,6 +1230,12 @@ _CALIBRATE = ["calibrate", "--measured", os.path.abspath(_MEASURED), "--max-eval
         ([*_UNCERTAINTY[:-3], "--samples", str(2**40)], ["--samples", "more than the limit"]),
         # a key fitted twice was named "fit", after the progress bar had started
         ([*_CALIBRATE, "--fit", "carbody.mass", "--fit", "carbody.mass"], ["--fit", "carbody.mass", "once"]),
+        # a key without a start, and bounds past the key's range, failed once the fit had begun
+        ([*_CALIBRATE, "--fit", "bars.centre_position"], ["--fit", "give bounds"]),
+        ([*_CALIBRATE, "--fit", "carbody.mass=100:1e9"], ["--fit", "HIGH must lie in the parameter's range"]),
+        ([*_CALIBRATE, "--fit", "carbody.mass=1:2"], ["--fit", "LOW must lie in the parameter's range"]),
+        # the example's layout has a node on the bars: named as the file's node, not as an option
+        ([*_CALIBRATE, "--fit", "carbody.mass", "--bars", "none"], ["--layout", "node 11", "--bars none"]),
         # the preset and the parameter file were named without their dashes
         (["params", "--preset", "apostol"], ["--preset", "'apostol'"]),
         (["params", "--config", "/nonexistent/v.toml"], ["--config", "file not found"]),

@@ -138,11 +138,15 @@ def parse_fit(text: str, key: str = "fit") -> FitParameter:
         raise ParameterError(key, text, "must be KEY or KEY=LOW:HIGH with numbers LOW < HIGH") from None
     if not colon or not (math.isfinite(low) and math.isfinite(high) and low < high):
         raise ParameterError(key, text, "must be KEY or KEY=LOW:HIGH with finite numbers LOW < HIGH")
-    allowed = keys[name]["allowed"]
+    meta = keys[name]
+    allowed = meta["allowed"]
     if low <= 0 and "> 0" in allowed:
         raise ParameterError(key, text, f"LOW must lie in the parameter's range, {allowed}")
-    if low < 0:
+    if low < 0 or low < meta["low"] or (meta["low_open"] and low <= meta["low"]):
         raise ParameterError(key, text, f"LOW must lie in the parameter's range, {allowed}")
+    if meta["high"] is not None and high > meta["high"]:
+        # checked here, not when the optimiser first steps past the range
+        raise ParameterError(key, text, f"HIGH must lie in the parameter's range, {allowed}")
     return FitParameter(name, low, high)
 
 

@@ -11,7 +11,7 @@ import click
 from antibend.output.files import check_output_folder, staged_folder
 from antibend.parameters import ParameterError
 
-from .common import bars_option, cli, fidelity_options, parameter_options
+from .common import as_option, bars_option, cli, fidelity_options, parameter_options
 
 __all__ = ["calibrate"]
 
@@ -73,15 +73,25 @@ def calibrate(vehicle, bars, model, measured, layout, fits, method, f_min, f_max
         raise ParameterError("--max-evaluations", max_evaluations, "must be a whole number >= 1")
     params = [parse_fit(text, "--fit") for text in fits]
     keys = [p.key for p in params]
-    for k in keys:
-        if keys.count(k) > 1:
-            raise ParameterError("--fit", k, "each key may be fitted once")
+    for p in params:
+        if keys.count(p.key) > 1:
+            raise ParameterError("--fit", p.key, "each key may be fitted once")
+        section, name = p.key.split(".")
+        as_option("--fit", p.bounds, getattr(getattr(vehicle, section), name))  # bounds from the start
     layout_path = _layout_path(measured, layout)
     check_output_folder(out)
     data = read_measured(measured).band(f_min, f_max)
     lay = read_layout(layout_path)
     setup = TestSetup(data, lay, bars, model)
-    setup.response_points(setup.build(vehicle))  # every node's point exists in this model
+    try:
+        setup.response_points(setup.build(vehicle))  # every node's point exists in this model
+    except ParameterError as err:
+        if not err.key.startswith(str(layout_path)):
+            raise
+        # e.g. a node on the bars while --bars none: the layout and the model disagree
+        raise ParameterError(
+            f"--layout {err.key}", err.value, f"{err.allowed}, in the model of --bars {bars}"
+        ) from None
 
     start = time.perf_counter()
     with tqdm(desc=f"calibrate ({method})", unit=" evaluations", total=max_evaluations, leave=False) as bar:
