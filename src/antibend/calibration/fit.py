@@ -46,7 +46,10 @@ singular vectors of the column-scaled Jacobian whose singular value is below
 
 from __future__ import annotations
 
+import contextlib
 import math
+import os
+import sys
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -135,11 +138,15 @@ def parse_fit(text: str, key: str = "text") -> FitParameter:
         raise ParameterError(key, text, "must be KEY or KEY=LOW:HIGH with numbers LOW < HIGH") from None
     if not colon or not (math.isfinite(low) and math.isfinite(high) and low < high):
         raise ParameterError(key, text, "must be KEY or KEY=LOW:HIGH with finite numbers LOW < HIGH")
-    allowed = keys[name]["allowed"]
+    meta = keys[name]
+    allowed = meta["allowed"]
     if low <= 0 and "> 0" in allowed:
         raise ParameterError(key, text, f"LOW must lie in the parameter's range, {allowed}")
-    if low < 0:
+    if low < 0 or low < meta["low"] or (meta["low_open"] and low <= meta["low"]):
         raise ParameterError(key, text, f"LOW must lie in the parameter's range, {allowed}")
+    if meta["high"] is not None and high > meta["high"]:
+        # checked here, not when the optimiser first steps past the range
+        raise ParameterError(key, text, f"HIGH must lie in the parameter's range, {allowed}")
     return FitParameter(name, low, high)
 
 
@@ -183,6 +190,26 @@ def mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return num / den
 
 
+@contextlib.contextmanager
+def _quiet_fd(fd: int):
+    """Send what compiled code writes to ``fd`` to /dev/null (LAPACK's XERBLA prints on stdout itself)."""
+    try:
+        saved = os.dup(fd)
+    except OSError:  # no such descriptor: nothing to quiet
+        yield
+        return
+    for stream in (sys.stdout, sys.stderr):  # what Python buffered goes out first
+        with contextlib.suppress(Exception):
+            stream.flush()
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), fd)
+        yield
+    finally:
+        os.dup2(saved, fd)
+        os.close(saved)
+
+
 def identify_modes(setup: TestSetup, approximate_hz, order: int = 20) -> IdentifiedModes:
     """Identify the modes near ``approximate_hz`` [Hz] from the measured FRFs with sdypy-EMA (LSCF, LSFD).
 
@@ -214,7 +241,9 @@ def identify_modes(setup: TestSetup, approximate_hz, order: int = 20) -> Identif
     import io
     import warnings
 
-    with warnings.catch_warnings(), contextlib.redirect_stderr(io.StringIO()):
+    # sdypy-EMA's least squares may meet NaN at low orders: LAPACK then prints on the process's
+    # stdout (not Python's); the failure itself is raised and reported by the caller.
+    with warnings.catch_warnings(), contextlib.redirect_stderr(io.StringIO()), _quiet_fd(1), _quiet_fd(2):
         # sdypy-EMA's LSCF takes logs and ratios of poles that may be zero at low orders
         warnings.simplefilter("ignore", RuntimeWarning)
         # LSCF needs the grid from 0 Hz: pad it here, on the exact grid (sdypy-EMA's own padding,

@@ -81,6 +81,12 @@ def calibrate(vehicle, bars, model, measured, layout, fits, method, f_min, f_max
     if max_evaluations < 1:
         raise ParameterError("--max-evaluations", max_evaluations, "must be a whole number >= 1")
     params = [parse_fit(text, "--fit") for text in fits]
+    keys = [p.key for p in params]
+    for p in params:
+        if keys.count(p.key) > 1:
+            raise ParameterError("--fit", p.key, "each key may be fitted once")
+        section, name = p.key.split(".")
+        as_option("--fit", p.bounds, getattr(getattr(vehicle, section), name))  # bounds from the start
     layout_path = _layout_path(measured, layout)
     check_output_folder(out, "--out")
     if method == "modal":
@@ -89,8 +95,15 @@ def calibrate(vehicle, bars, model, measured, layout, fits, method, f_min, f_max
     data = as_option({"f_min/f_max": "--f-min/--f-max"}, data.band, f_min, f_max)
     lay = as_option({"path": "--layout"}, read_layout, layout_path)
     setup = as_option({"layout": "--layout"}, TestSetup, data, lay, bars, model)
-    # every node's point exists in this model
-    as_option({"layout": "--layout"}, setup.response_points, setup.build(vehicle))
+    try:
+        setup.response_points(setup.build(vehicle))  # every node's point exists in this model
+    except ParameterError as err:
+        if not err.key.startswith(str(layout_path)):
+            raise
+        # e.g. a node on the bars while --bars none: the layout and the model disagree
+        raise ParameterError(
+            f"--layout {err.key}", err.value, f"{err.allowed}, in the model of --bars {bars}"
+        ) from None
 
     start = time.perf_counter()
     with tqdm(desc=f"calibrate ({method})", unit=" evaluations", total=max_evaluations, leave=False) as bar:

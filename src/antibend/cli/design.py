@@ -6,9 +6,9 @@ import sys
 
 import click
 
-from antibend.parameters import ParameterError, require
+from antibend.parameters import ParameterError, check_memory, require
 
-from .common import as_option, bars_option, cli, fidelity_options, parameter_options
+from .common import Whole, as_option, bars_option, cli, fidelity_options, parameter_options
 
 __all__ = ["design"]
 
@@ -52,7 +52,7 @@ __all__ = ["design"]
 )
 @click.option("--population", type=int, default=40, show_default=True, help="Designs per generation (>= 4).")
 @click.option("--generations", type=int, default=30, show_default=True, help="Generations (>= 1).")
-@click.option("--seed", type=int, default=1, show_default=True, help="Seed of the optimiser.")
+@click.option("--seed", type=Whole(0, 2**63 - 1), default=1, show_default=True, help="Seed of the optimiser (>= 0).")
 @click.option(
     "--scheduler", default=None, metavar="ADDRESS", help="Evaluate the batches on this dask.distributed scheduler."
 )
@@ -120,6 +120,11 @@ def design(
         raise ParameterError("--bars", bars, "designing bars needs --bars spring or --bars beam")
     variables = [parse_vary(v, "--vary") for v in varies]
     speeds_kmh = parse_speeds(speeds, "--speeds")
+    as_option(OPTIONS, _check_settings, population, generations)
+    # At least a design's variables and objectives are kept for every design evaluated.
+    row = 8 * (len(variables) + max(2, len(objectives)) + 2)
+    check_memory("--population", population, population * row, "one generation's designs")
+    check_memory("--generations", generations, population * generations * row, "the history of the designs")
     if scheduler is not None:
         require("distributed", "--scheduler", "sweep")
     require("pymoo", "antibend design", "design")
@@ -140,7 +145,6 @@ def design(
         model=model,
     )
     settings = dict(population=population, generations=generations, seed=seed, scheduler=scheduler, quiet=quiet)
-    as_option(OPTIONS, _check_settings, population, generations)
     robust_problem = None
     if robust:
         robust_problem = _robust_problem(problem, distributions, robust_samples, robust_percentile, seed)
