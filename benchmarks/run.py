@@ -508,7 +508,7 @@ def bench_uncertainty(quick, comfort):
     dists = [parse_distribution(t) for t in UNCERTAIN]
     if not comfort:
         print("\n(u1) 10^5 samples of the bending frequency and peak, article's model (Saltelli design)")
-        n_base = 2**10 if quick else 2**14
+        n_base = 2**10 if quick else 2**15  # N (d + 2) = 196 608 evaluations for d = 4: at least 10^5
         vm = VehicleModel(vehicle, ("bending", "peak"), dists)
         t, mem, res = measure(lambda: propagate(vm, dists, n_base, seed=0), repeat=2)
         t_sobol, _, _ = measure(res.sobol)
