@@ -658,15 +658,21 @@ class _Solver:
             full = np.zeros((*coords.shape[:-1], len(self.names)))
             full[..., cols] = coords
             res["coordinates"] = full
-            for name, arr in res.items():
-                if name not in out:
-                    fill = np.nan if np.issubdtype(arr.dtype, np.inexact) else 0
-                    out[name] = np.full((n, *arr.shape[1:]), fill, dtype=arr.dtype)
-                if name == "coordinates" and out[name].shape[-1] < arr.shape[-1]:
-                    grow = arr.shape[-1] - out[name].shape[-1]
-                    out[name] = np.concatenate([out[name], np.zeros((*out[name].shape[:-1], grow))], axis=-1)
-                out[name][rows] = arr
+            _put(out, res, rows, n)
         return out
+
+
+def _put(store: dict, res: dict, rows, n: int) -> None:
+    """``store[name][rows] = res[name]`` for every array, each made (n, ...) at first sight; the
+    shape coordinates widened when a later batch brings characters not seen before."""
+    for name, arr in res.items():
+        if name not in store:
+            fill = np.nan if np.issubdtype(arr.dtype, np.inexact) else 0
+            store[name] = np.full((n, *arr.shape[1:]), fill, dtype=arr.dtype)
+        if name == "coordinates" and store[name].shape[-1] < arr.shape[-1]:
+            grow = arr.shape[-1] - store[name].shape[-1]
+            store[name] = np.concatenate([store[name], np.zeros((*store[name].shape[:-1], grow))], axis=-1)
+        store[name][rows] = arr
 
 
 def track_designs(
@@ -786,14 +792,7 @@ def track_designs(
         rows = todo[ok]
         mode[rows], min_mac[rows], depth[rows] = j[ok], worst[ok], d
         resolved[rows] = worst[ok] >= MAC_MIN
-        for name, arr in res.items():
-            if name not in final:
-                fill = np.nan if np.issubdtype(arr.dtype, np.inexact) else 0
-                final[name] = np.full((n, *arr.shape[1:]), fill, dtype=arr.dtype)
-            if name == "coordinates" and final[name].shape[-1] < arr.shape[-1]:
-                grow = arr.shape[-1] - final[name].shape[-1]
-                final[name] = np.concatenate([final[name], np.zeros((*final[name].shape[:-1], grow))], axis=-1)
-            final[name][rows] = arr[ok]
+        _put(final, {name: arr[ok] for name, arr in res.items()}, rows, n)
         todo = todo[~ok]
         if len(todo) == 0:
             break
