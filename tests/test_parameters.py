@@ -227,3 +227,14 @@ def test_update_vehicle_still_names_the_key_it_changed_on_a_changed_base():
     # judged against the update (one "leaves"), not also against the default vehicle
     assert str(err.value).count("leaves") == 1 and "changed with" not in str(err.value)
     assert str(err.value).startswith("suspension.position_2 = 22.5: leaves suspension.position_1 = 22.7 wrong")
+
+
+@pytest.mark.parametrize("factor", [1e308, 1.7e308, 0.5, 2.0])
+def test_effective_axial_stiffness_is_the_series_formula_without_overflow(factor):
+    # k_e = k K / (K + 2) (bar and two fastenings in series); near the largest float k K
+    # overflowed to inf and the assembled stiffness to NaN.
+    v = update_vehicle(reference_vehicle(), {"fastening.longitudinal_factor": factor})
+    k = v.bars.axial_stiffness
+    expected = k * (factor / (factor + 2)) if factor < 1e300 else k
+    assert math.isfinite(v.effective_axial_stiffness)
+    assert v.effective_axial_stiffness == pytest.approx(expected, rel=1e-15)

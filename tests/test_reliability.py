@@ -642,7 +642,7 @@ def test_every_comfort_option_gives_finite_indices_or_one_line(capsys, tmp_path_
     code, _ = _outcome(capsys, argv)
     if code == 0:
         with open(out / "comfort.csv", newline="") as fh:
-            rows = list(csv.DictReader(fh))
+            rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
         for row in rows:
             for column in ("weighted_rms", "sperling_wz"):
                 assert math.isfinite(float(row[column])), (argv, row)
@@ -692,7 +692,7 @@ def test_every_sweep_option_gives_finite_frequencies_or_one_line(capsys, tmp_pat
     code, _ = _outcome(capsys, argv)
     if code == 0 and suffix == ".csv":
         with open(out, newline="") as fh:
-            rows = list(csv.DictReader(fh))
+            rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
         assert rows and all(math.isfinite(float(r["natural_frequency_hz"])) for r in rows), argv
     elif code != 0:
         assert not out.exists()

@@ -77,8 +77,10 @@ def sobol_figure(sobol):
         ax.bar(x - 0.2, f.S1, 0.4, yerr=f.S1_conf, label="S1 (first order)", color="C0", capsize=3)
         ax.bar(x + 0.2, f.ST, 0.4, yerr=f.ST_conf, label="ST (total)", color="C1", capsize=3)
         ax.set_xticks(x, list(f.key), fontsize=8)
-        ax.set_ylim(min(0.0, float(np.nanmin(f.S1 - f.S1_conf))) - 0.02, 1.05)
-        ax.set_title(name, fontsize=10)
+        low = (f.S1 - f.S1_conf).to_numpy(float)
+        low = low[np.isfinite(low)]  # an output that does not vary has no indices (NaN)
+        ax.set_ylim(min(0.0, float(low.min()) if low.size else 0.0) - 0.02, 1.05)
+        ax.set_title(name if low.size else f"{name}: no indices (the output does not vary)", fontsize=10)
         ax.grid(True, axis="y", alpha=0.3)
         ax.legend(fontsize=8)
     return mfig

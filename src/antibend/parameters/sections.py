@@ -810,7 +810,8 @@ class Vehicle:
         """``k_e = k K / (K + 2)``: bar and its two fastenings in series [N/m]."""
         k = self.bars.axial_stiffness
         factor = self.fastening.longitudinal_factor
-        return k if math.isinf(factor) else k * factor / (factor + 2)
+        # k / (1 + 2/K), not k K / (K + 2): k K overflows for K near the largest float
+        return k if math.isinf(factor) else k / (1.0 + 2.0 / factor)
 
 
 def _key_value(vehicle: Vehicle, key: str) -> Any:
