@@ -318,11 +318,9 @@ def survival_block(folder: Path) -> str:
 
 def comfort_block(folder: Path) -> str:
     """The README's comfort table from a ``comfort.csv``: a_w / N_MVZ at 80, 160, 200 km/h."""
-    with open(folder / "comfort.csv") as fh:
-        rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
-    get = {(float(r["speed_kmh"]), r["bars"], r["position"]): r for r in rows}
+    get = _comfort_rows(folder)
     speeds = COMFORT_SPEEDS
-    bars = [b for b in dict.fromkeys(r["bars"] for r in rows)]
+    bars = list(dict.fromkeys(k[1] for k in get))
     none, fitted = bars[0], bars[-1]
     head = ["position"] + [f"{s:g} km/h, {'no bars' if b == none else 'bars'}" for s in speeds for b in (none, fitted)]
     out = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
