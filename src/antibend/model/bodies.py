@@ -73,8 +73,31 @@ class ShapeComponent:
     kinetic_energy: float
 
 
-def _shape_name(n: int) -> str:
-    return "bending" if n == 1 else f"bending {n}"
+def _shape_names(n_bending: int) -> tuple[str, ...]:
+    """``bounce``, ``pitch``, then ``bending``, ``bending 2`` … for ``n_bending`` bending shapes."""
+    return ("bounce", "pitch", *("bending" if n == 1 else f"bending {n}" for n in range(1, n_bending + 1)))
+
+
+def _components(body: str, names, energy) -> list[ShapeComponent]:
+    """One :class:`ShapeComponent` per shape name and its kinetic energy.
+
+    The shapes are in the order bounce, pitch, bending 1, bending 2 …: bounce and the odd
+    bending modes are symmetric, pitch and the even bending modes are not.
+    """
+    return [
+        ShapeComponent(body, name, bool(i % 2 == 0 if i < 2 else (i - 2) % 2 == 0), float(e))
+        for i, (name, e) in enumerate(zip(names, energy))
+    ]
+
+
+def _diagonal_energy(body: Body, phi) -> np.ndarray:
+    """Kinetic energy ``M_ii |phi_i|²`` of each coordinate of a body with a diagonal mass matrix."""
+    return np.diag(body.mass_matrix()) * np.abs(phi) ** 2
+
+
+def _diagonal_projector(body: Body) -> np.ndarray:
+    """``diag(sqrt(diag(M)))``: the shape projector of a body with a diagonal mass matrix."""
+    return np.diag(np.sqrt(np.diag(body.mass_matrix())))
 
 
 class Body:
@@ -342,7 +365,7 @@ class RigidBody(Body):
         numpy.ndarray
             ``diag(sqrt(diag(M)))`` (n_dof, n_dof) [sqrt(kg), sqrt(kg) m]: bounce and pitch.
         """
-        return np.diag(np.sqrt(np.diag(self.mass_matrix())))
+        return _diagonal_projector(self)
 
     def shape_components(self, phi):
         """Split the body's part ``phi`` of a mode into bounce and pitch, by kinetic energy.
@@ -358,10 +381,7 @@ class RigidBody(Body):
             ``bounce`` (symmetric) and ``pitch`` (not; absent in bounce only), with
             ``kinetic_energy`` ``M_ii |phi_i|²`` (not normalised to a fraction).
         """
-        m = np.diag(self.mass_matrix())
-        energy = m * np.abs(phi) ** 2
-        shapes = (("bounce", True), ("pitch", False))[: self.n_dof]
-        return [ShapeComponent(self.name, shape, sym, float(e)) for (shape, sym), e in zip(shapes, energy)]
+        return _components(self.name, ("bounce", "pitch")[: self.n_dof], _diagonal_energy(self, phi))
 
 
 @dataclass(frozen=True, eq=False)
@@ -408,7 +428,7 @@ class ModalBeam(Body):
 
     @property
     def coordinate_names(self):
-        return ("bounce", "pitch", *(_shape_name(n) for n in range(1, self.n_modes + 1)))
+        return _shape_names(self.n_modes)
 
     @property
     def n_dof(self) -> int:
@@ -534,7 +554,7 @@ class ModalBeam(Body):
             ``diag(sqrt(diag(M)))`` (n_dof, n_dof) [sqrt(kg), sqrt(kg) m, sqrt(kg)]: one row per
             coordinate (bounce, pitch, bending 1, …).
         """
-        return np.diag(np.sqrt(np.diag(self.mass_matrix())))
+        return _diagonal_projector(self)
 
     def shape_components(self, phi):
         """Split the body's part ``phi`` of a mode into its coordinates' shapes, by kinetic energy.
@@ -551,11 +571,7 @@ class ModalBeam(Body):
             the odd bending modes are symmetric; ``kinetic_energy`` is ``M_ii |phi_i|²`` (not
             normalised to a fraction).
         """
-        energy = np.diag(self.mass_matrix()) * np.abs(phi) ** 2
-        return [
-            ShapeComponent(self.name, name, bool(i % 2 == 0 if i < 2 else (i - 2) % 2 == 0), float(e))
-            for i, (name, e) in enumerate(zip(self.coordinate_names, energy))
-        ]
+        return _components(self.name, self.coordinate_names, _diagonal_energy(self, phi))
 
 
 def _rigid_rows(x, length: float, derivative: int) -> list:
@@ -738,9 +754,13 @@ class FiniteElementBeam(Body):
         """
         return self._assemble("geometric")
 
+    def _element(self, x: np.ndarray, side: str = "right") -> np.ndarray:
+        """Index of the element holding each ``x`` (at a node: the element to its ``side``)."""
+        return np.clip(np.searchsorted(self.nodes, x, side=side) - 1, 0, self.n_elements - 1)
+
     def _rows(self, x, derivative, side="right"):
         x = np.atleast_1d(np.asarray(x, float))
-        e = np.clip(np.searchsorted(self.nodes, x, side=side) - 1, 0, self.n_elements - 1)
+        e = self._element(x, side)
         h = np.diff(self.nodes)[e]
         local = _hermite(x - self.nodes[e], h, derivative)
         rows = np.zeros((len(x), self.n_dof))
@@ -801,7 +821,7 @@ class FiniteElementBeam(Body):
         """
         x = np.atleast_1d(np.asarray(x, float))
         nodal = self._nodal_curvature
-        e = np.clip(np.searchsorted(self.nodes, x, side="right") - 1, 0, self.n_elements - 1)
+        e = self._element(x)
         s = ((x - self.nodes[e]) / np.diff(self.nodes)[e])[:, None]
         return (1 - s) * nodal[e] + s * nodal[e + 1]
 
@@ -836,7 +856,7 @@ class FiniteElementBeam(Body):
         flexible = vecs[:, 2:]
         basis = np.column_stack([w, flexible])
         norms = np.sqrt(np.einsum("ij,ik,kj->j", basis, m, basis))
-        names = ("bounce", "pitch", *(_shape_name(n) for n in range(1, flexible.shape[1] + 1)))
+        names = _shape_names(flexible.shape[1])
         return basis / norms, names
 
     def shape_projector(self) -> np.ndarray:
@@ -867,11 +887,7 @@ class FiniteElementBeam(Body):
         """
         basis, names = self._shape_basis
         coeff = basis.T @ (self._mass @ phi)
-        energy = np.abs(coeff) ** 2
-        return [
-            ShapeComponent(self.name, name, bool(i % 2 == 0 if i < 2 else (i - 2) % 2 == 0), float(en))
-            for i, (name, en) in enumerate(zip(names, energy))
-        ]
+        return _components(self.name, names, np.abs(coeff) ** 2)
 
 
 @dataclass(frozen=True, eq=False)
