@@ -60,9 +60,10 @@ class Connector:
         Returns
         -------
         tuple of Point
-            Its one or two points (every connector here: ``a``, then ``b`` unless None).
+            Its one or two points (every connector here): ``(a, b)``, or ``(a,)`` when ``b`` is
+            None (to the ground, or a block carried at one point).
         """
-        raise NotImplementedError
+        return (self.a,) if self.b is None else (self.a, self.b)
 
     def parts(self, row) -> list[tuple[str, float, np.ndarray]]:
         """What the connector adds to the matrices: ``(kind, coefficient, r)``, each ``coefficient r rᵀ``.
@@ -128,16 +129,6 @@ class KelvinVoigt(Connector):
         """
         return _difference(row, self.a, self.b, "displacement")
 
-    def points(self):
-        """The points the spring and damper attach to.
-
-        Returns
-        -------
-        tuple of Point
-            ``(a, b)``, or ``(a,)`` to the ground.
-        """
-        return (self.a,) if self.b is None else (self.a, self.b)
-
 
 def Spring(a: Point, b: Point | None, stiffness: float, name: str = "") -> KelvinVoigt:
     """Vertical spring of ``stiffness`` [N/m] between ``a`` and ``b``.
@@ -198,16 +189,6 @@ class RotationalSpring(Connector):
         """
         return _difference(row, self.a, self.b, "rotation")
 
-    def points(self):
-        """The points the spring attaches to.
-
-        Returns
-        -------
-        tuple of Point
-            ``(a, b)``, or ``(a,)`` to the ground.
-        """
-        return (self.a,) if self.b is None else (self.a, self.b)
-
 
 @dataclass(frozen=True, eq=False)
 class LeverArmBar(Connector):
@@ -248,16 +229,6 @@ class LeverArmBar(Connector):
             ``h (r_a - r_b)`` of the sections' rotation rows: ``r · q`` is the bar's elongation [m].
         """
         return self.lever_arm * _difference(row, self.a, self.b, "rotation")
-
-    def points(self):
-        """The two sections the bar is fixed to.
-
-        Returns
-        -------
-        tuple of Point
-            ``(a, b)``.
-        """
-        return (self.a, self.b)
 
 
 @dataclass(frozen=True, eq=False)
@@ -307,16 +278,6 @@ class RigidMass(Connector):
         """
         r = row(self.a, "displacement")
         return r if self.b is None else 0.5 * (r + row(self.b, "displacement"))
-
-    def points(self):
-        """The points that carry the block.
-
-        Returns
-        -------
-        tuple of Point
-            ``(a, b)``, or ``(a,)`` for a block carried at one point.
-        """
-        return (self.a,) if self.b is None else (self.a, self.b)
 
     def parts(self, row):
         out = [("mass", self.mass, self.relative_row(row))]

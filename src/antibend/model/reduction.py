@@ -82,8 +82,9 @@ def craig_bampton(
     interior = np.setdiff1d(np.arange(n), boundary)
     t = np.zeros((n, len(boundary)))
     t[boundary, np.arange(len(boundary))] = 1.0
+    names = [f"boundary {body.coordinate_names[i]}" for i in boundary]
     if interior.size == 0:
-        return t, [f"boundary {body.coordinate_names[i]}" for i in boundary]
+        return t, names
     kii = k[np.ix_(interior, interior)]
     t[interior] = -scipy.linalg.solve(kii, k[np.ix_(interior, boundary)], assume_a="pos")
     w2, phi = scipy.linalg.eigh(kii, m[np.ix_(interior, interior)])
@@ -92,10 +93,7 @@ def craig_bampton(
     n_modes = min(n_modes, interior.size)
     fixed = np.zeros((n, n_modes))
     fixed[interior] = canonical_modes(w2, phi)[:, :n_modes]
-    names = [f"boundary {body.coordinate_names[i]}" for i in boundary] + [
-        f"fixed-interface {j + 1}" for j in range(n_modes)
-    ]
-    return np.column_stack([t, fixed]), names
+    return np.column_stack([t, fixed]), names + [f"fixed-interface {j + 1}" for j in range(n_modes)]
 
 
 #: Fixed-interface eigenvalues closer than this (relative) are one degenerate cluster.
