@@ -88,6 +88,10 @@ def yield_stress(steel: str, diameter_m) -> np.ndarray:
     return np.asarray(STEELS[steel], float)[idx] * 1e6
 
 
+#: The criteria that may be left unset (None).
+_OPTIONAL = ("yield_stress_pa", "displacement_ratio_limit")
+
+
 @dataclass(frozen=True)
 class StrengthCriteria:
     """The bars' strength criteria (see the module docstring for each default and its source).
@@ -149,7 +153,7 @@ class StrengthCriteria:
         }
         for key, kw in checks.items():
             value = getattr(self, key)
-            if value is None and key in ("yield_stress_pa", "displacement_ratio_limit"):
+            if value is None and key in _OPTIONAL:
                 continue
             object.__setattr__(self, key, check_number(key, value, **kw))
         if self.detail_category_mpa not in DETAIL_CATEGORIES_MPA:
@@ -247,7 +251,7 @@ def parse_criterion(text: str, option: str = "--criterion") -> tuple[str, object
     key, value = check_assignment(option, text, names, "must be KEY=VALUE, e.g. detail_category_mpa=71")
     if key == "steel":
         return key, value
-    if value.lower() in ("unset", "none") and key in ("yield_stress_pa", "displacement_ratio_limit"):
+    if value.lower() in ("unset", "none") and key in _OPTIONAL:
         return key, None
     try:
         number = float(value)

@@ -79,9 +79,13 @@ def check_choice(key: str, value, choices):
     """
     if value in choices:
         return value
-    close = closest(value, choices, 0.4)
-    hint = f"; did you mean {close}?" if close else ""
-    raise ParameterError(key, value, f"must be one of {', '.join(map(str, choices))}{hint}")
+    raise _not_one_of(key, value, choices, closest(value, choices, 0.4), str)
+
+
+def _not_one_of(key: str, value, allowed, close: str | None, show) -> ParameterError:
+    """The error for ``value`` not among ``allowed``, each written by ``show`` (and ``close`` suggested)."""
+    hint = f"; did you mean {show(close)}?" if close else ""
+    return ParameterError(key, value, f"must be one of {', '.join(map(show, allowed))}{hint}")
 
 
 def check_positive(key: str, value, unit: str = "") -> float:
@@ -416,9 +420,7 @@ def check_name(key: str, value, names) -> str:
     names = list(names)
     if isinstance(value, str) and value in names:
         return value
-    close = closest(value, names, 0.4) if isinstance(value, str) else None
-    hint = f"; did you mean {close!r}?" if close else ""
-    raise ParameterError(key, value, f"must be one of {', '.join(map(repr, names))}{hint}")
+    raise _not_one_of(key, value, names, closest(value, names, 0.4) if isinstance(value, str) else None, repr)
 
 
 def unknown_key(key: str, candidates, option: str | None = None) -> ParameterError:
