@@ -20,6 +20,7 @@ from antibend.analysis.sweep import Stages, parse_grid, plan_sweep, run_sweep
 from antibend.model.arrangements import build_system
 from antibend.parameters import ParameterError
 from antibend.parameters.config import update_vehicle
+from tolerances import damping_ratio_rounding
 
 EPS = np.finfo(float).eps
 
@@ -180,12 +181,6 @@ FIELDS_UNDAMPED = ("natural_frequency_hz", "carbody_bending_share")
 FIELDS_DAMPED = ("damped_frequency_hz", "damping_ratio", "peak_frequency_hz", "peak_magnitude")
 
 
-#: Rounding of a pole, relative to the largest pole of its design: both methods are backward
-#: stable, so each pole is off by about eps times the state matrix's norm, ~ eps × ω_max
-#: (a margin of 64 on numpy's eps).
-POLE_ROUNDING = 64 * np.finfo(float).eps
-
-
 def assert_same_sweep(a, b):
     """The undamped outputs (the same code) bit for bit; the damped ones to 1e-10 relative.
 
@@ -199,8 +194,7 @@ def assert_same_sweep(a, b):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
     np.testing.assert_array_equal(a.label_of(...), b.label_of(...))
     np.testing.assert_array_equal(a.mixed, b.mixed)
-    f = a.natural_frequency_hz
-    rounding = POLE_ROUNDING * np.nanmax(f, axis=-1, keepdims=True) / f
+    rounding = damping_ratio_rounding(a.natural_frequency_hz)
     for name in FIELDS_DAMPED:
         x, y = getattr(a, name), getattr(b, name)
         np.testing.assert_array_equal(np.isnan(x), np.isnan(y))

@@ -1,6 +1,7 @@
 """Batched design sweeps: modes and the carbody bending peak of every design of a grid.
 
 * :mod:`~antibend.analysis.sweep.grid` — the grid axes;
+* :mod:`~antibend.analysis.sweep.factors` — the parts of a design's matrices and each key's factors of them;
 * :mod:`~antibend.analysis.sweep.plan` — parts, factors and blocks, planned once (the method);
 * :mod:`~antibend.analysis.sweep.solve` — one chunk of designs: assembly, eigensolves, peaks;
 * :mod:`~antibend.analysis.sweep.run` — chunks on threads or a cluster, the labelled result;

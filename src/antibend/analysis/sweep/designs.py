@@ -7,15 +7,12 @@ method applies (:meth:`antibend.model.system.System.terms`: a design's matrices
 are sums of parts):
 
 * a *scaling* key multiplies each part by a factor that depends on its value
-  only.  :func:`fit_factor_model` records that dependence once per key, by
-  building the model at a few values across the key's bounds and fitting each
-  part's factor with the lowest-degree rational function
-  :math:`P(x)/Q(x)` (:math:`x = v/v_\mathrm{ref}`, numerator degree ≤ 4,
-  denominator ≤ 2) that reproduces the builder to 1e-10 at the fitted values
-  *and* at further check values (``k_z`` is linear, a bar's ``A``, ``I`` are
-  powers of the diameter, ``k_e = (EA/l) K/(K + 2)`` is rational in ``K``).
-  The factors of every design are then a vectorised evaluation of those
-  rationals, multiplied across keys — no model is built per design;
+  only.  :func:`~antibend.analysis.sweep.factors.fit_factor_model` records that
+  dependence once per key, as a rational function of its value fitted to a few
+  builds across the key's bounds and checked at others, each value to a relative
+  1e-10 of itself (:mod:`~antibend.analysis.sweep.factors`).  The factors of every
+  design are then a vectorised evaluation of those rationals, multiplied across
+  keys — no model is built per design;
 * a *shape* key (a length, a position: new rows in the matrices) is built once
   per distinct combination of the designs' shape values.  An optimiser can
   work on a lattice of those keys so that designs share builds.
@@ -35,7 +32,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from antibend.analysis.identity import QUANTITIES, Identities
-from antibend.analysis.sweep.plan import KINDS, part_matrices, part_ratios, plan_scattered, system_builder
+from antibend.analysis.sweep.factors import FIT_RTOL, FactorModel, fit_factor_model, part_matrices  # noqa: F401 (re-exported)
+from antibend.analysis.sweep.plan import KINDS, plan_scattered, system_builder
 from antibend.analysis.sweep.run import run_sweep
 from antibend.analysis.sweep.store import ArrayStore
 from antibend.model.arrangements import ModelChoice
@@ -49,112 +47,6 @@ __all__ = [
     "evaluate_designs",
     "fit_factor_model",
 ]
-
-#: Candidate (numerator, denominator) degrees of a part's factor, simplest first.
-_DEGREES = ((0, 0), (1, 0), (2, 0), (1, 1), (3, 0), (4, 0), (2, 1), (2, 2), (4, 1), (4, 2))
-#: Relative tolerance of the factor fits and of the product-rule check.
-FIT_RTOL = 1e-10
-
-
-@dataclass(frozen=True)
-class FactorModel:
-    """Per-part factor of one scaling key as a rational function of its value.
-
-    Attributes
-    ----------
-    key : str
-        Parameter key.
-    reference : float
-        ``v_ref`` of ``x = v / v_ref`` [unit of the key].
-    numerator, denominator : numpy.ndarray
-        Polynomial coefficients in ascending powers of ``x``, (n_parts, 5) and (n_parts, 3);
-        ``denominator[:, 0] == 1``.
-    bounds : tuple of float
-        The interval over which the fit was checked [unit of the key].
-    """
-
-    key: str
-    reference: float
-    numerator: np.ndarray
-    denominator: np.ndarray
-    bounds: tuple[float, float]
-
-    def __call__(self, values) -> np.ndarray:
-        """Factors (n_values, n_parts) at ``values``."""
-        x = np.asarray(values, dtype=float) / self.reference
-        p = np.power.outer(x, np.arange(self.numerator.shape[1])) @ self.numerator.T
-        q = np.power.outer(x, np.arange(self.denominator.shape[1])) @ self.denominator.T
-        return p / q
-
-
-def _fit_part(x: np.ndarray, rho: np.ndarray, x_check: np.ndarray, rho_check: np.ndarray):
-    """Lowest-degree rational ``P/Q`` through ``(x, rho)`` that also meets the check points."""
-    scale = max(np.abs(rho).max(), np.abs(rho_check).max())
-    if scale == 0:
-        return np.zeros(5), np.array([1.0, 0, 0])
-    for p, q in _DEGREES:
-        if p + q + 1 > len(x):
-            break
-        a = np.column_stack([x**k for k in range(p + 1)] + [-rho * x**k for k in range(1, q + 1)])
-        coef, *_ = np.linalg.lstsq(a, rho, rcond=None)
-        num = np.zeros(5)
-        num[: p + 1] = coef[: p + 1]
-        den = np.zeros(3)
-        den[0] = 1.0
-        den[1 : q + 1] = coef[p + 1 :]
-
-        def value(xx, num=num, den=den):
-            return np.polyval(num[::-1], xx) / np.polyval(den[::-1], xx)
-
-        if np.all(np.abs(value(x) - rho) <= FIT_RTOL * scale) and np.all(
-            np.abs(value(x_check) - rho_check) <= FIT_RTOL * scale
-        ):
-            return num, den
-    return None
-
-
-def fit_factor_model(build, key: str, bounds: tuple[float, float], n_samples: int = 9, n_checks: int = 3):
-    """The :class:`FactorModel` of ``key`` over ``bounds``, or None if the key changes the parts' shape.
-
-    Parameters
-    ----------
-    build : callable
-        ``build(values: dict) -> System`` (the base design updated with ``values``).
-    key : str
-        Parameter key.
-    bounds : (float, float)
-        Values the factors will be evaluated at lie in ``[low, high]`` [unit of the key].
-    n_samples, n_checks : int
-        Chebyshev nodes fitted, and further random values checked.
-
-    Returns
-    -------
-    FactorModel or None
-        The fit of every part's factor; None if a value of the key changes the parts'
-        shape or a part's factor has no rational fit of the allowed degrees.
-    """
-    lo, hi = map(float, bounds)
-    sig0, base = part_matrices(build({}))
-    ref = 0.5 * (abs(lo) + abs(hi)) or 1.0
-    k = np.arange(n_samples)
-    nodes = 0.5 * (lo + hi) + 0.5 * (hi - lo) * np.cos(np.pi * (2 * k + 1) / (2 * n_samples))
-    checks = np.random.default_rng(2024).uniform(lo, hi, n_checks)
-    rhos = []
-    for v in np.concatenate([nodes, checks]):
-        sig, parts = part_matrices(build({key: float(v)}))
-        rho = part_ratios(base, parts) if sig == sig0 else None
-        if rho is None:
-            return None
-        rhos.append(rho)
-    rhos = np.array(rhos)
-    x, xc = nodes / ref, checks / ref
-    num, den = np.zeros((len(base), 5)), np.zeros((len(base), 3))
-    for j in range(len(base)):
-        fit = _fit_part(x, rhos[:n_samples, j], xc, rhos[n_samples:, j])
-        if fit is None:
-            return None
-        num[j], den[j] = fit
-    return FactorModel(key, ref, num, den, (lo, hi))
 
 
 @dataclass(frozen=True)

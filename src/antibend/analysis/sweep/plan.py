@@ -7,7 +7,9 @@ matrix is the same up to a factor) or changes their shape (a length, a
 position: new rows).  :func:`plan_sweep` finds out which, for every grid axis,
 by building the one-parameter variations with the ordinary model builder:
 
-* *scaling* axes give, per value, one factor per part; the factors of several
+* *scaling* axes give, per value, one factor per part (an axis of more than 24 values
+  is built at 15 of them and its factors fitted, :func:`~antibend.analysis.sweep.factors.axis_factors`,
+  every value built where no fit meets each of them to 1e-12); the factors of several
   axes multiply (every part's coefficient is a product of per-parameter terms:
   ``2 k_theta = 2 k_z (b/d)^2 d^2 / 12``, ``k_e = (E A / l) K/(K + 2)``, …);
 * *shape* axes (few values) are built once per combination of their values.
@@ -42,6 +44,7 @@ import numpy as np
 
 from antibend.analysis.character import characters
 from antibend.analysis.identity import BARS_BODY
+from antibend.analysis.sweep.factors import RATIO_RTOL, axis_factors, part_matrices, part_ratios  # noqa: F401 (re-exported)
 from antibend.analysis.sweep.grid import GridAxis
 from antibend.model.arrangements import ModelChoice
 from antibend.parameters import ParameterError, Vehicle, check_integer, check_memory
@@ -63,8 +66,6 @@ __all__ = [
 DEFAULT_CHUNK = 20_000
 #: State-matrix entries per chunk at most (caps the chunk of large models: FE).
 _STATE_ENTRIES = 2_000_000
-#: Relative tolerance of the proportionality and product-rule checks.
-_RTOL = 1e-11
 #: Most combinations of shape-changing values built one by one.
 MAX_SHAPE_COMBINATIONS = 100_000
 
@@ -72,53 +73,6 @@ MAX_SHAPE_COMBINATIONS = 100_000
 # Parts --------------------------------------------------------------------------------
 #: The kinds of part matrices, in the order of their codes.
 KINDS = ("mass", "damping", "stiffness")
-
-
-def part_matrices(system) -> tuple[tuple, np.ndarray]:
-    """Signature ``(kinds, sources, n_dof, n_inputs)`` and stacked part matrices of ``system``.
-
-    Parameters
-    ----------
-    system : System
-        The system whose ``terms()`` are stacked.
-
-    Returns
-    -------
-    signature : tuple
-        ``(kinds, sources, n_dof, n_inputs)``: each part's kind (``"mass"``,
-        ``"damping"`` or ``"stiffness"``) and body or connector name, and the numbers of
-        free and prescribed coordinates.
-    parts : numpy.ndarray
-        The part matrices (n_parts, N, N), ``N = n_dof + n_inputs``.
-    """
-    terms = system.terms()
-    sig = (tuple(t[0] for t in terms), tuple(t[1] for t in terms), system.n_dof, system.n_inputs)
-    return sig, np.stack([t[2] for t in terms])
-
-
-def part_ratios(base: np.ndarray, other: np.ndarray) -> np.ndarray | None:
-    """Per-part factor ``other_j = rho_j base_j``; None if some part is not a multiple of its base.
-
-    Parameters
-    ----------
-    base, other : numpy.ndarray
-        Stacked part matrices (n_parts, N, N) of two systems of the same signature.
-
-    Returns
-    -------
-    numpy.ndarray or None
-        The factors ``rho`` (n_parts,) [-] (0 for a zero base part), or None if some
-        ``other_j`` differs from ``rho_j base_j`` by more than a relative 1e-11.
-    """
-    b = base.reshape(len(base), -1)
-    o = other.reshape(len(other), -1)
-    nb = np.einsum("ij,ij->i", b, b)
-    rho = np.where(nb > 0, np.einsum("ij,ij->i", o, b) / np.where(nb > 0, nb, 1.0), 0.0)
-    resid = np.abs(o - rho[:, None] * b).max(axis=1)
-    scale = np.maximum(np.abs(o).max(axis=1), np.abs(b).max(axis=1))
-    if np.any(resid > _RTOL * scale):
-        return None
-    return rho
 
 
 def _group_parts(kinds: np.ndarray, factors: list[np.ndarray], apart=()) -> np.ndarray:
@@ -138,7 +92,7 @@ def _group_parts(kinds: np.ndarray, factors: list[np.ndarray], apart=()) -> np.n
             if j not in apart
             and f not in apart
             and kinds[f] == kind
-            and np.allclose(signature[:, j], signature[:, f], rtol=_RTOL, atol=0.0)
+            and np.allclose(signature[:, j], signature[:, f], rtol=RATIO_RTOL, atol=0.0)
         ]
         group[j] = same[0] if same else len(firsts)
         if not same:
@@ -457,18 +411,12 @@ def plan_sweep(
 
     scaling, shape, factors = [], [], []
     for ia, axis in enumerate(axes):
-        rhos = []
-        for value in axis.values:
-            sig, parts = part_matrices(build({axis.key: float(value)}))
-            rho = part_ratios(parts0, parts) if sig == sig0 else None
-            if rho is None:
-                break
-            rhos.append(rho)
-        if len(rhos) == axis.size:
-            scaling.append(ia)
-            factors.append(np.array(rhos))
-        else:
+        rhos = axis_factors(build, axis.key, axis.values, sig0, parts0)
+        if rhos is None:
             shape.append(ia)
+        else:
+            scaling.append(ia)
+            factors.append(rhos)
     n_shape = int(np.prod([axes[i].size for i in shape], dtype=np.int64))
     if n_shape > MAX_SHAPE_COMBINATIONS:
         raise ParameterError(
