@@ -243,9 +243,8 @@ def run_size(problem: DesignProblem, population: int, generations: int) -> RunSi
     RunSize
     """
     check_settings(population, generations)
-    positions = 3 if problem.position == "worst" else 1
     # a robust problem evaluates each design at each of its draws
-    responses_per_design = len(problem.speeds_kmh) * positions * int(getattr(problem, "samples", 1))
+    responses_per_design = len(problem.speeds_kmh) * len(problem.positions) * int(getattr(problem, "samples", 1))
     # variables, objectives, columns (mass, a_w, two bending frequencies, margins: at most four)
     numbers = len(problem.keys) + len(problem.objectives) + 8 + responses_per_design
     designs = int(population) * int(generations)

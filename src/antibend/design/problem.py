@@ -406,6 +406,22 @@ class DesignProblem:
                 x[:, i] = np.round(on, max(0, 2 - math.floor(math.log10(v.step))))
         return x
 
+    @property
+    def positions(self) -> tuple[str, ...]:
+        """The carbody positions whose :math:`a_w` is computed: all three for ``"worst"``."""
+        return ("centre", "front", "rear") if self.position == "worst" else (self.position,)
+
+    def _parts(self, name: str, values: dict, bounds: dict):
+        """The batched engine's parts of the builder ``name`` (``carbody``, ``vehicle`` or ``bar``) for ``values``."""
+        return design_parts(
+            self._builders[name],
+            values,
+            bounds=bounds,
+            shape_keys=self._bar_shape if name == "bar" else self._shape,
+            factor_models=self._models[name],
+            n_checks=2,
+        )
+
     def _engine_values(self, values: dict) -> dict:
         """``values`` without the keys that keep the base vehicle's value in every design.
 
@@ -510,7 +526,7 @@ class DesignProblem:
         octave = np.full(n, np.nan)
         if self.constraints:
             cols.update({name: np.full(n, np.nan) for name in strength_columns(self.criteria)})
-        a_w = np.full((n, len(self.speeds_kmh), 3 if self.position == "worst" else 1), np.nan)
+        a_w = np.full((n, len(self.speeds_kmh), len(self.positions)), np.nan)
         if np.any(ok):
             sub = self._engine_values({k: v[ok] for k, v in values.items()})
             bounds = {v.key: (v.low, v.high) for v in self.variables}
@@ -521,14 +537,7 @@ class DesignProblem:
                 self.model,
                 scheduler=scheduler,
                 workers=workers,
-                parts=design_parts(
-                    self._builders["carbody"],
-                    sub,
-                    bounds=bounds,
-                    shape_keys=self._shape,
-                    factor_models=self._models["carbody"],
-                    n_checks=2,
-                ),
+                parts=self._parts("carbody", sub, bounds),
             )
             ident = modes.identity
             cols["carbody_bending_hz"][ok] = ident.carbody_bending.frequency_hz
@@ -536,15 +545,7 @@ class DesignProblem:
             cols["bars_bending_hz"][ok] = ident.bars_flexure.frequency_hz
             cols["bars_bending_share"][ok] = ident.bars_flexure.share
             octave[ok] = octave_margin_hz(ident)
-            positions = ("centre", "front", "rear") if self.position == "worst" else (self.position,)
-            vehicle_parts = design_parts(
-                self._builders["vehicle"],
-                sub,
-                bounds=bounds,
-                shape_keys=self._shape,
-                factor_models=self._models["vehicle"],
-                n_checks=2,
-            )
+            vehicle_parts = self._parts("vehicle", sub, bounds)
             if self.constraints:  # the bars' strength from the same batched response as the comfort
                 strength, ride = evaluate_strength(
                     self.vehicle,
@@ -554,16 +555,9 @@ class DesignProblem:
                     speeds_kmh=self.speeds_kmh,
                     model=self.model,
                     vehicle_parts=vehicle_parts,
-                    bar_parts=design_parts(
-                        self._builders["bar"],
-                        sub,
-                        bounds=bounds,
-                        shape_keys=self._bar_shape,
-                        factor_models=self._models["bar"],
-                        n_checks=2,
-                    ),
+                    bar_parts=self._parts("bar", sub, bounds),
                     weighting=self.weighting,
-                    positions=positions,
+                    positions=self.positions,
                     frequency_hz=self.frequency_hz,
                     workers=workers,
                 )
@@ -578,7 +572,7 @@ class DesignProblem:
                     bars=self.bars,
                     model=self.model,
                     weighting=self.weighting,
-                    positions=positions,
+                    positions=self.positions,
                     frequency_hz=self.frequency_hz,
                     workers=workers,
                     parts=vehicle_parts,
@@ -659,7 +653,6 @@ class DesignProblem:
             (n_speeds, n_positions) [m/s²].
         """
         value = self._engine_values({k: v for k, v in zip(self.keys, self.base_design().T)})
-        positions = ("centre", "front", "rear") if self.position == "worst" else (self.position,)
         ride = batched_comfort(
             self.vehicle,
             value,
@@ -668,7 +661,7 @@ class DesignProblem:
             bars="none",
             model=self.model,
             weighting=self.weighting,
-            positions=positions,
+            positions=self.positions,
             frequency_hz=self.frequency_hz,
         )
         modes = evaluate_designs(self.vehicle, value, "none", self.model)
