@@ -134,6 +134,20 @@ def compare_numbers(studies: dict, spring, read_outs=(), reference: bool = True)
             )
         )
 
+    def add_printed(pub, computed, note="", always=False):
+        # a printed value of one case of the studies' parameters
+        add(
+            pub.id,
+            pub.quantity,
+            pub.source,
+            printed_case(pub.parameters),
+            pub.value,
+            pub.decimals,
+            computed,
+            note,
+            always,
+        )
+
     for pub, r in zip(PUBLISHED_FREQUENCIES, studies["checks"]):
         add(
             pub.id,
@@ -160,17 +174,7 @@ def compare_numbers(studies: dict, spring, read_outs=(), reference: bool = True)
         key = (pub.parameters["vertical_stiffness"], pub.parameters["K"])
         value, lost = _branch_reading(r)
         note = _joined(TABLE3_NOTES.get(key, _unexplained(value, pub, read_outs)), lost)
-        add(
-            pub.id,
-            pub.quantity,
-            pub.source,
-            printed_case(pub.parameters),
-            pub.value,
-            pub.decimals,
-            value,
-            note,
-            always=key in TABLE3_NOTES or bool(lost),
-        )
+        add_printed(pub, value, note, always=key in TABLE3_NOTES or bool(lost))
     for pub in BAR_LENGTH_ENDS:
         r = _match(studies["bar_length"], {k: v for k, v in pub.parameters.items() if k != "vertical_stiffness"})
         value, lost = _branch_reading(r)
@@ -183,30 +187,15 @@ def compare_numbers(studies: dict, spring, read_outs=(), reference: bool = True)
                 f"the same case as Table 3's ({printed_case(same.parameters)}) cell, printed {same.value:.2f} Hz "
                 f"there; {note}"
             )
-        add(
-            pub.id,
-            pub.quantity,
-            pub.source,
-            printed_case(pub.parameters),
-            pub.value,
-            pub.decimals,
-            value,
-            _joined(note, lost),
-            always=bool(lost),
-        )
+        add_printed(pub, value, _joined(note, lost), always=bool(lost))
     r = _match(studies["table3"], FIG11C_PEAK.parameters)
     (disagreement,) = [d for d in DISAGREEMENTS if FIG11C_PEAK.id in d.ids]
     (other_id,) = [i for i in disagreement.ids if i != FIG11C_PEAK.id]
     table = next(p for p in TABLE3 if p.id == other_id)
     fig11c, lost = _branch_reading(r)
     matches = abs(fig11c - table.value) <= table.tolerance_hz * (1 + 1e-9)
-    add(
-        FIG11C_PEAK.id,
-        FIG11C_PEAK.quantity,
-        FIG11C_PEAK.source,
-        printed_case(FIG11C_PEAK.parameters),
-        FIG11C_PEAK.value,
-        FIG11C_PEAK.decimals,
+    add_printed(
+        FIG11C_PEAK,
         fig11c,
         _joined(
             f"a disagreement within the article: {disagreement.note}; the computed peak "
