@@ -461,8 +461,13 @@ def _reference(model: ModelChoice, vehicle: Vehicle, bars: str, band) -> Referen
         _freq(m, "carbody bending"),
         float(p.frequency_hz),
         float(p.magnitude),
-        _resonances(response_peaks(s, "carbody centre", f_min=band[0], f_max=band[1]), md),
+        _resonances(_peaks_in(s, "carbody centre", band), md),
     )
+
+
+def _peaks_in(system, node: str, band) -> list:
+    """The FRF peaks at ``node`` of ``system`` within ``band`` = (low, high) [Hz]."""
+    return response_peaks(system, node, f_min=band[0], f_max=band[1])
 
 
 def _fastening_case(model, vehicle, k, branch, values, band) -> FasteningCase:
@@ -473,7 +478,7 @@ def _fastening_case(model, vehicle, k, branch, values, band) -> FasteningCase:
     b, i = branch
     bending = _with_peak(by_character(md, "carbody bending"), damped, md)
     bars_bounce, bars_bending = by_character(md, "bars bounce"), by_character(md, "bars bending")
-    peaks_carbody = tuple(response_peaks(damped, "carbody centre", f_min=band[0], f_max=band[1]))
+    peaks_carbody = tuple(_peaks_in(damped, "carbody centre", band))
     bars_res = tuple(
         BarsResonance(float(fd), float(_ratio(damped, fd)[0]))
         for fd, sym, ke in zip(md.damped_frequency_hz, md.symmetry, md.kinetic_energy_fraction)
@@ -498,10 +503,10 @@ def _fastening_case(model, vehicle, k, branch, values, band) -> FasteningCase:
         bars_bending=bars_bending,
         bars_flexural=bars_flexural(undamped, md),
         bars_modes_hz=bars_modes(md),
-        resonances_carbody=len(response_peaks(undamped, "carbody centre", f_min=band[0], f_max=band[1])),
-        resonances_bars=len(response_peaks(undamped, "bars middle", f_min=band[0], f_max=band[1])),
+        resonances_carbody=len(_peaks_in(undamped, "carbody centre", band)),
+        resonances_bars=len(_peaks_in(undamped, "bars middle", band)),
         peaks_carbody=peaks_carbody,
-        peaks_bars=tuple(response_peaks(damped, "bars middle", f_min=band[0], f_max=band[1])),
+        peaks_bars=tuple(_peaks_in(damped, "bars middle", band)),
         resonance_peaks_carbody=_resonances(peaks_carbody, md),
         ratio_at_bars_bounce=at(bars_bounce),
         ratio_at_bars_bending=at(bars_bending),
@@ -521,7 +526,14 @@ def _free_free_bars_bending(vehicle: Vehicle, model: ModelChoice) -> float:
     return _freq(natural_modes(s), "bars bending")
 
 
-def _branch_values(branches, others) -> dict:
+def _bars_bounce_along(vehicle: Vehicle, key: str, values, across: str, others, model: ModelChoice) -> dict:
+    """The bars' bounce followed as a branch along ``key`` at each of ``others`` (of ``across``).
+
+    ``{(other, value): frequency [Hz]}``, the branch started where it is least mixed.
+    """
+    branches = track_branches(
+        vehicle, key, values, [GridAxis(across, np.array(others))], model=model, start="bars bounce"
+    )
     return {(o, float(x)): float(f) for o, b in zip(others, branches) for x, f in zip(b.values, b.natural_frequency_hz)}
 
 
@@ -560,16 +572,13 @@ def article_run(vehicle: Vehicle, studies: dict) -> ArticleRun:
         _fastening_case(model, vehicle, k, branch[k], values, band) for k in WEAK_FASTENINGS + STIFF_FASTENINGS
     )
     # The bars' bounce followed as a branch (F12 along K, F13 along the length), from where it is least mixed.
-    along_k = _branch_values(
-        track_branches(
-            vehicle,
-            "fastening.longitudinal_factor",
-            LONGITUDINAL_FACTORS,
-            [GridAxis("fastening.vertical_stiffness", np.array(STIFF_FASTENINGS))],
-            model=model,
-            start="bars bounce",
-        ),
+    along_k = _bars_bounce_along(
+        vehicle,
+        "fastening.longitudinal_factor",
+        LONGITUDINAL_FACTORS,
+        "fastening.vertical_stiffness",
         STIFF_FASTENINGS,
+        model,
     )
     table3 = []
     for r in studies["table3"]:
@@ -589,16 +598,13 @@ def article_run(vehicle: Vehicle, studies: dict) -> ArticleRun:
                 str(r.get("follows", "branch")),
             )
         )
-    along_l = _branch_values(
-        track_branches(
-            with_fastening(with_bar_length(vehicle, BAR_LENGTHS[0]), vertical_stiffness=BAR_LENGTH_FASTENING),
-            "bars.length",
-            BAR_LENGTHS,
-            [GridAxis("fastening.longitudinal_factor", np.array(BAR_LENGTH_FACTORS))],
-            model=model,
-            start="bars bounce",
-        ),
+    along_l = _bars_bounce_along(
+        with_fastening(with_bar_length(vehicle, BAR_LENGTHS[0]), vertical_stiffness=BAR_LENGTH_FASTENING),
+        "bars.length",
+        BAR_LENGTHS,
+        "fastening.longitudinal_factor",
         BAR_LENGTH_FACTORS,
+        model,
     )
     lengths, free_free = [], {}
     for r in studies["bar_length"]:
