@@ -99,3 +99,23 @@ def test_article_modal_constants(vehicle):
     k_m = br.youngs_modulus * br.second_moment * modal_integrals(lam, br.length)["Ypp2"]
     assert k_mc == pytest.approx(88.998e6, rel=lam4_rel)
     assert k_m == pytest.approx(30.33e6, rel=lam4_rel + 0.005 / 30.33)
+
+
+def test_cached_matrices_are_read_only():
+    """The matrices a body caches and hands to every caller cannot be changed by one of them."""
+    from antibend.model.arrangements import build_system
+    from antibend.model.bodies import FiniteElementBeam
+    from antibend.model.reduction import reduce_system
+    from antibend.parameters.presets import reference_vehicle
+
+    beam = FiniteElementBeam(
+        "beam", length=10.0, mass=1000.0, bending_stiffness=1e7, material_damping=0.0, element_size=1.0
+    )
+    for matrix in (beam.mass_matrix(), beam.stiffness_matrix()):
+        with pytest.raises(ValueError, match="read-only"):
+            matrix[0, 0] = 0.0
+    reduced = reduce_system(build_system(reference_vehicle(), "beam", "fe"))
+    body = next(b for b in reduced.bodies if hasattr(b, "transform"))
+    for matrix in (body.mass_matrix(), body.stiffness_matrix(), body.damping_matrix()):
+        with pytest.raises(ValueError, match="read-only"):
+            matrix[0, 0] = 0.0

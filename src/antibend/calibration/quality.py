@@ -145,7 +145,10 @@ class FitQuality:
     criteria : Criteria
         The thresholds applied.
     normalised_residual_initial, normalised_residual : float
-        :math:`\\nu` at the start and at the estimates [-].
+        :math:`\\nu` at the start and at the estimates [-].  Each is the weighted residuals' RMS over the
+        degrees of freedom they keep, so that 1 is the noise for a right model: at the start
+        nothing is fitted (:math:`\\sqrt{\\|r\\|^2/m}`), at the estimates :math:`p` parameters are
+        (:math:`\\sqrt{\\|r\\|^2/(m - p)}`, the :math:`s` of the intervals).
     converged : bool
         The optimiser met a convergence test (not the evaluation limit) and no estimate is on a bound.
     stop : str

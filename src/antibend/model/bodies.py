@@ -584,14 +584,18 @@ def _rigid_rows(x, length: float, derivative: int) -> list:
     return [np.zeros_like(x), np.zeros_like(x)]
 
 
+def _read_only(arr: np.ndarray) -> np.ndarray:
+    """``arr`` made read-only: a cached matrix handed to every caller cannot be changed by one."""
+    arr.flags.writeable = False
+    return arr
+
+
 @lru_cache(maxsize=4096)
 def _modal_rows(n_modes: int, length: float, x: float, derivative: int) -> np.ndarray:
     """Row (1, 2 + n_modes) of :meth:`ModalBeam._rows` at one point, cached and read-only."""
     rigid = [float(r) for r in _rigid_rows(x, length, derivative)]
     flexible = [float(mode_shape(lam, length, x, derivative)) for lam in free_free_roots(n_modes)]
-    row = np.array([rigid + flexible])
-    row.flags.writeable = False
-    return row
+    return _read_only(np.array([rigid + flexible]))
 
 
 def _hermite(xi: np.ndarray, h: float, derivative: int) -> np.ndarray:
@@ -702,11 +706,11 @@ class FiniteElementBeam(Body):
 
     @cached_property
     def _mass(self):
-        return self._assemble("mass")
+        return _read_only(self._assemble("mass"))
 
     @cached_property
     def _stiffness(self):
-        return self._assemble("stiffness")
+        return _read_only(self._assemble("stiffness"))
 
     def mass_matrix(self):
         """Consistent mass matrix of the mesh, over the nodal displacements and rotations.
@@ -714,7 +718,7 @@ class FiniteElementBeam(Body):
         Returns
         -------
         numpy.ndarray
-            ``M`` (n_dof, n_dof) [kg, kg m, kg m²]: the cached array, the same object on every call.
+            ``M`` (n_dof, n_dof) [kg, kg m, kg m²]: the cached, read-only array, the same object on every call.
         """
         return self._mass
 
@@ -725,7 +729,7 @@ class FiniteElementBeam(Body):
         -------
         numpy.ndarray
             ``K`` (n_dof, n_dof) [N/m, N, N m] (singular: the free beam's rigid motions); the
-            cached array, the same object on every call.
+            cached, read-only array, the same object on every call.
         """
         return self._stiffness
 

@@ -176,7 +176,10 @@ class ReducedBody(Body):
         m = t.T @ self.full.mass_matrix() @ t
         k = t.T @ self.full.stiffness_matrix() @ t
         c = t.T @ self.full.damping_matrix() @ t
-        return (m + m.T) / 2, (k + k.T) / 2, (c + c.T) / 2
+        out = tuple((a + a.T) / 2 for a in (m, k, c))
+        for a in out:  # handed to every caller: none may change them
+            a.flags.writeable = False
+        return out
 
     def mass_matrix(self):
         """The reduced mass matrix ``Tᵀ M T``.
@@ -184,7 +187,7 @@ class ReducedBody(Body):
         Returns
         -------
         numpy.ndarray
-            (n_reduced, n_reduced), symmetrised; the cached array, the same object on every call.
+            (n_reduced, n_reduced), symmetrised; the cached, read-only array, the same object on every call.
         """
         return self._matrices[0]
 
@@ -194,7 +197,7 @@ class ReducedBody(Body):
         Returns
         -------
         numpy.ndarray
-            (n_reduced, n_reduced), symmetrised; the cached array, the same object on every call.
+            (n_reduced, n_reduced), symmetrised; the cached, read-only array, the same object on every call.
         """
         return self._matrices[2]
 
@@ -204,7 +207,7 @@ class ReducedBody(Body):
         Returns
         -------
         numpy.ndarray
-            (n_reduced, n_reduced), symmetrised; the cached array, the same object on every call.
+            (n_reduced, n_reduced), symmetrised; the cached, read-only array, the same object on every call.
         """
         return self._matrices[1]
 
