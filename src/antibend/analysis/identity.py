@@ -472,7 +472,7 @@ def flexure_shape(omega, phi, bars_stiffness) -> tuple[np.ndarray, np.ndarray, n
     """
     omega = np.asarray(omega, float)
     phi = np.asarray(phi, float)
-    strain = np.einsum("...ij,...ik,...kj->...j", phi, np.asarray(bars_stiffness, float), phi)
+    strain = np.einsum("...ij,...ij->...j", phi, np.asarray(bars_stiffness, float) @ phi)  # diag(ψᵀ K ψ)
     w2 = omega**2
     positive = omega > 1e-6 * np.maximum(omega.max(axis=-1, keepdims=True), 1.0)
     with np.errstate(invalid="ignore", divide="ignore"):
