@@ -193,6 +193,11 @@ def add_identity(ds, identity: Identities, dims) -> None:
     )
 
 
+def _label_dtype(n_labels: int):
+    """The narrowest integer type of the label codes: int16, or int32 for 2**15 labels or more."""
+    return np.int16 if n_labels < 2**15 else np.int32
+
+
 def label_codes(primary, secondary, mixed, names) -> tuple[np.ndarray, tuple[str, ...]]:
     """Compact label indices and the labels that occur, from the character indices of modes.
 
@@ -223,13 +228,10 @@ def label_codes(primary, secondary, mixed, names) -> tuple[np.ndarray, tuple[str
         # The codes lie in [0, v + v²): which occur, and their ranks, by counting (no sort).
         present = np.bincount(code.ravel(), minlength=v + v * v) > 0
         uniq = np.flatnonzero(present)
-        rank = np.cumsum(present) - 1
-        dtype = np.int16 if len(uniq) < 2**15 else np.int32
-        inverse = rank.astype(dtype)[code]
+        inverse = (np.cumsum(present) - 1).astype(_label_dtype(len(uniq)))[code]
     else:
         uniq, inverse = np.unique(code, return_inverse=True)
-        dtype = np.int16 if len(uniq) < 2**15 else np.int32
-        inverse = inverse.reshape(code.shape).astype(dtype)
+        inverse = inverse.reshape(code.shape).astype(_label_dtype(len(uniq)))
     labels = tuple(names[c] if c < v else f"{names[(c - v) // v]} + {names[(c - v) % v]}" for c in uniq.tolist())
     return inverse, labels
 
