@@ -115,3 +115,19 @@ def test_a_fitted_sweep_is_the_sweep_built_at_every_value(monkeypatch):
         atol = rounding.get(name, 0.0)
         ok = np.isnan(x) | (np.abs(x - y) <= 1e-10 * np.abs(y) + atol)
         assert ok.all(), (name, x[~ok], y[~ok])
+
+
+def test_an_axis_in_any_order_or_with_inf_is_fitted_or_built_to_the_same_factors(build):
+    """Values out of order are fitted on their ranks; an axis reaching ``inf`` (K = ∞) is built."""
+    sig0, base = part_matrices(build({}))
+    values = np.random.default_rng(5).permutation(np.linspace(0.5, 10.0, 40))
+    built = factors._ratios(build, "fastening.longitudinal_factor", values, sig0, base)
+    counting = Counting(build)
+    got = axis_factors(counting, "fastening.longitudinal_factor", values, sig0, base)
+    assert counting.calls == 15
+    np.testing.assert_allclose(got, built, rtol=GRID_FIT_RTOL)
+    with_inf = np.r_[values, np.inf]
+    counting = Counting(build)
+    got = axis_factors(counting, "fastening.longitudinal_factor", with_inf, sig0, base)
+    assert counting.calls == len(with_inf)
+    np.testing.assert_array_equal(got, factors._ratios(build, "fastening.longitudinal_factor", with_inf, sig0, base))

@@ -143,7 +143,10 @@ def _fit_part(x, rho, x_check, rho_check, rtol: float = FIT_RTOL):
         if p + q + 1 > len(x):
             break
         a = np.column_stack([x**k for k in range(p + 1)] + [-rho * x**k for k in range(1, q + 1)])
-        coef, *_ = np.linalg.lstsq(a * weight[:, None], rho * weight, rcond=None)
+        try:
+            coef, *_ = np.linalg.lstsq(a * weight[:, None], rho * weight, rcond=None)
+        except np.linalg.LinAlgError:  # e.g. factors that overflow: no fit
+            return None
         num = np.zeros(5)
         num[: p + 1] = coef[: p + 1]
         den = np.zeros(3)
@@ -219,8 +222,8 @@ def fit_factor_model(build, key: str, bounds: tuple[float, float], n_samples: in
 def axis_factors(build, key: str, values, sig0: tuple, base: np.ndarray) -> np.ndarray | None:
     """Part factors of a grid axis at each of its ``values``, or None if the key changes the parts' shape.
 
-    An axis of more than 24 values is built at 9 of them (spread over its indices, both ends
-    included) and checked at 6 others; the factors are a :class:`FactorModel`'s if it meets
+    An axis of more than 24 finite values is built at 9 of them (spread over their ranks, both
+    ends included) and checked at 6 others; the factors are a :class:`FactorModel`'s if it meets
     :data:`GRID_FIT_RTOL` at all 15, else every value is built.
 
     Parameters
@@ -243,12 +246,14 @@ def axis_factors(build, key: str, values, sig0: tuple, base: np.ndarray) -> np.n
     """
     values = np.asarray(values, dtype=float)
     n = len(values)
-    if n <= _BUILT_AXIS:
+    if n <= _BUILT_AXIS or not np.all(np.isfinite(values)):  # (a rational is not evaluated at inf)
         return _ratios(build, key, values, sig0, base)
-    # Chebyshev-spread indices (both ends), then checks between them.
-    fit_idx = np.unique(np.round((n - 1) * 0.5 * (1 - np.cos(np.pi * np.arange(9) / 8))).astype(int))
-    rest = np.setdiff1d(np.arange(n), fit_idx)
-    check_idx = rest[np.linspace(0, len(rest) - 1, 6).round().astype(int)]
+    # Chebyshev-spread ranks of the values (both ends), then checks between them.
+    rank = np.argsort(values, kind="stable")
+    fit_at = np.unique(np.round((n - 1) * 0.5 * (1 - np.cos(np.pi * np.arange(9) / 8))).astype(int))
+    rest = np.setdiff1d(np.arange(n), fit_at)
+    check_at = rest[np.linspace(0, len(rest) - 1, 6).round().astype(int)]
+    fit_idx, check_idx = rank[fit_at], rank[check_at]
     picked = np.concatenate([fit_idx, check_idx])
     rhos = _ratios(build, key, values[picked], sig0, base)
     if rhos is None:
