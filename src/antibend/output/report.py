@@ -636,6 +636,21 @@ def _pct(a: float, b: float) -> str:
     return f"{b / a - 1:+.2%}"
 
 
+def _peak_rows(study: str, keys: tuple, main: dict, conv: dict | None, pub: dict, fidelity: str, missing: str):
+    """Rows of a peak table (Table 3, the length study): the case, the main model's peak and branch,
+    the converged model's beside it (``conv``), and the article's value (``missing`` where it has none).
+    """
+    rows = []
+    for i, r in enumerate(main[study]):
+        c = pub.get((f"{study}:{case_key(**{k: r[k] for k in keys})}", fidelity))
+        row = [*(r[k] for k in keys), f"{r['peak_frequency_hz']:.4f}", *_branch_cells(r)]
+        if conv:
+            rc = conv[study][i]
+            row += [_conv_cell(rc), _pct(r["peak_frequency_hz"], rc["peak_frequency_hz"])]
+        rows.append(row + [f"{c.article:.2f}" if c else missing])
+    return rows
+
+
 def report_markdown(result: ReproduceResult, modes: dict | None = None) -> str:
     """The Markdown report of a reproduce run (:func:`antibend.studies.reproduce.run`).
 
@@ -695,14 +710,7 @@ def report_markdown(result: ReproduceResult, modes: dict | None = None) -> str:
     ]
     pub = {(c.id, c.model): c for c in result.comparisons}
     tail = [f"{_model_name(models[1])} [Hz]", "vs article's model"] if conv else []
-    rows = []
-    for i, r in enumerate(main["table3"]):
-        c = pub.get((f"table3:{case_key(r['vertical_stiffness'], r['K'])}", models[0].fidelity))
-        row = [r["vertical_stiffness"], r["K"], f"{r['peak_frequency_hz']:.4f}", *_branch_cells(r)]
-        if conv:
-            rc = conv["table3"][i]
-            row += [_conv_cell(rc), _pct(r["peak_frequency_hz"], rc["peak_frequency_hz"])]
-        rows.append(row + [f"{c.article:.2f}" if c else ""])
+    rows = _peak_rows("table3", ("vertical_stiffness", "K"), main, conv, pub, models[0].fidelity, "")
     head = (
         f"{_model_name(models[0])} [Hz]",
         "carbody bending share",
@@ -718,14 +726,7 @@ def report_markdown(result: ReproduceResult, modes: dict | None = None) -> str:
         "branch followed along the length for each K, as for Table 3.",
         "",
     ]
-    rows = []
-    for i, r in enumerate(main["bar_length"]):
-        c = pub.get((f"bar_length:{case_key(K=r['K'], bar_length=r['bar_length'])}", models[0].fidelity))
-        row = [r["K"], r["bar_length"], f"{r['peak_frequency_hz']:.4f}", *_branch_cells(r)]
-        if conv:
-            rc = conv["bar_length"][i]
-            row += [_conv_cell(rc), _pct(r["peak_frequency_hz"], rc["peak_frequency_hz"])]
-        rows.append(row + [f"{c.article:.2f}" if c else "(only plotted)"])
+    rows = _peak_rows("bar_length", ("K", "bar_length"), main, conv, pub, models[0].fidelity, "(only plotted)")
     parts += [md_table(("K", "bar length [m]", *head, *tail, "article [Hz]"), rows), ""]
     parts += [
         "## Fig. 8: the fourth resonance for weak fastenings",
