@@ -31,6 +31,7 @@ __all__ = [
     "CommandFailed",
     "Number",
     "Progress",
+    "StageProgress",
     "Whole",
     "as_option",
     "check_not_set",
@@ -573,6 +574,58 @@ class Progress:
             where = f"{self.count} {self.unit}s"
         what = ": " + ", ".join(filter(None, (self.message, self.note))) if self.message or self.note else ""
         print(f"antibend {self.command}: {where}, {elapsed:.1f} s{what}", file=self.stream, flush=True)
+
+
+class StageProgress:
+    """One :class:`Progress` per stage of a command: a stage's bar starts when its first step is
+    reported, and the bars before it are closed then.  Use it as a context manager (every bar is
+    closed on leaving).
+
+    Parameters
+    ----------
+    quiet : bool
+        Write nothing.
+    """
+
+    def __init__(self, quiet=False):
+        self.quiet = quiet
+        self._bars: dict = {}
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+    def bar(self, stage, command, total=None, *, unit="step") -> Progress:
+        """The bar of ``stage``; at its first call ``Progress(command, total, unit=unit)``, the others closed.
+
+        Parameters
+        ----------
+        stage : hashable
+            Which stage.
+        command : str
+            The new bar's name (:class:`Progress`'s ``command``).
+        total : int, optional
+            The new bar's number of steps (None: unknown).
+        unit : str
+            What a step of the new bar is.
+
+        Returns
+        -------
+        Progress
+            The stage's bar, to :meth:`~Progress.update`.
+        """
+        if stage not in self._bars:
+            self.close()
+            self._bars[stage] = Progress(command, total, unit=unit, quiet=self.quiet)
+        return self._bars[stage]
+
+    def close(self) -> None:
+        """Close every bar (:meth:`Progress.close`)."""
+        for bar in self._bars.values():
+            bar.close()
 
 
 def _isatty(stream) -> bool:

@@ -7,7 +7,7 @@ import click
 from antibend.parameters import ParameterError, require
 
 from .common import (
-    Progress,
+    StageProgress,
     Whole,
     as_option,
     bars_option,
@@ -148,16 +148,12 @@ def design(
         require("distributed", "--scheduler", "sweep")
     require("pymoo", "antibend design", "design")
     distributions = _checked_distributions(robust, dists, vehicle)
-    bars_shown: dict = {}
+    stages = StageProgress(quiet)
 
-    def progress(what, g, n):
-        if what not in bars_shown:  # one bar per optimisation, a flushed line per generation into a log
-            for bar in bars_shown.values():
-                bar.close()
-            bars_shown[what] = Progress(what, generations, unit="generation", quiet=quiet)
-        bars_shown[what].update(1, f"generation {g} of {n}")
+    def progress(what, g, n):  # one bar per optimisation, a flushed line per generation into a log
+        stages.bar(what, what, generations, unit="generation").update(1, f"generation {g} of {n}")
 
-    try:
+    with stages:
         study = as_option(
             OPTIONS,
             design_run,
@@ -182,9 +178,6 @@ def design(
             model=model,
             **_strength(constraints, criteria),
         )
-    finally:
-        for bar in bars_shown.values():
-            bar.close()
     with staged_folder(out, "--out") as stage:
         write(study, stage)
     d = study.problem.describe()

@@ -11,7 +11,7 @@ import click
 from antibend.parameters import require
 
 from .common import (
-    Progress,
+    StageProgress,
     Whole,
     as_option,
     bars_option,
@@ -75,17 +75,13 @@ def sweep(vehicle, bars, model, grids, out, undamped, n_modes, chunk, scheduler,
     if scheduler is not None:
         require("distributed", "--scheduler", "sweep")
     t0 = time.perf_counter()
-    bars_shown: dict = {}
+    stages = StageProgress(quiet)
 
     def progress(stage, n, total):
-        if stage not in bars_shown:
-            for bar in bars_shown.values():
-                bar.close()
-            what = "sweep" if stage == "sweep" else f"sweep, tracking along {track}"
-            bars_shown[stage] = Progress(what, total, unit="design", quiet=quiet)
-        bars_shown[stage].update(n)
+        what = "sweep" if stage == "sweep" else f"sweep, tracking along {track}"
+        stages.bar(stage, what, total, unit="design").update(n)
 
-    try:
+    with stages:
         study = as_option(
             {"grids": "--grid", "track": "--track", "scheduler": "--scheduler"},
             run,
@@ -100,9 +96,6 @@ def sweep(vehicle, bars, model, grids, out, undamped, n_modes, chunk, scheduler,
             track=track,
             progress=progress,
         )
-    finally:
-        for bar in bars_shown.values():
-            bar.close()
     write(study, path)
     elapsed = time.perf_counter() - t0
     designs = study.result.natural_frequency_hz.shape
