@@ -200,10 +200,13 @@ class ExplorePage:
         def sharing(function):
             return function if shared is None else partial(shared.compute, function)
 
-        self._response = _Latest(sharing(response_view), self._show_response, executor, self._doc)
-        self._continuation = _Latest(sharing(bending_continuation), self._show_continuation, slow, self._doc)
-        self._comfort = _Latest(sharing(comfort_curve), self._show_comfort, slow, self._doc)
-        self._strength = _Latest(sharing(strength_table), self._show_strength, slow, self._doc)
+        def panel(function, show, pool):
+            return _Latest(sharing(function), self._then_activity(show), pool, self._doc)
+
+        self._response = panel(response_view, self._show_response, executor)
+        self._continuation = panel(bending_continuation, self._show_continuation, slow)
+        self._comfort = panel(comfort_curve, self._show_comfort, slow)
+        self._strength = panel(strength_table, self._show_strength, slow)
 
     # Inputs ---------------------------------------------------------------------------------
     def _build_inputs(self) -> None:
@@ -439,12 +442,6 @@ class ExplorePage:
         )
 
     def _show_response(self, design: Design, view, elapsed: float) -> None:
-        try:
-            self._show_response_now(design, view, elapsed)
-        finally:
-            self._update_activity()
-
-    def _show_response_now(self, design: Design, view, elapsed: float) -> None:
         if design == self.design:  # the slower panels follow, so that the FRF has the CPU to itself
             self._continuation.request(design)
             self._comfort.request(design)
@@ -475,12 +472,6 @@ class ExplorePage:
         )
 
     def _show_continuation(self, design: Design, result, elapsed: float) -> None:
-        try:
-            self._show_continuation_now(design, result, elapsed)
-        finally:
-            self._update_activity()
-
-    def _show_continuation_now(self, design: Design, result, elapsed: float) -> None:
         if isinstance(result, Exception):
             self._show_error(result)
             return
@@ -521,12 +512,6 @@ class ExplorePage:
         self.continuation.object = fig
 
     def _show_comfort(self, design: Design, result, elapsed: float) -> None:
-        try:
-            self._show_comfort_now(design, result, elapsed)
-        finally:
-            self._update_activity()
-
-    def _show_comfort_now(self, design: Design, result, elapsed: float) -> None:
         if isinstance(result, Exception):
             self.comfort_status.object = html.escape(str(result))
             return
@@ -551,18 +536,26 @@ class ExplorePage:
         )
 
     def _show_strength(self, design: Design, result, elapsed: float) -> None:
-        try:
-            if isinstance(result, Exception):
-                self.strength.object = None
-                self.strength_status.object = f"<small>{html.escape(str(result))}</small>"
-                return
-            table, label = result
-            self.strength.object = table
-            self.strength_status.object = (
-                f"<small class='strength-done'>{html.escape(label)}; computed in {1e3 * elapsed:.0f} ms</small>"
-            )
-        finally:
-            self._update_activity()
+        if isinstance(result, Exception):
+            self.strength.object = None
+            self.strength_status.object = f"<small>{html.escape(str(result))}</small>"
+            return
+        table, label = result
+        self.strength.object = table
+        self.strength_status.object = (
+            f"<small class='strength-done'>{html.escape(label)}; computed in {1e3 * elapsed:.0f} ms</small>"
+        )
+
+    def _then_activity(self, show):
+        """``show`` of a panel's result, followed by the activity line (also when ``show`` raises)."""
+
+        def shown(design: Design, result, elapsed: float) -> None:
+            try:
+                show(design, result, elapsed)
+            finally:
+                self._update_activity()
+
+        return shown
 
     def _update_activity(self) -> None:
         busy = any(task.busy for task in (self._response, self._continuation, self._comfort, self._strength))
