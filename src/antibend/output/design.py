@@ -22,6 +22,7 @@ __all__ = [
     "design_report",
     "design_summary",
     "design_table",
+    "empty_value_lines",
     "key_names",
     "missing_reason",
     "missing_values",
@@ -359,22 +360,41 @@ def missing_values(run: DesignRun, label: str = "") -> list[str]:
         Markdown lines (a section), empty when every value of the front is known.
     """
     frame = run.to_pandas()
-    numbers = [f"{i + 1:03d}" for i in range(len(frame))]
-    lines = []
-    for column in frame.columns:
-        values = frame[column].to_numpy()
-        if values.dtype.kind != "f" or not np.isnan(values).any():
-            continue
-        which = [n for n, v in zip(numbers, values) if np.isnan(v)]
-        lines.append(f"* `{csv_columns([column])[0]}` is empty for {_designs_text(which)}: {missing_reason(column)}.")
+    lines = empty_value_lines(frame, [f"{i + 1:03d}" for i in range(len(frame))], noun="design")
     if not lines:
         return []
     return ["", f"## Empty values of the {label}front", "", *lines]
 
 
-def _designs_text(numbers) -> str:
-    shown = ", ".join(numbers[:12]) + (f" and {len(numbers) - 12} more" if len(numbers) > 12 else "")
-    return f"design{'s' if len(numbers) > 1 else ''} {shown}"
+def empty_value_lines(frame, names, noun: str = "") -> list[str]:
+    """Report lines naming, for every column of ``frame`` with an empty (NaN) value, the rows and why.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        A table of designs (columns of :meth:`DesignRun.to_pandas`).
+    names : sequence of str
+        Each row's name in the lines.
+    noun : str
+        A word before the rows' names (``"design"``, ``"designs"`` for more than one); none if empty.
+
+    Returns
+    -------
+    list of str
+        One Markdown item per such column: its CSV name, the first 12 rows (and how many
+        more) and :func:`missing_reason`; empty when every value is known.
+    """
+    lines = []
+    for column in frame.columns:
+        values = frame[column].to_numpy()
+        if values.dtype.kind != "f" or not np.isnan(values).any():
+            continue
+        which = [n for n, v in zip(names, values) if np.isnan(v)]
+        shown = ", ".join(which[:12]) + (f" and {len(which) - 12} more" if len(which) > 12 else "")
+        if noun:
+            shown = f"{noun}{'s' if len(which) > 1 else ''} {shown}"
+        lines.append(f"* `{csv_columns([column])[0]}` is empty for {shown}: {missing_reason(column)}.")
+    return lines
 
 
 def missing_reason(column: str) -> str:

@@ -404,7 +404,7 @@ def robust_report(fronts, problem) -> str:
     str
         The Markdown text.
     """
-    from antibend.output.design import csv_columns, key_names, missing_reason, position_text
+    from antibend.output.design import empty_value_lines, key_names, position_text
 
     columns = problem.robust_columns
     aw, bend = columns["comfort"], columns["bending"]
@@ -449,13 +449,7 @@ def robust_report(fronts, problem) -> str:
         )
     lines += [md_table(head, rows), "", "## Findings", ""]
     lines += [f"* {x}" for x in _robust_findings(knees, keys, aw, bend, hi, lo)]
-    empty = []
-    for column in fronts.columns:
-        values = fronts[column].to_numpy()
-        if values.dtype.kind == "f" and np.isnan(values).any():
-            where = [f"{r.front} design {i + 1:03d}" for i, r in _numbered(fronts) if np.isnan(r[column])]
-            shown = ", ".join(where[:12]) + (f" and {len(where) - 12} more" if len(where) > 12 else "")
-            empty.append(f"* `{csv_columns([column])[0]}` is empty for {shown}: {missing_reason(column)}.")
+    empty = empty_value_lines(fronts, [f"{r.front} design {i + 1:03d}" for i, r in _numbered(fronts)])
     if empty:
         lines += ["", "## Empty values of `fronts.csv`", "", *empty]
     lines += [
