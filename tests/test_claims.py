@@ -15,6 +15,7 @@ import math
 import re
 import tomllib
 from dataclasses import replace
+from decimal import ROUND_DOWN, ROUND_HALF_UP, Decimal
 from fnmatch import fnmatch
 from pathlib import Path
 
@@ -542,8 +543,16 @@ def _cell_system(key):
     return v, ModelChoice().build(v, "beam")
 
 
-def _printed(read_out, value):
-    return math.floor(value * 100 + (0.5 if read_out["printing"] == "rounded" else 0.0) + 1e-9) / 100
+def _printed(read_out, value) -> Decimal:
+    """``value`` [Hz] as printed to 0.01 Hz, in decimal arithmetic (a second method to the code's).
+
+    The value is first written to 1 nHz, as text: a grid read-out is ``start + n step`` with
+    ``start`` and ``step`` exact in 5 decimals, which binary floating point holds only to about
+    1e-14 Hz (12.205 may be 12.204999999999998), and the grid means the decimal.  That text is
+    then rounded half up or cut to two decimals, as the read-out says it was printed.
+    """
+    rounding = ROUND_HALF_UP if read_out["printing"] == "rounded" else ROUND_DOWN
+    return Decimal(f"{value:.9f}").quantize(Decimal("0.01"), rounding=rounding)
 
 
 def _symmetric_set(v, key, constants=None):
@@ -618,9 +627,10 @@ def test_no_read_out_reproduces_table3(result):
     for r in read_outs:
         assert set(r["values"]) == set(printed)
         shown = {key: _printed(r, v) for key, v in r["values"].items()}
-        ok = [key for key in printed if abs(shown[key] - printed[key]) < 1e-9]
+        ok = [key for key in printed if shown[key] == Decimal(repr(printed[key]))]
         assert r["reproduced"] == len(ok) < 20, r["read_out"]
-        assert abs(shown[r["worst_cell"]] - printed[r["worst_cell"]]) == pytest.approx(r["worst_misfit"], abs=1e-9)
+        misfit = abs(shown[r["worst_cell"]] - Decimal(repr(printed[r["worst_cell"]])))
+        assert float(misfit) == pytest.approx(r["worst_misfit"], abs=1e-9)
         assert r["worst_misfit"] >= 0.01 - 1e-9
     # The exact read-out is the table itself: the 16 cells that reproduce and the 4 that do not.
     exact = read_outs[0]
@@ -760,7 +770,13 @@ def test_bar_length_end_values(result):
 def test_comparisons_flag_and_explain_every_mismatch(result):
     for c in result.comparisons:
         if c.model == "paper":
-            assert c.within is (abs(c.difference) <= 0.5 * 10.0**-c.decimals * (1 + 1e-9))
+            # Within the printed precision: the computed value lies within half a unit of the
+            # article's last printed digit of the printed value (or of the bracket's ends), here
+            # in exact decimal arithmetic on the two numbers written to 1 nHz.
+            half = Decimal(5).scaleb(-c.decimals - 1)
+            low, high = c.article if isinstance(c.article, tuple) else (c.article, c.article)
+            computed = Decimal(f"{c.computed:.9f}")
+            assert c.within is (Decimal(repr(low)) - half <= computed <= Decimal(repr(high)) + half), c
             if not c.within:
                 assert c.note, c
     paper = [c for c in result.comparisons if c.model == "paper"]
