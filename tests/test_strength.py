@@ -279,18 +279,16 @@ def test_dirlik_damage_equals_flifes_density_integrated_on_the_sn_curve(seed):
 
 
 def test_dirlik_single_slope_equals_flifes_closed_form_life():
-    # With a curve of one slope m = 3 and no limits, FLife's own closed-form life (its get_life,
-    # S-N in amplitudes N = C s^-k) must equal our damage rate's inverse.
-    f, g = _psd(3)
-    curve = SNCurve(160.0, material_factor=1.0)
-    sd = FLife.SpectralData(input={"PSD": g, "f": f})
-    sc = curve.characteristic_range_pa
-    life = FLife.Dirlik(sd).get_life(C=2e6 * (sc / 2) ** 3, k=3.0)
-    mom = spectral_moments(f, g)
-    from antibend.ride.fatigue import _partial_moment, dirlik_coefficients
+    # With a line of one slope m = 3 and no limits, FLife's own closed-form life (its get_life,
+    # S-N in amplitudes N = C s^-k) must equal the inverse of our damage rate on that line. The
+    # line of detail category 160 MPa in ranges, N = 2e6 (dsigma / 160 MPa)^-3, is in amplitudes
+    # s = dsigma / 2: N = 2e6 (80 MPa)^3 s^-3 (FLife's C), and in ranges C = 2e6 (160 MPa)^3.
+    from antibend.ride.fatigue import PowerLaw
 
-    c = dirlik_coefficients(*mom[[0, 1, 2, 3]])
-    rate = c["nu_p"] * 8 / (2e6 * sc**3) * _partial_moment(c, mom[0], 3.0, 0.0, np.inf)
+    f, g = _psd(3)
+    sd = FLife.SpectralData(input={"PSD": g, "f": f})
+    life = FLife.Dirlik(sd).get_life(C=2e6 * 80e6**3, k=3.0)
+    rate = dirlik_damage_rate(spectral_moments(f, g), PowerLaw(3.0, 2e6 * 160e6**3))
     assert 1 / rate == pytest.approx(life, rel=1e-12)
 
 
@@ -308,7 +306,7 @@ def test_sn_curve_is_fatpacks_trilinear_curve():
 
 
 def test_yield_stress_of_en_10025_2():
-    # EN 10025-2:2019 Table 7, S355: 355 MPa up to 16 mm, 315 MPa for 80-100 mm, 295 MPa for 100-150 mm.
+    # EN 10025-2:2019 Table 7, S355: 355 MPa up to 16 mm, 315 MPa for 80-100 mm, 285 MPa for 150-200 mm.
     np.testing.assert_array_equal(yield_stress("S355", [0.016, 0.086, 0.17]), [355e6, 315e6, 285e6])
     with pytest.raises(ParameterError, match="250 mm"):
         yield_stress("S355", 0.3)
