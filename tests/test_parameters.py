@@ -30,9 +30,18 @@ def test_derived_bar_quantities(vehicle):
 
 
 def test_fastening_rules(vehicle):
-    kz = vehicle.fastening.vertical_stiffness
-    b = 1.3 * vehicle.bars.diameter
-    assert vehicle.rotational_stiffness == pytest.approx(kz * b**2 / 12)
+    # By hand: a fastening of width b = 1.3 d (the default width ratio) as a bed of vertical springs,
+    # k_z / b per metre across it; a rotation theta moves the spring at x by x theta, so the moment
+    # is theta k_z / b ∫ x² dx over [-b/2, b/2] = theta k_z b² / 12. With k_z = 120 MN/m and
+    # d = 0.1 m: b = 0.13 m, b² = 0.0169 m², k_theta = 1.2e8 × 0.0169 / 12 = 169 000 N m/rad.
+    hand = update_vehicle(vehicle, {"fastening.vertical_stiffness": 1.2e8, "bars.diameter": 0.1})
+    assert hand.rotational_stiffness == pytest.approx(1.69e5, rel=1e-12)
+    # Second method: the same bed as 1000 springs of k_z / 1000 at the midpoints of equal strips,
+    # whose sum of x² is b² / 12 (1 - 1 / 1000²) (midpoint rule on x², exact error term).
+    x = (np.arange(1000) + 0.5) / 1000 * 0.13 - 0.065
+    assert hand.rotational_stiffness == pytest.approx(np.sum(1.2e8 / 1000 * x**2) / (1 - 1e-6), rel=1e-12)
+    # and on the reference vehicle (k_z = 10 GN/m, d = 0.17 m): b = 0.221 m, 1e10 × 0.048841 / 12
+    assert vehicle.rotational_stiffness == pytest.approx(4.0700833e7, rel=1e-8)
     assert vehicle.effective_axial_stiffness == vehicle.bars.axial_stiffness  # K = inf
     v2 = update_vehicle(vehicle, {"fastening.longitudinal_factor": 2.0})
     k = vehicle.bars.axial_stiffness
@@ -268,11 +277,13 @@ def test_update_vehicle_still_names_the_key_it_changed_on_a_changed_base():
 
 @pytest.mark.parametrize("factor", [1e308, 1.7e308, 0.5, 2.0])
 def test_effective_axial_stiffness_is_the_series_formula_without_overflow(factor):
-    # k_e = k K / (K + 2) (bar and two fastenings in series); near the largest float k K
-    # overflowed to inf and the assembled stiffness to NaN.
+    # The bar (k) and its two fastenings (k_x = K k each) in series, by their compliances:
+    # 1 / k_e = 1 / k + 2 / (K k). Near the largest float K k is inf, its compliance 0, and k_e = k
+    # (a form k K / (K + 2) overflowed to inf, and the assembled stiffness to NaN). Each form
+    # rounds at most four times, so the two agree within 8 × 2^-53 ≈ 9e-16.
     v = update_vehicle(reference_vehicle(), {"fastening.longitudinal_factor": factor})
     k = v.bars.axial_stiffness
-    expected = k * (factor / (factor + 2)) if factor < 1e300 else k
+    expected = 1 / (1 / k + 2 / (factor * k))
     assert math.isfinite(v.effective_axial_stiffness)
     assert v.effective_axial_stiffness == pytest.approx(expected, rel=1e-15)
 
