@@ -66,11 +66,11 @@ def test_the_outputs_name_their_setting_and_hold_every_remedy(outputs):
     # the stiffer carbody reaches the bars' bending frequency (interpolated in two batched grids)
     bending = frame.groupby("remedy")["carbody_bending_hz"].first()
     assert bending["stiffer-carbody"] == pytest.approx(bending["bars"], rel=1e-3)
-    # added masses: the bars' 2 rho A l, the equipment's, both together
+    # added masses: the two bars (the article's 941 kg each, printed to 1 kg: 1882 ± 1 kg), the
+    # equipment's 3400 kg, both together
     mass = frame.groupby("remedy")["added_mass_kg"].first()
-    bars = 2 * reference_vehicle().bars.mass
-    assert mass["bars"] == pytest.approx(bars, rel=1e-12) and mass["equipment-tuned"] == 3400.0
-    assert mass["bars+equipment-tuned"] == pytest.approx(bars + 3400.0, rel=1e-12)
+    assert mass["bars"] == pytest.approx(2 * 941.0, abs=1.0) and mass["equipment-tuned"] == 3400.0
+    assert mass["bars+equipment-tuned"] == pytest.approx(mass["bars"] + 3400.0, rel=1e-12)
     assert mass["stiffer-carbody"] == 0 and mass["damping-optimised"] == 0 and mass["none"] == 0
 
 
@@ -100,8 +100,13 @@ def test_the_reports_ranking_follows_from_the_csv(outputs):
         else:
             plain.append(worst[name])
     assert per_tonne == sorted(per_tonne, reverse=True) and plain == sorted(plain)
+    # the lowest worst case: tuning.json's worst_aw per remedy against the CSV's (printed there to
+    # 12 significant digits: within 5e-12 relative), and the report names that remedy in bold
     lowest = worst.idxmin()
-    assert f"Lowest worst-case a_w: **{lowest}**" in (outputs / "report.md").read_text()
+    remedies = json.loads((outputs / "tuning.json").read_text())["remedies"]
+    assert {name: r["worst_aw"] for name, r in remedies.items()} == pytest.approx(worst.to_dict(), rel=1e-11)
+    assert min(remedies, key=lambda name: remedies[name]["worst_aw"]) == lowest
+    assert f"**{lowest}**" in (outputs / "report.md").read_text()
 
 
 @pytest.mark.slow

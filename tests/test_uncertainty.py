@@ -348,11 +348,15 @@ def test_cli_writes_every_output_and_repeats_with_the_same_seed(tmp_path, capsys
     assert ds.sizes["sample"] == 32 * 5
     assert ds["carbody.mass"].attrs["distribution"] == "normal:34000:1500"
     np.testing.assert_allclose(ds["bending_frequency_hz"].mean(), summary["mean"][0], rtol=1e-9)
+    # the run's settings, as fields of the samples' file
+    assert ds.attrs["vehicle"] == "apostol-mazilu-dumitriu" and ds.attrs["model"].startswith("article's model")
+    assert int(ds.attrs["seed"]) == 3 and ds.attrs["method"] == "sobol" and int(ds.attrs["samples"]) == 32
+    assert "carbody.mass=normal:34000:1500" in ds.attrs["distributions"].split()
     ds.close()
     report = (out / "report.md").read_text()
-    for needle in ("vehicle: apostol-mazilu-dumitriu", "model: article's model", "seed: 3", "normal:34000:1500"):
-        assert needle in report
-    # 32 base samples: wide intervals, said so in the report; --quiet: one line on stderr for every warning
+    # 32 base samples: wide intervals (sobol.csv), said so in the report; --quiet: one line on stderr
+    # for every warning
+    assert max(sobol.S1_conf.max(), sobol.ST_conf.max()) > 0.1
     assert "wider than 0.1" in report
     (line,) = capsys.readouterr().err.splitlines()
     assert line.startswith("antibend uncertainty: ") and line.endswith("(not shown: --quiet)")
@@ -368,11 +372,17 @@ def test_cli_comfort_names_track_and_weighting(tmp_path, capsys):
     code, out = _run(
         tmp_path, "c", "--output", "comfort", "--track", "ore-low", "--speeds", "120", "--method", "montecarlo"
     )
+    import xarray as xr
+
     assert code == 0
     assert not (out / "sobol.csv").exists()
+    with xr.open_dataset(out / "samples.nc", engine="scipy") as ds:
+        attrs = dict(ds.attrs)
+        assert "weighted_rms_centre_120kmh" in ds.data_vars
+    assert attrs["track"].split(":")[0] == "ore-low" and attrs["weighting"].split(":")[0] == "wb-en12299"
+    assert attrs["speeds_kmh"] == "120" and attrs["method"] == "montecarlo" and int(attrs["samples"]) == 32
     report = (out / "report.md").read_text()
-    assert "track: ore-low" in report and "weighting: wb-en12299" in report and "speeds_kmh: 120" in report
-    assert "Monte Carlo, 32 samples" in report
+    assert "ore-low" in report and "wb-en12299" in report  # and the report names them
 
 
 @pytest.mark.parametrize(
