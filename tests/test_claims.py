@@ -638,8 +638,14 @@ def test_no_read_out_reproduces_table3(result):
         (r["vertical_stiffness"], r["K"]): r["branch_peak_frequency_hz"] for r in result.runs["paper"]["table3"]
     }
     assert exact["reproduced"] == 16
-    notes = {c.case: c.note for c in result.comparisons if c.model == "paper" and c.source == "Table 3"}
-    assert sum(f"None of {len(read_outs)} read-outs" in n for n in notes.values()) == 4
+    # The notes of the four cells beyond the printed precision that nothing explains
+    # (test_table3_cells_at_their_printed_precision), and only theirs, say that no read-out
+    # reproduces all 20 cells; each of them is beyond the precision (Comparison.within).
+    table3 = [c for c in result.comparisons if c.model == "paper" and c.source == "Table 3"]
+    said = {c.id for c in table3 if f"None of {len(read_outs)} read-outs" in c.note}
+    unexplained = {(1e9, math.inf), (1e9, 5.0), (1e9, 1.0), (1e10, 5.0)}
+    assert said == {f"table3:kz={k:g},K={factor:g}" for k, factor in unexplained}
+    assert said <= {c.id for c in table3 if c.within is False}
 
 
 def test_table3_read_out_values_by_a_second_method(result):
