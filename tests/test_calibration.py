@@ -284,7 +284,9 @@ def test_example_script_writes_the_committed_dataset(tmp_path):
     subprocess.run([sys.executable, str(EXAMPLES / "make_synthetic_test.py"), str(tmp_path)], check=True)
     made = read_uff(tmp_path / "synthetic_carbody.uff")
     committed = read_uff(EXAMPLES / "data" / "synthetic_carbody.uff")
-    np.testing.assert_allclose(made.values, committed.values, rtol=_eigensolver_rtol())
+    # Two builds' FRFs differ by the eigensolver's bound; each file then rounds them to E20.12's
+    # 12 significant digits (within 5e-12 relative each): 1e-11 more between the two files.
+    np.testing.assert_allclose(made.values, committed.values, rtol=_eigensolver_rtol() + 1e-11)
     layout = (tmp_path / "synthetic_carbody_layout.toml").read_text()
     assert layout == (EXAMPLES / "data" / "synthetic_carbody_layout.toml").read_text()
     assert "SYNTHETIC" in committed.header[0] and "seed 2026" in " ".join(committed.header)
