@@ -149,6 +149,23 @@ def test_same_seed_same_front_and_another_seed_differs():
     assert not a.equals(c)
 
 
+def _assert_margin(margin, high, low):
+    """``margin == high - low`` for columns read from ``pareto.csv``.
+
+    pandas writes the floats by their shortest repr, which reads back exactly; what is left is the
+    rounding of the code's subtraction and of this one, and of the factor 2 or the conversion to Hz
+    on either side: a few units of eps on the terms, 4 eps (|high| + |low|) (a relative tolerance
+    on the margin alone would fail where the margin is near 0, where the constraint binds). A
+    margin is empty (NaN) exactly where one of its terms is (no such mode).
+    """
+    margin, high, low = (np.asarray(x, float) for x in (margin, high, low))
+    want = high - low
+    assert np.array_equal(np.isnan(margin), np.isnan(want)), (margin, want)
+    bound = 4 * np.finfo(float).eps * (np.abs(high) + np.abs(low))
+    known = ~np.isnan(want)
+    assert np.all(np.abs(margin - want)[known] <= bound[known]), (margin, want)
+
+
 def _read_csv(path):
     import pandas as pd
 
@@ -173,14 +190,14 @@ def test_default_run_is_fe_and_every_design_rechecks_one_by_one(tmp_path):
     front = _read_csv(out / "pareto.csv")
     assert {"bars_mass_kg", "comfort_aw_m_per_s2", "carbody_bending_hz", "bars_bending_hz"} <= set(front)
     assert {"bars.length_m", "bars.diameter_m", "geometry_margin_m"} <= set(front)  # every column with its unit
-    # The octave rule is on by default with beam bars: its margin is a column, and a feasible
-    # front keeps the bars' flexure at least twice the carbody bending.
-    assert "octave_margin_hz" in front and "octave rule True" in (out / "report.md").read_text()
-    assert json.loads((out / "summary.json").read_text())["feasible_found"]
+    # The octave rule is on by default with beam bars: its margin is a column and a constraint of
+    # the run (summary.json), and a feasible front keeps the bars' flexure at least twice the
+    # carbody bending.
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["description"]["octave_rule"] == "True" and "octave_margin_hz" in summary["knee_margins"]
+    assert "octave_margin_hz" in front and summary["feasible_found"]
     assert (front["bars_bending_hz"] >= 2 * front["carbody_bending_hz"]).all()
-    np.testing.assert_allclose(
-        front["octave_margin_hz"], front["bars_bending_hz"] - 2 * front["carbody_bending_hz"], rtol=1e-12
-    )
+    _assert_margin(front["octave_margin_hz"], front["bars_bending_hz"], 2 * front["carbody_bending_hz"])
     assert len(_read_csv(out / "history.csv")) >= len(front)
     assert (out / "pareto.png").stat().st_size > 0 and "Comfort against speed" in (out / "report.md").read_text()
     base = reference_vehicle()
@@ -239,15 +256,14 @@ def test_unmet_constraint_ends_normally_with_the_least_violating_designs(tmp_pat
     argv += ["--population", "6", "--generations", "2", "--quiet", "--out", str(out)]
     assert main(argv) == 0
     assert "meets the constraints" in capsys.readouterr().out
+    assert not json.loads((out / "summary.json").read_text())["feasible_found"]
     front = _read_csv(out / "pareto.csv")
     assert 1 <= len(front) <= 5
     assert np.all(front["bending_margin_hz"] < 0)
     assert "least-violating" in (out / "report.md").read_text()
-    # The margins are the constraint's definition.
-    np.testing.assert_allclose(front["bending_margin_hz"], front["carbody_bending_hz"] - 40, rtol=1e-12)
-    np.testing.assert_allclose(
-        front["octave_margin_hz"], front["bars_bending_hz"] - 2 * front["carbody_bending_hz"], rtol=1e-12
-    )
+    # The margins are the constraints' definitions: the bending above 40 Hz, the bars' above twice it.
+    _assert_margin(front["bending_margin_hz"], front["carbody_bending_hz"], 40.0)
+    _assert_margin(front["octave_margin_hz"], front["bars_bending_hz"], 2 * front["carbody_bending_hz"])
 
 
 BASE = ["design", "--track", "ore-low", "--speeds", "80:200:7", "--fidelity", "paper"]
