@@ -98,8 +98,15 @@ def test_cli_convergence_writes_its_files(tmp_path, capsys):
     with open(out / "summary.csv") as fh:
         rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
     assert [r["case"] for r in rows] == ["no bars", "spring model", "bars as beams, built-in fastening"]
-    text = (out / "convergence.md").read_text()
-    assert "Observed order" in text and "within the 0.01 % target" in text
+    # The findings as fields of summary.csv: the default mesh within the 0.01 % target in every case,
+    # and the finite elements' observed order near the cubic Hermite element's 4 for a frequency
+    # (the eigenvalue error of elements of degree 3 in a 4th-order problem: h^(2 (3 + 1 - 2)) = h^4);
+    # the fit over the coarse meshes is pre-asymptotic by some tenths (3.59-4.04 in the three cases).
+    default = [abs(float(r["default_error"])) for r in rows]
+    orders = [float(r["fe_order"]) for r in rows]
+    assert max(default) <= 1e-4, default
+    assert all(3.5 < q < 4.5 for q in orders), orders
+    assert "## Findings" in (out / "convergence.md").read_text()
     assert (out / "convergence.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
