@@ -203,7 +203,8 @@ def test_csv_form_matches_uff(tmp_path, truth):
     path = tmp_path / "m.csv"
     path.write_text("# quantity = accelerance\n" + pd.DataFrame(cols).to_csv(index=False, float_format="%.17g"))
     back = read_csv(path)
-    np.testing.assert_allclose(back.values, data.values, rtol=1e-15)
+    # 17 significant digits read back every double exactly: the same numbers, not close ones
+    np.testing.assert_array_equal(back.values, data.values)
     assert back.quantities == data.quantities
 
 
