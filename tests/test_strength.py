@@ -438,9 +438,17 @@ def test_design_constraints_are_on_by_default_and_are_the_batched_engines_number
             "bars_self_weight_stress_pa",
         ):
             assert ev.columns[name][i] == pytest.approx(one.columns[name][0], rel=1e-7), name
-    assert np.all(
-        ev.columns["stress_margin"] == 1 - ev.columns["bars_fibre_stress_pa"] / ev.columns["bars_allowed_stress_pa"]
-    )
+    # The allowed stress by hand: S355's yield stress at each diameter (EN 10025-2:2019 Table 7:
+    # 285 MPa for 150-200 mm, 315 MPa for 80-100 mm) over EN 12663-1's S1 = 1.15.
+    np.testing.assert_allclose(ev.columns["bars_allowed_stress_pa"], np.array([285e6, 315e6, 315e6]) / 1.15, rtol=1e-15)
+    # The stress margin is the share of the allowed stress left: nil where the yield stress is exactly
+    # S1 times the design's fibre stress, one half where it is twice that (the fibre stress does not
+    # depend on the criteria: the same batch gives the same number whatever they are).
+    fibre = problem.evaluate(x[:1]).columns["bars_fibre_stress_pa"][0]
+    for used, margin in ((1.0, 0.0), (0.5, 0.5)):
+        at = _problem(criteria=StrengthCriteria(yield_stress_pa=1.15 * fibre / used)).evaluate(x[:1])
+        assert at.columns["bars_fibre_stress_pa"][0] == fibre
+        assert at.columns["stress_margin"][0] == pytest.approx(margin, abs=1e-12)
 
 
 def test_design_constraints_can_be_switched_off_and_bind_when_strict():
