@@ -111,10 +111,20 @@ def test_reproduce_writes_every_output(capsys, tmp_path, monkeypatch):
     with (tmp_path / "bar_length.csv").open() as fh:
         rows = list(csv.DictReader(fh))
     assert tuple(rows[0]) == ("K", "bar_length_m", *BAR_LENGTH_COLUMNS[2:]) and len(rows) == 10
-    report = (tmp_path / "report.md").read_text()
-    assert "8.058" in report and "14.05" in report
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
     doc = json.loads((tmp_path / "reproduce.json").read_text())
+    # the carbody bending without bars (8.058 Hz) and with the spring model (14.05 Hz) as the article
+    # prints them, from reproduce.json's comparisons, and quoted in the report; Fig. 11c quotes the
+    # spring model's 14.05 Hz again as a peak, which the damped peak is not (it lies lower)
+    numbers = {(c["id"], c["model"]): c for c in doc["comparisons"]}
+    for key, printed in (("natural:no_bars:carbody_bending", "8.058"), ("natural:spring:carbody_bending", "14.05")):
+        c = numbers[(key, "paper")]
+        assert c["article"] == float(printed) and c["within_precision"] is True
+        assert f"{c['computed']:.{len(printed.split('.')[1])}f}" == printed
+        assert printed in (tmp_path / "report.md").read_text()
+    peak = numbers[("fig11c:spring", "paper")]
+    assert peak["article"] == 14.05 and peak["within_precision"] is False
+    assert peak["computed"] < numbers[("natural:spring:carbody_bending", "paper")]["computed"] and peak["note"]
     assert doc["vehicle"] == {"name": "apostol-mazilu-dumitriu", "preset": "apostol-mazilu-dumitriu", "changed": {}}
     assert {v["identifier"] for v in doc["verdicts"]} >= {"F6", "U2", "(a)", "(f)"}
     assert {v["model"] for v in doc["verdicts"]} == {"paper", "fe"}
