@@ -408,11 +408,14 @@ def test_the_report_follows_the_position_given_and_states_its_findings(tmp_path,
     argv += ["--position", "centre", "--fidelity", "paper", "--population", "4", "--generations", "1", "--quiet"]
     assert main([*argv, "--out", str(out)]) == 0
     capsys.readouterr()
+    summary = __import__("json").loads((out / "summary.json").read_text())
+    # the run holds the one position asked for: every row's a_w is at the centre, one per speed
+    assert summary["positions"] == ["centre"] and summary["speeds_kmh"] == [120.0]
+    for row in summary["rows"].values():
+        assert row["worst_position"] == "centre" and np.shape(row["comfort"]) == (1, 1)
     report = (out / "report.md").read_text()
     assert "centre, front, rear" not in report and "worst" not in report.split("## Findings")[1]
-    assert "a_w [m/s²], at the carbody centre." in report
     findings = report.split("## Findings\n\n")[1].split("\n\n")[0].splitlines()
-    summary = __import__("json").loads((out / "summary.json").read_text())
     ref = summary["rows"]["reference"]
     # the sentences carry the summary's numbers, and speak of the one position asked for
     assert findings[0].startswith("* The knee of the front (bars.diameter = ")
