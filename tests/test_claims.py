@@ -964,10 +964,11 @@ def test_modified_vehicle_is_not_compared_with_the_article():
     assert f6.part("printed_no_bars").passed is None and f6.verdict == NOT_FULLY_JUDGED
     from antibend.output.report import report_json, report_markdown
 
+    doc = report_json(res)
+    assert doc["vehicle"]["changed"] == {"bars.length": [6.08, 5.28]}
+    assert {c["within_precision"] for c in doc["comparisons"]} == {None}  # none judged, in the record too
     text = report_markdown(res)
-    assert "belong to the article's reference vehicle" in text and "n/a (reference vehicle's number)" in text
-    assert "| no |" not in text
-    assert report_json(res)["vehicle"]["changed"] == {"bars.length": [6.08, 5.28]}
+    assert "n/a (reference vehicle's number)" in text and "| no |" not in text  # and none shown as failing
 
 
 def test_the_result_protocol(result, tmp_path):
