@@ -271,7 +271,8 @@ def test_calibrate_command_on_the_example_dataset(tmp_path, capsys):
     # the example's noise is 1 %: the estimates lie within 1 % of the truth it was made with
     np.testing.assert_allclose(est["estimate"], _true(), rtol=1e-2)
     calibrated = load_vehicle(out / "calibrated.toml")
-    assert calibrated.fastening.vertical_stiffness == pytest.approx(est["estimate"][0])
+    # estimates.csv prints 10 significant digits (%.10g): within 5e-10 of the full estimate
+    assert calibrated.fastening.vertical_stiffness == pytest.approx(est["estimate"][0], rel=5e-10)
     report = (out / "report.md").read_text()
     assert "synthetic_carbody.uff" in report and "finite elements" in report and "SYNTHETIC" in report
     assert main(["modes", "--config", str(out / "calibrated.toml")]) == 0
