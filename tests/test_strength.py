@@ -359,7 +359,10 @@ def test_strength_command_writes_its_outputs(tmp_path, capsys):
         header
         == "speed_kmh,bars,section,displacement_rms_m,bending_stress_rms_pa,axial_force_rms_n,fibre_stress_rms_pa"
     )
-    text = (out / "bars_response.csv").read_text()
+    settings = doc["settings"]
+    assert settings["track"] == "ore-low" and settings["fidelity"] == "paper"
+    assert settings["speeds_kmh"] == [120.0, 160.0] and settings["vehicle"].startswith("apostol-mazilu-dumitriu")
+    text = (out / "bars_response.csv").read_text()  # and the CSV's own comment lines name them
     assert "# vehicle:" in text and "track: ore-low" in text and "fidelity paper" in text
     assert (out / "bars_stress_psd.png").stat().st_size > 0
     assert "Buckling" in (out / "report.md").read_text()
