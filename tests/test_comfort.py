@@ -383,7 +383,7 @@ def test_comfort_scales_with_the_track_level(system):
     f = response_frequencies(system)
     lo = random_response(system, TRACKS["ore-low"], 40.0, f)
     hi = random_response(system, TRACKS["ore-high"], 40.0, f)
-    ratio = TRACKS["ore-high"].coefficient / TRACKS["ore-low"].coefficient
+    ratio = 1.080e-6 / 4.032e-7  # ORE B176: A of the high and the low level [m rad], as published
     np.testing.assert_allclose(
         weighted_rms(f, hi.psd, "wb-iso") / weighted_rms(f, lo.psd, "wb-iso"), math.sqrt(ratio), rtol=1e-12
     )
