@@ -71,11 +71,15 @@ def test_ishigami_convergence_intervals_shrink_with_n(ishigami_result):
 
 
 def test_wide_interval_warns():
+    # the warning follows the intervals' half-widths (the table's fields): some above 0.1 at 16 base
+    # samples, none at 8192
     small = propagate(ishigami, ISHIGAMI, 2**4, seed=3)
-    msgs = small.warnings(small.sobol())
-    assert any("wider than 0.1" in m for m in msgs)
+    table = small.sobol()
+    assert max(table.S1_conf.max(), table.ST_conf.max()) > 0.1
+    assert any("wider than 0.1" in m for m in small.warnings(table))
     big = propagate(ishigami, ISHIGAMI, 2**13, seed=3)
-    assert not big.warnings(big.sobol())
+    table = big.sobol()
+    assert max(table.S1_conf.max(), table.ST_conf.max()) <= 0.1 and not big.warnings(table)
 
 
 @pytest.mark.parametrize("seed", [0, 11])
