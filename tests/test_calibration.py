@@ -203,7 +203,8 @@ def test_csv_form_matches_uff(tmp_path, truth):
     path = tmp_path / "m.csv"
     path.write_text("# quantity = accelerance\n" + pd.DataFrame(cols).to_csv(index=False, float_format="%.17g"))
     back = read_csv(path)
-    np.testing.assert_allclose(back.values, data.values, rtol=1e-15)
+    # 17 significant digits read back every double exactly: the same numbers, not close ones
+    np.testing.assert_array_equal(back.values, data.values)
     assert back.quantities == data.quantities
 
 
@@ -270,7 +271,8 @@ def test_calibrate_command_on_the_example_dataset(tmp_path, capsys):
     # the example's noise is 1 %: the estimates lie within 1 % of the truth it was made with
     np.testing.assert_allclose(est["estimate"], _true(), rtol=1e-2)
     calibrated = load_vehicle(out / "calibrated.toml")
-    assert calibrated.fastening.vertical_stiffness == pytest.approx(est["estimate"][0])
+    # estimates.csv prints 10 significant digits (%.10g): within 5e-10 of the full estimate
+    assert calibrated.fastening.vertical_stiffness == pytest.approx(est["estimate"][0], rel=5e-10)
     report = (out / "report.md").read_text()
     assert "synthetic_carbody.uff" in report and "finite elements" in report and "SYNTHETIC" in report
     assert main(["modes", "--config", str(out / "calibrated.toml")]) == 0
@@ -284,7 +286,9 @@ def test_example_script_writes_the_committed_dataset(tmp_path):
     subprocess.run([sys.executable, str(EXAMPLES / "make_synthetic_test.py"), str(tmp_path)], check=True)
     made = read_uff(tmp_path / "synthetic_carbody.uff")
     committed = read_uff(EXAMPLES / "data" / "synthetic_carbody.uff")
-    np.testing.assert_allclose(made.values, committed.values, rtol=_eigensolver_rtol())
+    # Two builds' FRFs differ by the eigensolver's bound; each file then rounds them to E20.12's
+    # 12 significant digits (within 5e-12 relative each): 1e-11 more between the two files.
+    np.testing.assert_allclose(made.values, committed.values, rtol=_eigensolver_rtol() + 1e-11)
     layout = (tmp_path / "synthetic_carbody_layout.toml").read_text()
     assert layout == (EXAMPLES / "data" / "synthetic_carbody_layout.toml").read_text()
     assert "SYNTHETIC" in committed.header[0] and "seed 2026" in " ".join(committed.header)

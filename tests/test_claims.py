@@ -15,6 +15,7 @@ import math
 import re
 import tomllib
 from dataclasses import replace
+from decimal import ROUND_DOWN, ROUND_HALF_UP, Decimal
 from fnmatch import fnmatch
 from pathlib import Path
 
@@ -542,8 +543,16 @@ def _cell_system(key):
     return v, ModelChoice().build(v, "beam")
 
 
-def _printed(read_out, value):
-    return math.floor(value * 100 + (0.5 if read_out["printing"] == "rounded" else 0.0) + 1e-9) / 100
+def _printed(read_out, value) -> Decimal:
+    """``value`` [Hz] as printed to 0.01 Hz, in decimal arithmetic (a second method to the code's).
+
+    The value is first written to 1 nHz, as text: a grid read-out is ``start + n step`` with
+    ``start`` and ``step`` exact in 5 decimals, which binary floating point holds only to about
+    1e-14 Hz (12.205 may be 12.204999999999998), and the grid means the decimal.  That text is
+    then rounded half up or cut to two decimals, as the read-out says it was printed.
+    """
+    rounding = ROUND_HALF_UP if read_out["printing"] == "rounded" else ROUND_DOWN
+    return Decimal(f"{value:.9f}").quantize(Decimal("0.01"), rounding=rounding)
 
 
 def _symmetric_set(v, key, constants=None):
@@ -618,9 +627,10 @@ def test_no_read_out_reproduces_table3(result):
     for r in read_outs:
         assert set(r["values"]) == set(printed)
         shown = {key: _printed(r, v) for key, v in r["values"].items()}
-        ok = [key for key in printed if abs(shown[key] - printed[key]) < 1e-9]
+        ok = [key for key in printed if shown[key] == Decimal(repr(printed[key]))]
         assert r["reproduced"] == len(ok) < 20, r["read_out"]
-        assert abs(shown[r["worst_cell"]] - printed[r["worst_cell"]]) == pytest.approx(r["worst_misfit"], abs=1e-9)
+        misfit = abs(shown[r["worst_cell"]] - Decimal(repr(printed[r["worst_cell"]])))
+        assert float(misfit) == pytest.approx(r["worst_misfit"], abs=1e-9)
         assert r["worst_misfit"] >= 0.01 - 1e-9
     # The exact read-out is the table itself: the 16 cells that reproduce and the 4 that do not.
     exact = read_outs[0]
@@ -628,8 +638,14 @@ def test_no_read_out_reproduces_table3(result):
         (r["vertical_stiffness"], r["K"]): r["branch_peak_frequency_hz"] for r in result.runs["paper"]["table3"]
     }
     assert exact["reproduced"] == 16
-    notes = {c.case: c.note for c in result.comparisons if c.model == "paper" and c.source == "Table 3"}
-    assert sum(f"None of {len(read_outs)} read-outs" in n for n in notes.values()) == 4
+    # The notes of the four cells beyond the printed precision that nothing explains
+    # (test_table3_cells_at_their_printed_precision), and only theirs, say that no read-out
+    # reproduces all 20 cells; each of them is beyond the precision (Comparison.within).
+    table3 = [c for c in result.comparisons if c.model == "paper" and c.source == "Table 3"]
+    said = {c.id for c in table3 if f"None of {len(read_outs)} read-outs" in c.note}
+    unexplained = {(1e9, math.inf), (1e9, 5.0), (1e9, 1.0), (1e10, 5.0)}
+    assert said == {f"table3:kz={k:g},K={factor:g}" for k, factor in unexplained}
+    assert said <= {c.id for c in table3 if c.within is False}
 
 
 def test_table3_read_out_values_by_a_second_method(result):
@@ -760,7 +776,13 @@ def test_bar_length_end_values(result):
 def test_comparisons_flag_and_explain_every_mismatch(result):
     for c in result.comparisons:
         if c.model == "paper":
-            assert c.within is (abs(c.difference) <= 0.5 * 10.0**-c.decimals * (1 + 1e-9))
+            # Within the printed precision: the computed value lies within half a unit of the
+            # article's last printed digit of the printed value (or of the bracket's ends), here
+            # in exact decimal arithmetic on the two numbers written to 1 nHz.
+            half = Decimal(5).scaleb(-c.decimals - 1)
+            low, high = c.article if isinstance(c.article, tuple) else (c.article, c.article)
+            computed = Decimal(f"{c.computed:.9f}")
+            assert c.within is (Decimal(repr(low)) - half <= computed <= Decimal(repr(high)) + half), c
             if not c.within:
                 assert c.note, c
     paper = [c for c in result.comparisons if c.model == "paper"]
@@ -942,10 +964,11 @@ def test_modified_vehicle_is_not_compared_with_the_article():
     assert f6.part("printed_no_bars").passed is None and f6.verdict == NOT_FULLY_JUDGED
     from antibend.output.report import report_json, report_markdown
 
+    doc = report_json(res)
+    assert doc["vehicle"]["changed"] == {"bars.length": [6.08, 5.28]}
+    assert {c["within_precision"] for c in doc["comparisons"]} == {None}  # none judged, in the record too
     text = report_markdown(res)
-    assert "belong to the article's reference vehicle" in text and "n/a (reference vehicle's number)" in text
-    assert "| no |" not in text
-    assert report_json(res)["vehicle"]["changed"] == {"bars.length": [6.08, 5.28]}
+    assert "n/a (reference vehicle's number)" in text and "| no |" not in text  # and none shown as failing
 
 
 def test_the_result_protocol(result, tmp_path):
