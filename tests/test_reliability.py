@@ -435,12 +435,12 @@ def test_a_file_size_limit_is_one_line_and_leaves_the_previous_file(tmp_path):
 
 
 def test_sweep_into_a_read_only_folder_fails_before_the_sweep(capsys, tmp_path, monkeypatch):
-    import antibend.analysis.sweep as sweep_api
+    import antibend.studies.sweep as sweep_study  # the command's caller of plan_sweep, imported before the patch
 
     folder = tmp_path / "ro"
     folder.mkdir()
     folder.chmod(0o555)
-    monkeypatch.setattr(sweep_api, "plan_sweep", lambda *a, **k: pytest.fail("the sweep ran"))
+    monkeypatch.setattr(sweep_study, "plan_sweep", lambda *a, **k: pytest.fail("the sweep ran"))
     try:
         code, _, err = run(capsys, "sweep", "--grid", "bars.length=4:5:2", "--out", str(folder / "s.nc"), "--quiet")
     finally:
