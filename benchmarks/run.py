@@ -415,7 +415,7 @@ def numpy_baseline(plan):
 
 
 def staged_cli_sweep(vehicle, grids, path: Path):
-    """The steps of ``antibend sweep`` (plan, solve, labels, dataset, encoding, writing), each timed.
+    """The steps of ``antibend sweep`` (plan, solve, labels, dataset, encoding and writing), each timed.
 
     Returns the :class:`antibend.analysis.sweep.Stages` of the run: the chunks' stages summed over
     the worker threads, the others on the main thread.
@@ -423,7 +423,7 @@ def staged_cli_sweep(vehicle, grids, path: Path):
     from antibend.analysis.sweep import Stages
     from antibend.model.arrangements import ModelChoice
     from antibend.output.files import atomic_write
-    from antibend.output.sweep import dataset_bytes
+    from antibend.output.sweep import dataset_writer
 
     stages = Stages()
     with stages("planning"):
@@ -432,10 +432,8 @@ def staged_cli_sweep(vehicle, grids, path: Path):
     with stages("dataset"):
         ds = result.to_xarray()
         ds.attrs["grid"] = " ".join(grids)
-    with stages("encoding"):
-        data = dataset_bytes(ds, path)
-    with stages("writing"):
-        atomic_write(path, data)
+    with stages("encoding and writing"):
+        atomic_write(path, dataset_writer(ds, path))
     return stages
 
 

@@ -119,3 +119,29 @@ def test_an_interrupt_during_the_swap_leaves_the_new_folder_in_place_and_nothing
         (stage / "a.txt").write_text("new")
     assert (out / "a.txt").read_text() == "new"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+
+
+def test_a_streamed_write_is_atomic_too(tmp_path):
+    """``atomic_write(path, write)``: what ``write(fh)`` streams replaces the file only when it completes."""
+    import errno
+
+    from antibend.output.files import OutputError
+
+    target = tmp_path / "data.bin"
+    atomic_write(target, lambda fh: fh.write(b"old"))
+    assert target.read_bytes() == b"old"
+
+    def half_then_fail(fh):
+        fh.write(b"half")
+        raise RuntimeError("the writer failed")
+
+    def disk_full(fh):
+        fh.write(b"half")
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    with pytest.raises(RuntimeError, match="the writer failed"):
+        atomic_write(target, half_then_fail)
+    with pytest.raises(OutputError, match="No space left"):
+        atomic_write(target, disk_full)
+    assert target.read_bytes() == b"old"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["data.bin"]  # no temporary left

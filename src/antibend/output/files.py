@@ -234,7 +234,7 @@ def _umask() -> int:
     return mask
 
 
-def atomic_write(path, data: str | bytes, key: str = "output") -> Path:
+def atomic_write(path, data, key: str = "output") -> Path:
     """Write ``data`` to ``path`` so that a failure leaves no half-written file.
 
     The data go to a temporary sibling (``.antibend-tmp-NAME.*.tmp``), are flushed to
@@ -245,8 +245,11 @@ def atomic_write(path, data: str | bytes, key: str = "output") -> Path:
     ----------
     path : str or path-like
         File to write.
-    data : str or bytes-like
-        Contents: text, or bytes (``bytes``, ``bytearray`` or a ``memoryview``, written as it is).
+    data : str, bytes-like or callable
+        Contents: text, bytes (``bytes``, ``bytearray`` or a ``memoryview``, written as it is),
+        or ``write(fh)`` that writes them into the temporary's binary file object (a writer
+        that streams a large file, e.g. ``lambda fh: ds.to_netcdf(fh)``, without a copy of
+        it in memory).
     key : str
         Name of the argument or flag that gave ``path`` (for the error message).
 
@@ -264,7 +267,7 @@ def atomic_write(path, data: str | bytes, key: str = "output") -> Path:
         temporary is removed and an existing ``path`` is unchanged.
     """
     path = check_output_file(path, key)
-    mode = "wb" if isinstance(data, (bytes, bytearray, memoryview)) else "w"
+    mode = "wb" if callable(data) or isinstance(data, (bytes, bytearray, memoryview)) else "w"
     _remove_stale(path.parent, path.name)
     fd = tmp = None
     try:
@@ -276,7 +279,10 @@ def atomic_write(path, data: str | bytes, key: str = "output") -> Path:
         fh = os.fdopen(fd, mode, **({} if mode == "wb" else {"encoding": "utf-8", "newline": ""}))
         fd = None  # the file object owns it now
         with fh:
-            fh.write(data)
+            if callable(data):
+                data(fh)
+            else:
+                fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the file the usual mode

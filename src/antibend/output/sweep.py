@@ -10,7 +10,7 @@ from antibend.output.files import atomic_write
 from antibend.output.tables import key_column, with_unit
 from antibend.parameters import check_choice, parameter_keys
 
-__all__ = ["FORMATS", "dataset_bytes", "sweep_figure", "write"]
+__all__ = ["FORMATS", "dataset_bytes", "dataset_writer", "sweep_figure", "write"]
 
 #: The file formats, by suffix.
 FORMATS = (".nc", ".csv")
@@ -69,7 +69,30 @@ def write(study, path) -> Path:
     Path
         The file written.
     """
-    return atomic_write(path, dataset_bytes(study.to_xarray(), path))
+    return atomic_write(path, dataset_writer(study.to_xarray(), path))
+
+
+def dataset_writer(ds, path):
+    """What :func:`~antibend.output.files.atomic_write` writes for ``ds`` at ``path``.
+
+    netCDF is streamed into the file by the scipy engine (no copy of the file in memory); CSV
+    is :func:`dataset_bytes`' text.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The dataset.
+    path : str or Path
+        The file to write (its suffix chooses the format).
+
+    Returns
+    -------
+    callable or str
+        ``write(fh)`` for ``.nc``, the CSV's text otherwise.
+    """
+    if Path(path).suffix == ".nc":
+        return lambda fh: ds.to_netcdf(fh, engine="scipy")
+    return dataset_bytes(ds, path)
 
 
 #: The variable :func:`sweep_figure` draws by default, and the one it draws without identities.
