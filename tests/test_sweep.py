@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from antibend.analysis.modes import natural_modes
 from antibend.analysis.peaks import carbody_bending_peak
@@ -550,3 +552,21 @@ def test_a_result_made_without_mode_characters_still_gives_its_dataset(vehicle):
     bare = dataclasses.replace(result, carbody_bending_share=None, mixed=None).to_xarray()
     assert set(full.data_vars) - set(bare.data_vars) == {"carbody_bending_share", "mixed"}
     np.testing.assert_array_equal(bare["natural_frequency_hz"], full["natural_frequency_hz"])
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.integers(1, 12), st.integers(0, 2**31 - 1))
+def test_label_codes_name_each_mode_as_character_labels_do(n_names, seed):
+    """The compact codes and their labels give every mode the string of ``character_labels``."""
+    from antibend.analysis.character import ModeCharacter, character_labels
+    from antibend.analysis.sweep.run import label_codes
+
+    rng = np.random.default_rng(seed)
+    names = [f"shape {i}" for i in range(n_names)]
+    primary = rng.integers(0, n_names, (40, 6))
+    secondary = (primary + rng.integers(1, max(n_names, 2), primary.shape)) % n_names
+    mixed = rng.random(primary.shape) < 0.3
+    codes, labels = label_codes(primary, secondary, mixed, names)
+    expected = character_labels(ModeCharacter(primary, secondary, mixed), names)
+    np.testing.assert_array_equal(np.asarray(labels, dtype=object)[codes], expected)
+    assert len(set(labels)) == len(labels) and codes.dtype == np.int16

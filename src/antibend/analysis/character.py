@@ -44,6 +44,7 @@ __all__ = [
     "MIXED_THRESHOLD",
     "Characters",
     "ModeCharacter",
+    "character_codes",
     "character_labels",
     "characters",
     "classify",
@@ -235,3 +236,29 @@ def character_labels(character: ModeCharacter, names) -> np.ndarray:
     pure = names[character.primary]
     both = pure + " + " + names[character.secondary]
     return np.where(character.mixed, both, pure)
+
+
+def character_codes(character: ModeCharacter, n_names: int) -> np.ndarray:
+    """Each mode's label as one integer: ``primary`` if dominated, ``n + primary n + secondary`` if mixed.
+
+    The code of :func:`character_labels`' label, with ``n`` names: in ``[0, n + n²)``, so that
+    labels are compared and counted as integers (:func:`antibend.analysis.sweep.run.label_codes`).
+
+    Parameters
+    ----------
+    character : ModeCharacter
+        The classification, from :func:`classify`.
+    n_names : int
+        How many character names ``primary`` and ``secondary`` index.
+
+    Returns
+    -------
+    numpy.ndarray
+        The codes, of the shape of ``character.primary``: int16 while ``n + n²`` fits, else
+        int32 or int64.
+    """
+    v = int(n_names)
+    span = v + v * v
+    dtype = np.int16 if span <= 2**15 else np.int32 if span <= 2**31 else np.int64
+    primary = np.asarray(character.primary).astype(dtype, copy=False)
+    return np.where(character.mixed, v + primary * v + character.secondary, primary).astype(dtype, copy=False)

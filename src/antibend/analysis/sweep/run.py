@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from antibend.analysis.character import ModeCharacter, character_codes
 from antibend.analysis.identity import STATUSES, Identities
 from antibend.analysis.modes import POLE_METHODS
 from antibend.analysis.sweep.grid import GridAxis, parse_grid
@@ -18,7 +19,16 @@ from antibend.analysis.sweep.store import ArrayStore
 from antibend.model.arrangements import ModelChoice
 from antibend.parameters import ParameterError, Vehicle, check_choice, check_integer, renamed, require
 
-__all__ = ["Stages", "SweepResult", "add_identity", "evaluate_plan", "label_codes", "run_sweep", "sweep"]
+__all__ = [
+    "Stages",
+    "SweepResult",
+    "add_identity",
+    "compact_codes",
+    "evaluate_plan",
+    "label_codes",
+    "run_sweep",
+    "sweep",
+]
 
 
 @dataclass(frozen=True, repr=False)
@@ -221,9 +231,30 @@ def label_codes(primary, secondary, mixed, names) -> tuple[np.ndarray, tuple[str
         The labels that occur, a character name or ``"primary + secondary"`` for a mixed
         mode, in the order of their codes.
     """
+    kind = ModeCharacter(np.asarray(primary), np.asarray(secondary), np.asarray(mixed))
+    return compact_codes(character_codes(kind, len(names)), names)
+
+
+def compact_codes(code, names) -> tuple[np.ndarray, tuple[str, ...]]:
+    """:func:`label_codes` from the modes' :func:`~antibend.analysis.character.character_codes`.
+
+    Parameters
+    ----------
+    code : numpy.ndarray of int
+        Each mode's character code, in ``[0, n + n²)`` for ``n`` names.
+    names : sequence of str
+        The character names.
+
+    Returns
+    -------
+    codes : numpy.ndarray
+        Index into ``labels`` of each mode's label (int16, or int32 for 2**15 labels or
+        more), of the shape of ``code``.
+    labels : tuple of str
+        The labels that occur, in the order of their codes.
+    """
+    code = np.asarray(code)
     v = len(names)
-    wide = np.int32 if v + v * v < 2**31 else np.int64
-    code = np.where(mixed, v + primary.astype(wide, copy=False) * v + secondary, primary).astype(wide, copy=False)
     if code.size and v + v * v <= max(2**16, code.size):
         # The codes lie in [0, v + v²): which occur, and their ranks, by counting (no sort).
         present = np.bincount(code.ravel(), minlength=v + v * v) > 0
@@ -401,7 +432,7 @@ def run_sweep(
         stages=stages,
     )
     with contextlib.nullcontext() if stages is None else stages("labels"):
-        codes, labels = label_codes(res["mode_primary"], res["mode_secondary"], res["mode_mixed"], plan.labels)
+        codes, labels = compact_codes(res["mode_code"], plan.labels)
     return SweepResult(
         axes=plan.axes,
         natural_frequency_hz=res["natural_frequency_hz"],

@@ -12,7 +12,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from antibend.analysis.character import MIXED_THRESHOLD, classify, energy_shares
+from antibend.analysis.character import MIXED_THRESHOLD, character_codes, classify, energy_shares
 from antibend.analysis.identity import flexure_shape, identify_modes, shape_share
 from antibend.analysis.modes import damping_ratios, held_modes, mode_poles, refined_modes
 from antibend.analysis.peaks import mode_peaks
@@ -243,8 +243,8 @@ def evaluate_chunk(
     dict of str to numpy.ndarray
         For the task's ``B`` designs, modes ascending in undamped frequency:
         ``natural_frequency_hz``, ``damped_frequency_hz`` [Hz] and ``damping_ratio`` [-]
-        (B, n_modes); ``mode_primary``, ``mode_secondary`` (indices into ``plan.labels``
-        of each mode's leading and second character) and ``mode_mixed`` (B, n_modes);
+        (B, n_modes); ``mode_code`` (each mode's label over ``plan.labels``,
+        :func:`~antibend.analysis.character.character_codes`) and ``mode_mixed`` (B, n_modes);
         ``carbody_bending_share`` (B, n_modes) [-] (NaN without that character);
         ``peak_frequency_hz`` [Hz] and ``peak_magnitude`` [m/m] (B,) of the carbody
         bending peak (NaN without a bending mode, inf magnitude undamped); the
@@ -331,8 +331,7 @@ def evaluate_chunk(
         "natural_frequency_hz": omega[:, :nm] / (2 * np.pi),
         "damped_frequency_hz": fd[:, :nm],
         "damping_ratio": zeta[:, :nm],
-        "mode_primary": kind.primary[:, :nm].astype(np.int32),
-        "mode_secondary": kind.secondary[:, :nm].astype(np.int32),
+        "mode_code": character_codes(kind, len(plan.labels))[:, :nm],
         "mode_mixed": kind.mixed[:, :nm],
         "carbody_bending_share": shares[:, :nm, bending] if bending >= 0 else np.full((bsz, nm), np.nan),
         "peak_frequency_hz": peak_w / (2 * np.pi),
