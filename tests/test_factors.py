@@ -86,7 +86,7 @@ def test_a_factor_without_a_rational_fit_is_built_at_every_value(law, fitted):
     counting = Counting(lambda vals: _Terms(float(law(vals["k"])) if vals else 1.0))
     sig0, base = part_matrices(_Terms(law(1.0)))
     got = axis_factors(counting, "k", values, sig0, base)
-    assert counting.calls == (15 if fitted else 65)
+    assert counting.calls == (15 if fitted else 50)  # without a fit each value is built once
     np.testing.assert_allclose(got[:, 0], law(values) / law(1.0), rtol=GRID_FIT_RTOL)
 
 

@@ -224,7 +224,7 @@ def axis_factors(build, key: str, values, sig0: tuple, base: np.ndarray) -> np.n
 
     An axis of more than 24 finite values is built at 9 of them (spread over their ranks, both
     ends included) and checked at 6 others; the factors are a :class:`FactorModel`'s if it meets
-    :data:`GRID_FIT_RTOL` at all 15, else every value is built.
+    :data:`GRID_FIT_RTOL` at all 15, else the other values are built too.
 
     Parameters
     ----------
@@ -262,6 +262,13 @@ def axis_factors(build, key: str, values, sig0: tuple, base: np.ndarray) -> np.n
     model = _fit(
         key, ref, values[picked], rhos, len(fit_idx), (float(values.min()), float(values.max())), GRID_FIT_RTOL
     )
-    if model is None:
-        return _ratios(build, key, values, sig0, base)
-    return model(values)
+    if model is not None:
+        return model(values)
+    # No fit: the values not built yet are built too.
+    rest_idx = np.setdiff1d(np.arange(n), picked)
+    more = _ratios(build, key, values[rest_idx], sig0, base)
+    if more is None:
+        return None
+    out = np.empty((n, rhos.shape[1]))
+    out[picked], out[rest_idx] = rhos, more
+    return out
